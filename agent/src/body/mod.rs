@@ -1,0 +1,1 @@
+//! The Body trait and its implementations: LoLA socket and simulator.

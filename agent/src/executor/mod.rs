@@ -1,0 +1,1 @@
+//! The per-cycle executor: walk program, corrections, limits and actuation.

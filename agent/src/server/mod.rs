@@ -1,0 +1,1 @@
+//! The agent's QUIC server side: handshake, commands, datagrams.

@@ -1,0 +1,1 @@
+//! The gait database: one validated parameter set per terrain.

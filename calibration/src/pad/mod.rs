@@ -1,0 +1,1 @@
+//! Gamepad calibration per controller UUID: centre, range, deadband, expo and reverse per axis.

@@ -1,0 +1,1 @@
+//! Correction policy files: hand-tuned linear parameters and learned per-bin tables.

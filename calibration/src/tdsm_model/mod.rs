@@ -1,0 +1,1 @@
+//! Versioned TDSM model files: feature spec, normalisation, per-phase weights, data hash and metrics.

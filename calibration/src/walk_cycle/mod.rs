@@ -1,0 +1,1 @@
+//! Recorded walk cycles stored as calibration files.

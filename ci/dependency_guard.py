@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Fail if the pure core (`control`) depends, directly or transitively through normal dependencies, on a
+crate that would let it touch the world: an async runtime, the network, the terminal, the gamepad, the log
+format or the physics engine.
+
+    python3 ci/dependency_guard.py --manifest-path Cargo.toml   # check a workspace
+    python3 ci/dependency_guard.py --self-test                   # prove the guard fails on the fixture
+
+It reads `cargo metadata` (no build), so it sees exactly the graph Cargo resolves.
+"""
+import argparse
+import json
+import pathlib
+import subprocess
+import sys
+
+GUARDED_CRATE = "control"
+FORBIDDEN = {"tokio", "quinn", "ratatui", "crossterm", "gilrs", "mcap", "rapier3d"}
+HERE = pathlib.Path(__file__).resolve().parent
+
+
+def metadata(manifest: pathlib.Path) -> dict:
+    out = subprocess.run(
+        ["cargo", "metadata", "--format-version", "1", "--manifest-path", str(manifest)],
+        capture_output=True, text=True,
+    )
+    if out.returncode != 0:
+        raise SystemExit(f"dependency guard: cargo metadata failed for {manifest}:\n{out.stderr}")
+    return json.loads(out.stdout)
+
+
+def violations(meta: dict) -> list[str]:
+    """Paths from the guarded crate to each forbidden crate, following normal dependencies only."""
+    packages = {p["id"]: p for p in meta["packages"]}
+    nodes = {n["id"]: n for n in meta["resolve"]["nodes"]}
+    roots = [pid for pid in meta["workspace_members"] if packages[pid]["name"] == GUARDED_CRATE]
+    if not roots:
+        raise SystemExit(f"dependency guard: no crate named '{GUARDED_CRATE}' in the workspace")
+    found, seen = [], set()
+    stack = [(roots[0], [GUARDED_CRATE])]
+    while stack:
+        pid, path = stack.pop()
+        for dep in nodes[pid]["deps"]:
+            if not any(kind["kind"] is None for kind in dep["dep_kinds"]):
+                continue  # dev- and build-dependencies do not end up in the core
+            name = packages[dep["pkg"]]["name"]
+            if name in FORBIDDEN:
+                found.append(" -> ".join(path + [name]))
+            if dep["pkg"] not in seen:
+                seen.add(dep["pkg"])
+                stack.append((dep["pkg"], path + [name]))
+    return sorted(set(found))
+
+
+def check(manifest: pathlib.Path) -> int:
+    bad = violations(metadata(manifest))
+    for path in bad:
+        print(f"dependency guard: '{GUARDED_CRATE}' must not depend on '{path.split(' -> ')[-1]}': {path}")
+    if not bad:
+        print(f"dependency guard: '{GUARDED_CRATE}' is free of {', '.join(sorted(FORBIDDEN))}")
+    return 1 if bad else 0
+
+
+def self_test() -> int:
+    fixture = HERE / "fixtures" / "guard-violation" / "Cargo.toml"
+    bad = violations(metadata(fixture))
+    expected = ["control -> tokio", "control -> wrapper -> rapier3d"]
+    if bad != expected:
+        print(f"dependency guard self-test FAILED: expected {expected}, got {bad}")
+        return 1
+    print(f"dependency guard self-test: the fixture is refused as it should be ({'; '.join(bad)})")
+    return 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--manifest-path", type=pathlib.Path)
+    parser.add_argument("--self-test", action="store_true")
+    args = parser.parse_args()
+    if args.self_test:
+        return self_test()
+    if args.manifest_path is None:
+        parser.error("give --manifest-path or --self-test")
+    return check(args.manifest_path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+//! Safety limits every actuation passes through: NaN rejection, rate limiting and joint-limit clamping.

@@ -1,0 +1,1 @@
+//! Running-mean and running-median smoothers with a fixed window.

@@ -1,0 +1,1 @@
+//! The station's decision core: one pure step from inputs to commands, used live, in lockstep and in replay.

@@ -1,0 +1,1 @@
+//! Deciding the terrain from per-phase classifications with voting, hysteresis and a dwell time.

@@ -1,0 +1,1 @@
+//! Reading, checking and recovering MCAP files, and statistics for log review.

@@ -1,0 +1,1 @@
+//! The MCAP recorder thread behind a bounded queue, with the flush and fsync policy.

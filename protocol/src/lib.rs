@@ -1,0 +1,24 @@
+//! The vocabulary and the wires between the NAO control station and its robot-side agent.
+//!
+//! This crate holds the named-joint types, the sensor and command frames, the station↔agent messages with
+//! their version and schema handshake, and the LoLA MessagePack codec (the QUIC transport is the `link` crate). It is *not* a place for
+//! decisions: gaits, classifiers and policies live in `control`, and nothing here reads a clock or a socket.
+
+pub mod body;
+pub mod joints;
+pub mod limits;
+pub mod lola;
+pub mod messages;
+pub mod program;
+pub mod schema;
+pub mod sensors;
+pub mod state;
+pub mod wire;
+
+pub use body::{Actuation, BodySensors, RobotConfig};
+pub use joints::{Arm, JOINT_COUNT, JointId, Joints, Leg, LegJoints, Side};
+pub use messages::*;
+pub use program::*;
+pub use schema::schema_hash;
+pub use sensors::*;
+pub use state::*;

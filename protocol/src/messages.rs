@@ -1,0 +1,171 @@
+//! Station↔agent messages: the handshake, commands with their acknowledgements, agent events, and the
+//! latest-value-wins datagrams (sensor frames, heartbeats, corrections).
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use crate::program::{CorrectionPolicy, GaitParameters, GaitTag, HipCorrection, WalkProgram};
+use crate::sensors::SensorFrame;
+
+/// Bumped whenever a message changes meaning. Paired with [`crate::schema_hash`], which catches changes of
+/// shape that nobody remembered to version.
+pub const PROTOCOL_VERSION: u32 = 1;
+
+/// The first message on the command stream, in both directions.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+pub struct Hello {
+    /// [`PROTOCOL_VERSION`] of the sender.
+    pub protocol_version: u32,
+    /// [`crate::schema_hash`] of the sender, hex.
+    pub schema_hash: String,
+    /// Free-form software identification, for the operator.
+    pub software: String,
+}
+
+/// A command from the station, executed by the agent and answered by exactly one [`Reply`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum Command {
+    /// Allow motion. Also the only way out of any watchdog fallback.
+    Arm,
+    /// Refuse motion; hold a stand. Clears a latched emergency stop.
+    Disarm,
+    /// Latch: stop walking into a controlled stand at once.
+    EmergencyStop,
+    /// Remove stiffness (for a robot that is seated, held or emergency-stopped).
+    Relax,
+    /// Change the walk program now.
+    SetWalkProgram(WalkProgram),
+    /// Switch the gait's parameters at the next cycle boundary.
+    SwitchGait {
+        /// The database entry.
+        tag: GaitTag,
+        /// Its parameters.
+        parameters: GaitParameters,
+    },
+    /// Install a correction policy that the agent runs itself.
+    UploadPolicy(CorrectionPolicy),
+}
+
+/// A command with the identifier its reply will carry. Identifiers strictly increase within a connection,
+/// so a replayed or reordered command is refused.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct CommandEnvelope {
+    /// Strictly increasing per connection.
+    pub id: u64,
+    /// The command.
+    pub command: Command,
+}
+
+/// Why a command was refused.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+pub enum NackReason {
+    /// No valid `Hello` has been exchanged on this connection.
+    HandshakeRequired,
+    /// The peers disagree on version or schema: telemetry only.
+    VersionMismatch,
+    /// The identifier is not greater than the last one seen.
+    StaleIdentifier {
+        /// The last identifier accepted.
+        last: u64,
+    },
+    /// Motion was requested while not armed.
+    NotArmed,
+    /// The emergency stop is latched; `Disarm` first.
+    EmergencyStopLatched,
+    /// The content is invalid (NaN, out of range, wrong shape), with the reason.
+    Invalid(String),
+}
+
+/// The answer to one command.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum Reply {
+    /// Executed.
+    Ack {
+        /// The command's identifier.
+        id: u64,
+    },
+    /// Refused.
+    Nack {
+        /// The command's identifier.
+        id: u64,
+        /// Why.
+        reason: NackReason,
+    },
+}
+
+/// Something the agent did on its own and wants the operator to know.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum AgentEvent {
+    /// The torso tilted too far or dropped too low.
+    Fall,
+    /// The watchdog changed state.
+    Watchdog(crate::state::WatchdogState),
+    /// Joint targets were clamped to the limits (count since the last report).
+    LimitClamps {
+        /// Clamps since the previous event.
+        count: u32,
+    },
+    /// The LoLA connection or a LoLA message was faulty.
+    LolaFault(String),
+    /// A gait switch requested earlier took effect at a cycle boundary.
+    GaitSwitched(GaitTag),
+    /// A correction arrived that was not finite or beyond bounds and was dropped or clamped.
+    CorrectionRejected(String),
+}
+
+/// Agent → station on the reliable stream.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum AgentMessage {
+    /// The agent's side of the handshake.
+    Hello(Hello),
+    /// The answer to a command.
+    Reply(Reply),
+    /// An event.
+    Event(AgentEvent),
+}
+
+/// Station → agent on the reliable stream.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum StationMessage {
+    /// The station's side of the handshake.
+    Hello(Hello),
+    /// A command.
+    Command(CommandEnvelope),
+}
+
+/// Station → agent datagrams, where the latest value wins.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum StationDatagram {
+    /// Proof of life at 10 Hz; echoed for round-trip time.
+    Heartbeat {
+        /// Increases by one per heartbeat.
+        sequence: u64,
+        /// The station's monotonic clock when sent, ns.
+        station_time_ns: u64,
+    },
+    /// Live corrections (a human's demonstration) with an expiry.
+    Correction {
+        /// Increases per correction; older ones are dropped.
+        sequence: u64,
+        /// The hip offsets.
+        correction: HipCorrection,
+        /// After this long without a newer one, the correction decays to zero.
+        valid_for_ms: u32,
+    },
+}
+
+/// Agent → station datagrams.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub enum AgentDatagram {
+    /// One body cycle's sensors.
+    Sensors(SensorFrame),
+    /// A heartbeat echoed back, stamped with the robot's clock.
+    HeartbeatEcho {
+        /// The heartbeat's sequence.
+        sequence: u64,
+        /// The station time it carried.
+        station_time_ns: u64,
+        /// The robot's clock when it was echoed.
+        robot_time_ns: u64,
+    },
+}

@@ -1,0 +1,23 @@
+//! The subcommands of the station binary, one file each. Every handler returns an exit code or an error
+//! whose message names the file, field or value involved; `main` prints it on one line.
+
+pub mod collect;
+pub mod demonstrate;
+pub mod logs;
+pub mod pad;
+pub mod pair;
+pub mod policy;
+pub mod run;
+pub mod tdsm;
+pub mod trial;
+
+use std::process::ExitCode;
+
+/// What a subcommand returns: an exit code, or an error for `main` to print.
+pub type CommandResult = Result<ExitCode, Box<dyn std::error::Error + Send + Sync>>;
+
+/// Say that a subcommand is not built yet, and fail: scripts must never mistake this for a result.
+pub fn not_available(name: &str) -> CommandResult {
+    eprintln!("station {name}: not available yet");
+    Ok(ExitCode::from(3))
+}

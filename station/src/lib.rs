@@ -1,0 +1,13 @@
+//! The operator station for the NAO: the command line, the terminal UI, the gamepad, the link client, the
+//! orchestration of live, lockstep and replay sessions, and the batch tools.
+//!
+//! It is the adapter layer around the pure core in `control`: threads, sockets, terminals and files live
+//! here, decisions do not.
+
+pub mod cli;
+pub mod commands;
+pub mod link_client;
+pub mod lockstep;
+pub mod pad;
+pub mod runtime;
+pub mod ui;

@@ -1,0 +1,1 @@
+//! The gamepad: a gilrs thread publishing the latest calibrated sample, behind the PadSource seam.

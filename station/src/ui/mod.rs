@@ -1,0 +1,1 @@
+//! The operator's terminal UI: pure view and update over snapshots the runtime publishes.
