@@ -1,1 +1,16 @@
-//! The station's decision core: one pure step from inputs to commands, used live, in lockstep and in replay.
+//! The station's decision core: one pure step from inputs (time, the latest sensor frame, the operator's
+//! actions, a demonstration correction) to outputs (commands for the agent's reliable stream, datagrams,
+//! and telemetry for the log and the UI).
+//!
+//! The same `Station` runs live, in lockstep and in replay, which is why it never reads a clock or a socket:
+//! time is `Tick::time`, and everything it emits goes into a caller-owned `StepOutput` whose buffers are
+//! reused, so a steady-state step allocates nothing.
+
+mod io;
+mod step;
+
+pub use io::{OperatorEvent, StepOutput, Telemetry, Tick};
+pub use step::{GaitChoices, GaitMode, Station, StationConfig, WalkSource};
+
+#[cfg(test)]
+mod tests;

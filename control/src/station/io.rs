@@ -1,0 +1,75 @@
+//! What goes into and comes out of one station step.
+
+use std::time::Duration;
+
+use protocol::{Command, GaitTag, HipCorrection, SensorFrame, StationDatagram};
+use serde::{Deserialize, Serialize};
+
+/// Something the operator asked for (a key in the UI, a pad button, a scripted session).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub enum OperatorEvent {
+    /// Latching emergency stop.
+    EmergencyStop,
+    /// Allow motion (also re-arms after a failsafe).
+    Arm,
+    /// Refuse motion; clears a latched emergency stop.
+    Disarm,
+    /// Start walking with the current gait choice.
+    Walk,
+    /// Stop walking and hold a stand.
+    Stand,
+    /// Sit down.
+    Sit,
+    /// Remove stiffness.
+    Relax,
+    /// Override terrain recognition with this gait.
+    ForceGait(GaitTag),
+    /// Let terrain recognition choose the gait again.
+    AutomaticGait,
+}
+
+/// The inputs of one step.
+#[derive(Debug, Clone, Copy)]
+pub struct Tick<'a> {
+    /// The station's clock (monotonic, or virtual in lockstep and replay).
+    pub time: Duration,
+    /// A sensor frame that arrived since the previous tick, if any.
+    pub sensors: Option<&'a SensorFrame>,
+    /// The human's demonstration correction, already gated by the deadman; `None` when nobody corrects.
+    pub demonstration: Option<HipCorrection>,
+    /// Operator actions since the previous tick, in order.
+    pub events: &'a [OperatorEvent],
+}
+
+/// What the step decided, for the link, the log and the UI.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Telemetry {
+    /// Whether the station believes the robot is walking.
+    pub walking: bool,
+    /// The gait the station wants now.
+    pub gait: GaitTag,
+    /// Whether the gait follows terrain recognition or is forced.
+    pub automatic: bool,
+    /// A gait switch decided this step, with the reason.
+    pub gait_switch: Option<(GaitTag, &'static str)>,
+}
+
+/// The outputs of one step. The caller owns it and passes it to every step, so its buffers are reused.
+#[derive(Debug, Clone, Default)]
+pub struct StepOutput {
+    /// Commands for the reliable stream, in order.
+    pub commands: Vec<Command>,
+    /// Datagrams (heartbeats, corrections).
+    pub datagrams: Vec<StationDatagram>,
+    /// Decisions for the log and the UI.
+    pub telemetry: Telemetry,
+}
+
+impl StepOutput {
+    /// Empty the buffers, keeping their capacity.
+    pub fn clear(&mut self) {
+        self.commands.clear();
+        self.datagrams.clear();
+        self.telemetry = Telemetry::default();
+    }
+}

@@ -1,0 +1,262 @@
+//! The station's step: operator events become commands, the link is kept alive with heartbeats and
+//! correction datagrams, and gait switches are decided.
+
+use std::time::Duration;
+
+use protocol::{
+    ArmState, Command, CorrectionPolicy, GaitParameters, GaitTag, HipCorrection, SensorFrame,
+    StationDatagram, WalkCycle, WalkProgram, WatchdogState,
+};
+
+use super::io::{OperatorEvent, StepOutput, Tick};
+
+/// The gait database entries the station chooses between.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaitChoices {
+    /// Flat ground.
+    pub flat: GaitParameters,
+    /// Uphill.
+    pub uphill: GaitParameters,
+    /// Downhill.
+    pub downhill: GaitParameters,
+}
+
+impl GaitChoices {
+    /// The parameters for a database tag; `None` for tags that are not database entries.
+    pub fn get(&self, tag: GaitTag) -> Option<GaitParameters> {
+        match tag {
+            GaitTag::Flat => Some(self.flat),
+            GaitTag::Uphill => Some(self.uphill),
+            GaitTag::Downhill => Some(self.downhill),
+            GaitTag::None | GaitTag::Custom => None,
+        }
+    }
+}
+
+/// Who picks the gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GaitMode {
+    /// Terrain recognition.
+    Automatic,
+    /// The operator.
+    Forced(GaitTag),
+}
+
+/// How the robot walks when the operator says "walk".
+#[derive(Debug, Clone, PartialEq)]
+pub enum WalkSource {
+    /// The analytical gait from the database.
+    Gait,
+    /// A recorded walk cycle.
+    Playback(WalkCycle),
+}
+
+/// Timing and the walk setup of a station.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StationConfig {
+    /// Heartbeat period (10 Hz).
+    pub heartbeat_period: Duration,
+    /// Period of correction datagrams while walking or demonstrating. They double as the keep-alive the
+    /// agent's watchdog expects, so this must stay well under its 0.5 s setpoint timeout.
+    pub correction_period: Duration,
+    /// How long the agent applies a live correction before it decays to zero.
+    pub correction_validity: Duration,
+    /// Gait database.
+    pub gaits: GaitChoices,
+    /// What "walk" means.
+    pub walk: WalkSource,
+    /// A policy uploaded to the agent before the first walk.
+    pub policy: Option<CorrectionPolicy>,
+    /// The gait used before terrain recognition has decided.
+    pub initial_gait: GaitTag,
+}
+
+impl StationConfig {
+    /// Default timing around a gait database.
+    pub fn new(gaits: GaitChoices) -> Self {
+        StationConfig {
+            heartbeat_period: Duration::from_millis(100),
+            correction_period: Duration::from_millis(20),
+            correction_validity: Duration::from_millis(100),
+            gaits,
+            walk: WalkSource::Gait,
+            policy: None,
+            initial_gait: GaitTag::Flat,
+        }
+    }
+}
+
+/// The station's decision state.
+#[derive(Debug, Clone)]
+pub struct Station {
+    config: StationConfig,
+    mode: GaitMode,
+    gait: GaitTag,
+    walking: bool,
+    policy_uploaded: bool,
+    heartbeat_sequence: u64,
+    next_heartbeat: Duration,
+    correction_sequence: u64,
+    next_correction: Duration,
+}
+
+impl Station {
+    /// A station that is not walking, with terrain recognition choosing the gait.
+    pub fn new(config: StationConfig) -> Self {
+        let gait = config.initial_gait;
+        Station {
+            config,
+            mode: GaitMode::Automatic,
+            gait,
+            walking: false,
+            policy_uploaded: false,
+            heartbeat_sequence: 0,
+            next_heartbeat: Duration::ZERO,
+            correction_sequence: 0,
+            next_correction: Duration::ZERO,
+        }
+    }
+
+    /// Whether the station believes the robot is walking.
+    pub fn walking(&self) -> bool {
+        self.walking
+    }
+
+    /// The gait the station wants.
+    pub fn gait(&self) -> GaitTag {
+        self.gait
+    }
+
+    /// Who picks the gait.
+    pub fn mode(&self) -> GaitMode {
+        self.mode
+    }
+
+    /// One step. `out` is cleared first; its buffers are reused.
+    pub fn step(&mut self, tick: &Tick<'_>, out: &mut StepOutput) {
+        out.clear();
+        if let Some(frame) = tick.sensors {
+            self.follow_agent(frame);
+        }
+        for event in tick.events {
+            self.handle_event(*event, out);
+        }
+        self.keep_alive(tick, out);
+        out.telemetry.walking = self.walking;
+        out.telemetry.gait = self.gait;
+        out.telemetry.automatic = self.mode == GaitMode::Automatic;
+    }
+
+    /// Ask for a gait chosen by terrain recognition; ignored while the operator forces one.
+    pub fn recognised_gait(&mut self, tag: GaitTag, out: &mut StepOutput) {
+        if self.mode == GaitMode::Automatic {
+            self.switch_gait(tag, "terrain recognised", out);
+        }
+    }
+
+    /// A failsafe on the agent ends the walk on the station too: the operator must re-arm and walk again,
+    /// so nothing resumes by itself.
+    fn follow_agent(&mut self, frame: &SensorFrame) {
+        let agent = frame.agent;
+        if agent.arm != ArmState::Armed || agent.watchdog != WatchdogState::Nominal || agent.fall_detected {
+            self.walking = false;
+        }
+    }
+
+    fn handle_event(&mut self, event: OperatorEvent, out: &mut StepOutput) {
+        match event {
+            OperatorEvent::EmergencyStop => {
+                self.walking = false;
+                out.commands.push(Command::EmergencyStop);
+            }
+            OperatorEvent::Arm => out.commands.push(Command::Arm),
+            OperatorEvent::Disarm => {
+                self.walking = false;
+                out.commands.push(Command::Disarm);
+            }
+            OperatorEvent::Walk => self.start_walking(out),
+            OperatorEvent::Stand => {
+                self.walking = false;
+                out.commands.push(Command::SetWalkProgram(WalkProgram::Stand));
+            }
+            OperatorEvent::Sit => {
+                self.walking = false;
+                out.commands.push(Command::SetWalkProgram(WalkProgram::Sit));
+            }
+            OperatorEvent::Relax => {
+                self.walking = false;
+                out.commands.push(Command::Relax);
+            }
+            OperatorEvent::ForceGait(tag) => {
+                self.mode = GaitMode::Forced(tag);
+                self.switch_gait(tag, "forced by the operator", out);
+            }
+            OperatorEvent::AutomaticGait => self.mode = GaitMode::Automatic,
+        }
+    }
+
+    fn start_walking(&mut self, out: &mut StepOutput) {
+        if let (Some(policy), false) = (&self.config.policy, self.policy_uploaded) {
+            out.commands.push(Command::UploadPolicy(policy.clone()));
+            self.policy_uploaded = true;
+        }
+        let program = match &self.config.walk {
+            WalkSource::Playback(cycle) => Some(WalkProgram::Playback(cycle.clone())),
+            WalkSource::Gait => self
+                .config
+                .gaits
+                .get(self.gait)
+                .map(|parameters| WalkProgram::Gait {
+                    tag: self.gait,
+                    parameters,
+                }),
+        };
+        if let Some(program) = program {
+            self.walking = true;
+            out.commands.push(Command::SetWalkProgram(program));
+        }
+    }
+
+    fn switch_gait(&mut self, tag: GaitTag, reason: &'static str, out: &mut StepOutput) {
+        let Some(parameters) = self.config.gaits.get(tag) else {
+            return;
+        };
+        if tag == self.gait {
+            return;
+        }
+        self.gait = tag;
+        out.telemetry.gait_switch = Some((tag, reason));
+        if self.walking && self.config.walk == WalkSource::Gait {
+            out.commands.push(Command::SwitchGait { tag, parameters });
+        }
+    }
+
+    fn keep_alive(&mut self, tick: &Tick<'_>, out: &mut StepOutput) {
+        if tick.time >= self.next_heartbeat {
+            self.heartbeat_sequence += 1;
+            out.datagrams.push(StationDatagram::Heartbeat {
+                sequence: self.heartbeat_sequence,
+                station_time_ns: duration_ns(tick.time),
+            });
+            self.next_heartbeat = tick.time + self.config.heartbeat_period;
+        }
+        let correcting = self.walking || tick.demonstration.is_some();
+        if correcting && tick.time >= self.next_correction {
+            self.correction_sequence += 1;
+            let correction = tick
+                .demonstration
+                .filter(HipCorrection::is_finite)
+                .unwrap_or_default();
+            out.datagrams.push(StationDatagram::Correction {
+                sequence: self.correction_sequence,
+                correction,
+                valid_for_ms: u32::try_from(self.config.correction_validity.as_millis()).unwrap_or(u32::MAX),
+            });
+            self.next_correction = tick.time + self.config.correction_period;
+        }
+    }
+}
+
+fn duration_ns(time: Duration) -> u64 {
+    u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
+}

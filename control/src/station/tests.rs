@@ -1,0 +1,149 @@
+//! Tests of the station step.
+
+use std::time::Duration;
+
+use protocol::{
+    ArmState, Command, GaitParameters, GaitTag, HipCorrection, SensorFrame, StationDatagram, WalkProgram,
+    WatchdogState,
+};
+
+use super::*;
+
+fn parameters(step_half_length: f64) -> GaitParameters {
+    GaitParameters {
+        step_half_length,
+        step_height: 0.02,
+        foot_lateral_offset: 0.05,
+        waist_advance: 0.01,
+        waist_sway: 0.03,
+        half_period_samples: 50,
+        sample_time: 0.01,
+        hip_height: 0.19,
+        torso_pitch: 0.0,
+        ankle_pitch_offset: 0.0,
+        phase_count: 32,
+    }
+}
+
+fn station() -> Station {
+    Station::new(StationConfig::new(GaitChoices {
+        flat: parameters(0.01),
+        uphill: parameters(0.02),
+        downhill: parameters(0.03),
+    }))
+}
+
+fn step(station: &mut Station, millis: u64, events: &[OperatorEvent]) -> StepOutput {
+    let mut out = StepOutput::default();
+    let tick = Tick {
+        time: Duration::from_millis(millis),
+        sensors: None,
+        demonstration: None,
+        events,
+    };
+    station.step(&tick, &mut out);
+    out
+}
+
+#[test]
+fn arm_then_walk_sends_the_flat_gait() {
+    let mut station = station();
+    let out = step(&mut station, 0, &[OperatorEvent::Arm, OperatorEvent::Walk]);
+    assert_eq!(out.commands[0], Command::Arm);
+    assert_eq!(
+        out.commands[1],
+        Command::SetWalkProgram(WalkProgram::Gait {
+            tag: GaitTag::Flat,
+            parameters: parameters(0.01)
+        })
+    );
+    assert!(out.telemetry.walking);
+}
+
+#[test]
+fn emergency_stop_ends_the_walk() {
+    let mut station = station();
+    step(&mut station, 0, &[OperatorEvent::Arm, OperatorEvent::Walk]);
+    let out = step(&mut station, 10, &[OperatorEvent::EmergencyStop]);
+    assert_eq!(out.commands, vec![Command::EmergencyStop]);
+    assert!(!station.walking());
+}
+
+#[test]
+fn heartbeats_at_ten_hertz_and_keep_alive_corrections_while_walking() {
+    let mut station = station();
+    let (mut heartbeats, mut corrections) = (0, 0);
+    step(&mut station, 0, &[OperatorEvent::Walk]);
+    for millis in (12..=1000).step_by(12) {
+        for datagram in step(&mut station, millis, &[]).datagrams {
+            match datagram {
+                StationDatagram::Heartbeat { .. } => heartbeats += 1,
+                StationDatagram::Correction {
+                    correction,
+                    valid_for_ms,
+                    ..
+                } => {
+                    assert_eq!(correction, HipCorrection::default());
+                    assert_eq!(valid_for_ms, 100);
+                    corrections += 1;
+                }
+            }
+        }
+    }
+    assert!((9..=10).contains(&heartbeats), "{heartbeats} heartbeats in 1 s");
+    assert!(corrections >= 40, "{corrections} corrections in 1 s");
+}
+
+#[test]
+fn a_failsafe_on_the_agent_ends_the_walk_until_the_operator_walks_again() {
+    let mut station = station();
+    step(&mut station, 0, &[OperatorEvent::Arm, OperatorEvent::Walk]);
+    let mut frame = SensorFrame::default();
+    frame.agent.arm = ArmState::Armed;
+    frame.agent.watchdog = WatchdogState::HoldingStand;
+    let mut out = StepOutput::default();
+    station.step(
+        &Tick {
+            time: Duration::from_millis(12),
+            sensors: Some(&frame),
+            demonstration: None,
+            events: &[],
+        },
+        &mut out,
+    );
+    assert!(!out.telemetry.walking);
+    frame.agent.watchdog = WatchdogState::Nominal;
+    station.step(
+        &Tick {
+            time: Duration::from_millis(24),
+            sensors: Some(&frame),
+            demonstration: None,
+            events: &[],
+        },
+        &mut out,
+    );
+    assert!(!out.telemetry.walking, "the walk must not resume by itself");
+}
+
+#[test]
+fn forced_gait_wins_over_recognition_until_automatic() {
+    let mut station = station();
+    step(&mut station, 0, &[OperatorEvent::Walk]);
+    let out = step(&mut station, 12, &[OperatorEvent::ForceGait(GaitTag::Uphill)]);
+    assert_eq!(
+        out.commands,
+        vec![Command::SwitchGait {
+            tag: GaitTag::Uphill,
+            parameters: parameters(0.02)
+        }]
+    );
+    let mut out = StepOutput::default();
+    station.recognised_gait(GaitTag::Downhill, &mut out);
+    assert!(out.commands.is_empty());
+    step(&mut station, 24, &[OperatorEvent::AutomaticGait]);
+    station.recognised_gait(GaitTag::Downhill, &mut out);
+    assert_eq!(
+        out.telemetry.gait_switch,
+        Some((GaitTag::Downhill, "terrain recognised"))
+    );
+}
