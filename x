@@ -46,6 +46,8 @@ case "${1:-help}" in
     step python3 ci/dependency_guard.py --self-test
     step python3 ci/dependency_guard.py --manifest-path Cargo.toml
     step cargo clippy --workspace --all-targets --locked -- -D warnings
+    # Integration tests run the real binaries (agent, station, sim) from target/debug.
+    step cargo build --workspace --bins --locked
     step cargo test --workspace --locked
     RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --locked
     step cargo bench --workspace --locked --no-run
