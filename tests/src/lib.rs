@@ -1,3 +1,23 @@
 //! End-to-end tests that span processes and crates: loopback, determinism, watchdog, lossy link, LoLA golden
 //! bytes, crash and recovery. Unit tests live next to their code; this package only holds what needs more
 //! than one crate or a real process.
+
+use std::path::PathBuf;
+
+/// The path of a workspace binary (`station`, `agent`, `sim`) built into the same target directory as the
+/// running test. `./x test` builds them before the tests run; a missing binary is reported with the
+/// command that builds it.
+pub fn binary(name: &str) -> Result<PathBuf, String> {
+    let test_executable = std::env::current_exe().map_err(|error| format!("current_exe: {error}"))?;
+    // target/<profile>/deps/<test> → target/<profile>/<name>
+    let profile_dir = test_executable
+        .parent()
+        .and_then(|deps| deps.parent())
+        .ok_or_else(|| format!("unexpected test path {}", test_executable.display()))?;
+    let path = profile_dir.join(name);
+    if path.exists() {
+        Ok(path)
+    } else {
+        Err(format!("{} not found: run `cargo build --workspace --bins` first", path.display()))
+    }
+}
