@@ -155,6 +155,9 @@ pub enum StationDatagram {
 }
 
 /// Agent → station datagrams.
+// Datagrams are built, encoded and dropped one at a time, never stored in bulk, so boxing the frame would
+// only add an allocation per cycle.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub enum AgentDatagram {
     /// One body cycle's sensors.
