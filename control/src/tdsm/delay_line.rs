@@ -1,0 +1,324 @@
+//! The time-delay taps: turns the 83 Hz sensor-frame stream into one feature vector per walk phase.
+//!
+//! Frames are sampled every `sample_period` of robot time; the last N samples of the K signals form the
+//! window handed to the network when the walk phase changes (the paper classifies at the end of every
+//! 0.4 s phase with the samples at t−2, t−1 and t). Every buffer is allocated when the line is built, so
+//! pushing frames allocates nothing.
+
+use protocol::{GaitTag, SensorFrame};
+
+use super::features::{FeatureSpec, FeatureSpecError, Signal};
+
+/// Why a phase produced no feature vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SkipReason {
+    /// A sample in the window holds NaN or infinity.
+    NotFinite,
+    /// Fewer than N samples since walking started, or the phase began before the first frame seen.
+    Incomplete,
+    /// The stream divides the period into another number of phases than the model.
+    PhaseCountMismatch {
+        /// Phases per period in the sensor frames.
+        stream: u16,
+        /// Phases per period the model was trained with.
+        model: u16,
+    },
+}
+
+/// What a finished phase yielded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindowContent<'a> {
+    /// K·N raw (unnormalised) values, oldest sample first, signals in spec order within a sample.
+    Features(&'a [f64]),
+    /// No usable window.
+    Skipped(SkipReason),
+}
+
+/// A walk phase that just ended, and its window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseWindow<'a> {
+    /// Walk period the phase belongs to.
+    pub cycle: u64,
+    /// Phase index within the period.
+    pub phase: u16,
+    /// Gait the agent ran during the phase's last frame.
+    pub gait: GaitTag,
+    /// Robot time of the last frame of the phase, ns.
+    pub end_time_ns: u64,
+    /// The features, or why there are none.
+    pub content: WindowContent<'a>,
+}
+
+/// Phase-boundary bookkeeping for the phase in progress.
+#[derive(Debug, Clone, Copy)]
+struct PhaseInProgress {
+    cycle: u64,
+    index: u16,
+    phase_count: u16,
+    seen_from_start: bool,
+    last_time_ns: u64,
+    gait: GaitTag,
+}
+
+/// Samples a frame stream and emits one [`PhaseWindow`] per finished phase.
+#[derive(Debug, Clone)]
+pub struct DelayLine {
+    signals: Vec<Signal>,
+    delays: usize,
+    sample_period_ns: u64,
+    phase_count: u16,
+    /// Ring of the last `delays` samples, each `signals.len()` wide.
+    ring: Vec<f64>,
+    ring_head: usize,
+    ring_filled: usize,
+    window: Vec<f64>,
+    next_sample_ns: Option<u64>,
+    phase: Option<PhaseInProgress>,
+    skipped_not_finite: u64,
+}
+
+/// A phase that starts later than this fraction into it when first seen was not observed from its start.
+const LATE_START_FRACTION: f32 = 0.1;
+
+impl DelayLine {
+    /// A delay line for `spec`; fails if the spec is invalid.
+    pub fn new(spec: &FeatureSpec) -> Result<DelayLine, FeatureSpecError> {
+        spec.validate()?;
+        let inputs = spec.input_count();
+        let sample_period_ns = u64::try_from(spec.sample_period.as_nanos()).unwrap_or(u64::MAX);
+        Ok(DelayLine {
+            signals: spec.signals.clone(),
+            delays: spec.delays,
+            sample_period_ns,
+            phase_count: spec.phase_count,
+            ring: vec![0.0; inputs],
+            ring_head: 0,
+            ring_filled: 0,
+            window: vec![0.0; inputs],
+            next_sample_ns: None,
+            phase: None,
+            skipped_not_finite: 0,
+        })
+    }
+
+    /// Phases skipped so far because a sample was NaN or infinite.
+    pub fn skipped_not_finite(&self) -> u64 {
+        self.skipped_not_finite
+    }
+
+    /// Forget everything: the next phase starts a new window.
+    pub fn reset(&mut self) {
+        self.ring_head = 0;
+        self.ring_filled = 0;
+        self.next_sample_ns = None;
+        self.phase = None;
+    }
+
+    /// Feed one frame. Returns the window of the phase that ended just before this frame, if one did.
+    pub fn push(&mut self, frame: &SensorFrame) -> Option<PhaseWindow<'_>> {
+        let Some(walk) = frame.phase else {
+            // Not walking: windows must not straddle a stop.
+            self.reset();
+            return None;
+        };
+        if self
+            .phase
+            .is_some_and(|phase| frame.robot_time_ns < phase.last_time_ns)
+        {
+            // The robot clock went backwards: a restarted agent.
+            self.reset();
+        }
+        let finished = match self.phase {
+            Some(phase) if (phase.cycle, phase.index) != (walk.cycle, walk.index) => Some(phase),
+            _ => None,
+        };
+        let content = finished.map(|phase| self.close_window(&phase));
+        let seen_from_start = match (self.phase, finished) {
+            (None, _) => walk.fraction <= LATE_START_FRACTION,
+            (Some(_), Some(_)) => true,
+            (Some(phase), None) => phase.seen_from_start,
+        };
+        self.phase = Some(PhaseInProgress {
+            cycle: walk.cycle,
+            index: walk.index,
+            phase_count: walk.phase_count,
+            seen_from_start,
+            last_time_ns: frame.robot_time_ns,
+            gait: frame.agent.gait,
+        });
+        self.sample(frame);
+        let (phase, content) = (finished?, content?);
+        let content = match content {
+            Ok(()) => WindowContent::Features(&self.window),
+            Err(reason) => WindowContent::Skipped(reason),
+        };
+        Some(PhaseWindow {
+            cycle: phase.cycle,
+            phase: phase.index,
+            gait: phase.gait,
+            end_time_ns: phase.last_time_ns,
+            content,
+        })
+    }
+
+    /// Copy the ring into the window buffer, oldest sample first, and check it.
+    fn close_window(&mut self, phase: &PhaseInProgress) -> Result<(), SkipReason> {
+        if phase.phase_count != self.phase_count {
+            return Err(SkipReason::PhaseCountMismatch {
+                stream: phase.phase_count,
+                model: self.phase_count,
+            });
+        }
+        if !phase.seen_from_start || self.ring_filled < self.delays {
+            return Err(SkipReason::Incomplete);
+        }
+        let width = self.signals.len();
+        for delay in 0..self.delays {
+            // ring_head is the slot the next sample goes to, which is the oldest one once the ring is full.
+            let slot = (self.ring_head + delay) % self.delays;
+            self.window[delay * width..(delay + 1) * width]
+                .copy_from_slice(&self.ring[slot * width..(slot + 1) * width]);
+        }
+        if self.window.iter().all(|value| value.is_finite()) {
+            Ok(())
+        } else {
+            self.skipped_not_finite += 1;
+            Err(SkipReason::NotFinite)
+        }
+    }
+
+    /// Take a sample if the sample clock says so.
+    fn sample(&mut self, frame: &SensorFrame) {
+        let now = frame.robot_time_ns;
+        let due = self.next_sample_ns.is_none_or(|next| now >= next);
+        if !due {
+            return;
+        }
+        let width = self.signals.len();
+        let slot = self.ring_head;
+        for (value, signal) in self.ring[slot * width..(slot + 1) * width]
+            .iter_mut()
+            .zip(&self.signals)
+        {
+            *value = signal.read(frame);
+        }
+        self.ring_head = (self.ring_head + 1) % self.delays;
+        self.ring_filled = (self.ring_filled + 1).min(self.delays);
+        let next = self
+            .next_sample_ns
+            .map_or(now, |next| next)
+            .saturating_add(self.sample_period_ns);
+        // After lost frames, restart the grid at this frame rather than taking a burst of catch-up samples.
+        self.next_sample_ns = Some(if next <= now {
+            now.saturating_add(self.sample_period_ns)
+        } else {
+            next
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use protocol::WalkPhase;
+
+    use super::*;
+
+    fn spec() -> FeatureSpec {
+        FeatureSpec {
+            signals: vec![Signal::AngleY],
+            delays: 3,
+            sample_period: Duration::from_millis(100),
+            phase_count: 4,
+        }
+    }
+
+    /// A frame every 12 ms whose pitch equals the time in seconds; phases last 0.4 s.
+    fn frame(step: u64, phase_count: u16) -> SensorFrame {
+        let time_ns = step * 12_000_000;
+        let phase_length_ns = 400_000_000;
+        let phase_number = time_ns / phase_length_ns;
+        let mut frame = SensorFrame {
+            sequence: step,
+            robot_time_ns: time_ns,
+            phase: Some(WalkPhase {
+                cycle: phase_number / u64::from(phase_count),
+                index: (phase_number % u64::from(phase_count)) as u16,
+                phase_count,
+                fraction: (time_ns % phase_length_ns) as f32 / phase_length_ns as f32,
+            }),
+            ..SensorFrame::default()
+        };
+        frame.imu.angles.pitch = time_ns as f32 * 1e-9;
+        frame
+    }
+
+    #[test]
+    fn emits_the_last_three_samples_of_each_phase_oldest_first() {
+        let mut line = DelayLine::new(&spec()).unwrap();
+        let mut windows = Vec::new();
+        for step in 0..200 {
+            if let Some(window) = line.push(&frame(step, 4))
+                && let WindowContent::Features(values) = window.content
+            {
+                windows.push((window.cycle, window.phase, values.to_vec()));
+            }
+        }
+        assert!(windows.len() >= 5, "{windows:?}");
+        let (cycle, phase, values) = &windows[0];
+        assert_eq!((*cycle, *phase), (0, 0));
+        // Samples at 0.0, 0.108, 0.204, 0.300 s: the last three precede the 0.4 s boundary.
+        assert_eq!(values.len(), 3);
+        assert!(values[0] < values[1] && values[1] < values[2], "{values:?}");
+        assert!((values[2] - 0.3).abs() < 0.013, "{values:?}");
+        let (_, phase, _) = &windows[1];
+        assert_eq!(*phase, 1);
+    }
+
+    #[test]
+    fn a_nan_skips_that_phase_only_and_is_counted() {
+        let mut line = DelayLine::new(&spec()).unwrap();
+        let mut outcomes = Vec::new();
+        for step in 0..140 {
+            let mut frame = frame(step, 4);
+            if (40..45).contains(&step) {
+                frame.imu.angles.pitch = f32::NAN;
+            }
+            if let Some(window) = line.push(&frame) {
+                outcomes.push(matches!(window.content, WindowContent::Features(_)));
+            }
+        }
+        assert_eq!(line.skipped_not_finite(), 1, "{outcomes:?}");
+        assert!(outcomes.iter().filter(|ok| **ok).count() >= 3, "{outcomes:?}");
+    }
+
+    #[test]
+    fn a_phase_count_mismatch_is_reported_not_classified() {
+        let mut line = DelayLine::new(&spec()).unwrap();
+        let mut reasons = Vec::new();
+        for step in 0..80 {
+            if let Some(window) = line.push(&frame(step, 8)) {
+                reasons.push(match window.content {
+                    WindowContent::Skipped(reason) => Some(reason),
+                    WindowContent::Features(_) => None,
+                });
+            }
+        }
+        assert!(!reasons.is_empty());
+        let expected = Some(SkipReason::PhaseCountMismatch { stream: 8, model: 4 });
+        assert!(reasons.iter().all(|reason| *reason == expected), "{reasons:?}");
+    }
+
+    #[test]
+    fn joining_mid_phase_skips_the_partial_phase() {
+        let mut line = DelayLine::new(&spec()).unwrap();
+        let mut first = None;
+        for step in 20..120 {
+            if let Some(window) = line.push(&frame(step, 4)) {
+                first.get_or_insert(window.content == WindowContent::Skipped(SkipReason::Incomplete));
+            }
+        }
+        assert_eq!(first, Some(true));
+    }
+}
