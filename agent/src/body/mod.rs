@@ -1,1 +1,57 @@
-//! The Body trait and its implementations: LoLA socket and simulator.
+//! The `Body` trait and its implementations: the real robot through LoLA ([`lola::LolaBody`]) and the
+//! stand-in body used until the simulator lands ([`stand_in::StandInBody`]).
+//!
+//! A body is read once per cycle and written once per cycle. Bodies that keep their own time (LoLA writes
+//! a frame every 12 ms) block in [`Body::read`]; bodies that do not (the stand-in, the simulator) are paced
+//! by the agent's body loop, which [`Body::pacing`] tells it to do.
+
+pub mod lola;
+pub mod stand_in;
+
+use std::time::Duration;
+
+use protocol::{Actuation, BodySensors};
+
+/// Who keeps the cycle's time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pacing {
+    /// [`Body::read`] blocks until the body's next cycle (LoLA).
+    SelfPaced,
+    /// The body answers at once; the loop must wait this long between cycles.
+    Clocked(Duration),
+}
+
+/// What went wrong with a body. Bodies recover by themselves where they can (LoLA reconnects); the loop
+/// reports the error as an event and keeps cycling.
+#[derive(Debug, thiserror::Error)]
+pub enum BodyError {
+    /// The LoLA socket could not be reached or broke.
+    #[error("LoLA socket {path}: {source}")]
+    Socket {
+        /// The socket path.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A LoLA message could not be decoded.
+    #[error("LoLA sensor message: {0}")]
+    Decode(#[from] protocol::lola::LolaError),
+    /// No sensors this cycle (not connected yet, or reconnecting).
+    #[error("no sensor message: {0}")]
+    NotConnected(String),
+    /// The simulator failed.
+    #[error("simulator: {0}")]
+    Simulator(String),
+}
+
+/// A robot body, read and written once per cycle.
+pub trait Body: Send {
+    /// The sensors of the next cycle.
+    fn read(&mut self) -> Result<BodySensors, BodyError>;
+    /// The actuation for this cycle.
+    fn write(&mut self, actuation: &Actuation) -> Result<(), BodyError>;
+    /// Who keeps the time.
+    fn pacing(&self) -> Pacing;
+    /// A short name for logs.
+    fn name(&self) -> &'static str;
+}

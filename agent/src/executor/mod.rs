@@ -1,1 +1,534 @@
-//! The per-cycle executor: walk program, corrections, limits and actuation.
+//! The real-time executor, run once per body cycle: walk program, corrections, limits, actuation.
+//!
+//! It is pure and clock-free: time is the `now` argument (the robot's clock since the agent started), the
+//! sensors are an argument, and the network reaches it only through [`Executor::handle_message`] and
+//! [`Executor::handle_datagram`]. The same executor therefore runs behind the QUIC server, against LoLA, and
+//! in the station's lockstep loop on a virtual clock. Every cycle returns an actuation, whatever happened:
+//! missing or bad data degrades to holding a safe pose.
+//!
+//! Not done yet: the walk programs `Gait` and `Playback` hold the stand pose (plus corrections) until
+//! `control::walk::WalkEngine` lands, so frames carry no walk phase.
+
+pub mod correction;
+pub mod poses;
+pub mod session;
+pub mod validate;
+
+use std::time::Duration;
+
+use control::limits::{ActuationLimiter, LimitOutcome, LimiterConfig};
+use protocol::{
+    Actuation, AgentDatagram, AgentEvent, AgentMessage, AgentState, ArmState, BodySensors, Command,
+    CommandEnvelope, CorrectionPolicy, GaitTag, Hello, HipCorrection, Joints, NackReason, ProgramKind, Reply,
+    SensorFrame, StationDatagram, StationMessage, WalkProgram, WatchdogState,
+};
+
+use crate::watchdog::{Activity, Watchdog, WatchdogConfig};
+use correction::{CorrectionIssue, LiveCorrection};
+use poses::{PoseTransition, active_stiffness, sit_pose, stand_pose};
+use session::Session;
+
+/// Torso tilt beyond which the robot is taken to have fallen, rad (about 57°).
+pub const FALL_TILT: f32 = 1.0;
+
+/// How often accumulated limit clamps are reported as an event.
+pub const CLAMP_REPORT_INTERVAL: Duration = Duration::from_secs(1);
+
+/// The executor's tuning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExecutorConfig {
+    /// Watchdog timing.
+    pub watchdog: WatchdogConfig,
+    /// Rate limit.
+    pub limiter: LimiterConfig,
+    /// How long standing up or a commanded sit takes.
+    pub pose_transition: Duration,
+}
+
+impl Default for ExecutorConfig {
+    fn default() -> Self {
+        ExecutorConfig {
+            watchdog: WatchdogConfig::default(),
+            limiter: LimiterConfig::default(),
+            pose_transition: Duration::from_millis(1500),
+        }
+    }
+}
+
+/// What one body cycle produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleOutput {
+    /// To write to the body: already limited, always finite.
+    pub actuation: Actuation,
+    /// To send to the station.
+    pub frame: SensorFrame,
+    /// To tell the operator (usually empty, which does not allocate).
+    pub events: Vec<AgentEvent>,
+}
+
+/// Inputs the executor dropped, for the link statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ExecutorCounters {
+    /// Commands refused by the session gate (no handshake, mismatch, replayed identifier).
+    pub refused_commands: u64,
+    /// Correction datagrams older than the newest one.
+    pub stale_corrections: u64,
+    /// Correction datagrams that were not finite, or arrived without a handshake.
+    pub rejected_corrections: u64,
+    /// Actuations rejected by the limiter (the previous one was held).
+    pub rejected_actuations: u64,
+}
+
+/// The executor. See the module documentation.
+#[derive(Debug)]
+pub struct Executor {
+    config: ExecutorConfig,
+    hello: Hello,
+    session: Session,
+    arm: ArmState,
+    watchdog: Watchdog,
+    program: ProgramKind,
+    walk_program: Option<WalkProgram>,
+    gait: GaitTag,
+    pending_gait: Option<GaitTag>,
+    transition: Option<PoseTransition>,
+    correction: LiveCorrection,
+    policy: Option<CorrectionPolicy>,
+    limiter: Option<ActuationLimiter>,
+    sequence: u64,
+    fall_detected: bool,
+    pending_events: Vec<AgentEvent>,
+    unreported_clamps: u32,
+    last_clamp_report: Duration,
+    total_clamps: u32,
+    counters: ExecutorCounters,
+}
+
+impl Executor {
+    /// A disarmed, relaxed executor whose clock starts at zero.
+    pub fn new(config: ExecutorConfig) -> Self {
+        Executor {
+            config,
+            hello: session::agent_hello(),
+            session: Session::default(),
+            arm: ArmState::Disarmed,
+            watchdog: Watchdog::new(config.watchdog, Duration::ZERO),
+            program: ProgramKind::Relaxed,
+            walk_program: None,
+            gait: GaitTag::None,
+            pending_gait: None,
+            transition: None,
+            correction: LiveCorrection::default(),
+            policy: None,
+            limiter: None,
+            sequence: 0,
+            fall_detected: false,
+            pending_events: Vec::new(),
+            unreported_clamps: 0,
+            last_clamp_report: Duration::ZERO,
+            total_clamps: 0,
+            counters: ExecutorCounters::default(),
+        }
+    }
+
+    /// A new station connection begins: the handshake and the identifier and sequence counters start over.
+    /// The robot's state (arm, program, watchdog) is kept: a reconnect never re-arms.
+    pub fn connection_opened(&mut self) {
+        self.counters.refused_commands += self.session.refused();
+        self.session = Session::default();
+        self.correction.reset();
+    }
+
+    /// The agent's own `Hello`, sent first on every connection.
+    pub fn hello(&self) -> &Hello {
+        &self.hello
+    }
+
+    /// The handshake state of the current connection.
+    pub fn handshake(&self) -> &session::Handshake {
+        self.session.handshake()
+    }
+
+    /// Dropped-input counters.
+    pub fn counters(&self) -> ExecutorCounters {
+        ExecutorCounters {
+            refused_commands: self.counters.refused_commands + self.session.refused(),
+            ..self.counters
+        }
+    }
+
+    /// The agent state as the next frame will report it.
+    pub fn state(&self) -> AgentState {
+        AgentState {
+            arm: self.arm,
+            program: self.program,
+            watchdog: self.watchdog.state(),
+            fall_detected: self.fall_detected,
+            gait: self.gait,
+            // Policies are evaluated on the agent (control::policy::evaluate) while walking.
+            policy_active: self
+                .policy
+                .as_ref()
+                .is_some_and(|policy| *policy != CorrectionPolicy::OpenLoop),
+            clamp_count: self.total_clamps,
+        }
+    }
+
+    /// A message from the reliable stream, at `now`. Returns the one message to answer with.
+    pub fn handle_message(&mut self, now: Duration, message: StationMessage) -> AgentMessage {
+        match message {
+            StationMessage::Hello(theirs) => {
+                self.session.hello(&self.hello, &theirs);
+                AgentMessage::Hello(self.hello.clone())
+            }
+            StationMessage::Command(envelope) => AgentMessage::Reply(self.handle_command(now, envelope)),
+        }
+    }
+
+    fn handle_command(&mut self, now: Duration, envelope: CommandEnvelope) -> Reply {
+        let id = envelope.id;
+        let verdict = self
+            .session
+            .admit(id)
+            .and_then(|()| self.execute(now, envelope.command));
+        match verdict {
+            Ok(()) => Reply::Ack { id },
+            Err(reason) => Reply::Nack { id, reason },
+        }
+    }
+
+    fn execute(&mut self, now: Duration, command: Command) -> Result<(), NackReason> {
+        let latched = self.arm == ArmState::EmergencyStopped;
+        match command {
+            Command::Arm if latched => Err(NackReason::EmergencyStopLatched),
+            Command::Arm => {
+                let was_fallback = self.watchdog.in_fallback();
+                self.watchdog.arm(now);
+                self.arm = ArmState::Armed;
+                if was_fallback || matches!(self.program, ProgramKind::Relaxed | ProgramKind::Sit) {
+                    self.begin_pose(now, ProgramKind::Stand);
+                }
+                if was_fallback {
+                    self.pending_events
+                        .push(AgentEvent::Watchdog(WatchdogState::Nominal));
+                }
+                Ok(())
+            }
+            Command::Disarm => {
+                self.arm = ArmState::Disarmed;
+                if self.is_walking() {
+                    self.begin_pose(now, ProgramKind::Stand);
+                }
+                Ok(())
+            }
+            Command::EmergencyStop => {
+                self.arm = ArmState::EmergencyStopped;
+                if self.is_walking() {
+                    self.begin_pose(now, ProgramKind::Stand);
+                }
+                Ok(())
+            }
+            Command::Relax if self.is_walking() => Err(NackReason::Invalid(
+                "Relax refused while walking: stand or sit first".to_owned(),
+            )),
+            Command::Relax => {
+                self.program = ProgramKind::Relaxed;
+                self.transition = None;
+                Ok(())
+            }
+            Command::SetWalkProgram(_) | Command::SwitchGait { .. } if latched => {
+                Err(NackReason::EmergencyStopLatched)
+            }
+            Command::SetWalkProgram(program) => self.set_program(now, program),
+            Command::SwitchGait { tag, parameters } => {
+                self.require_motion()?;
+                validate::check_gait(&parameters).map_err(NackReason::Invalid)?;
+                if self.program != ProgramKind::Gait {
+                    return Err(NackReason::Invalid("SwitchGait needs a running gait".to_owned()));
+                }
+                self.walk_program = Some(WalkProgram::Gait { tag, parameters });
+                self.pending_gait = Some(tag);
+                Ok(())
+            }
+            Command::UploadPolicy(policy) => {
+                control::policy::validate(&policy).map_err(|error| NackReason::Invalid(error.to_string()))?;
+                self.policy = Some(policy);
+                Ok(())
+            }
+        }
+    }
+
+    fn require_motion(&self) -> Result<(), NackReason> {
+        if self.arm != ArmState::Armed || self.watchdog.in_fallback() {
+            return Err(NackReason::NotArmed);
+        }
+        Ok(())
+    }
+
+    fn set_program(&mut self, now: Duration, program: WalkProgram) -> Result<(), NackReason> {
+        validate::check_program(&program).map_err(NackReason::Invalid)?;
+        match &program {
+            WalkProgram::Stand => self.begin_pose(now, ProgramKind::Stand),
+            WalkProgram::Sit => self.begin_pose(now, ProgramKind::Sit),
+            WalkProgram::Gait { tag, .. } => {
+                self.require_motion()?;
+                self.program = ProgramKind::Gait;
+                self.gait = *tag;
+                self.walk_program = Some(program);
+                // Walking counts from the command: the station's setpoints have 0.5 s to start flowing.
+                self.watchdog.setpoint(now);
+            }
+            WalkProgram::Playback(_) => {
+                self.require_motion()?;
+                self.program = ProgramKind::Playback;
+                self.gait = GaitTag::None;
+                self.walk_program = Some(program);
+                self.watchdog.setpoint(now);
+            }
+        }
+        Ok(())
+    }
+
+    /// A datagram at `now`. Returns the datagram to answer with (a heartbeat echo).
+    pub fn handle_datagram(&mut self, now: Duration, datagram: StationDatagram) -> Option<AgentDatagram> {
+        match datagram {
+            StationDatagram::Heartbeat {
+                sequence,
+                station_time_ns,
+            } => {
+                if self.session.agreed() {
+                    self.watchdog.heartbeat(now);
+                }
+                Some(AgentDatagram::HeartbeatEcho {
+                    sequence,
+                    station_time_ns,
+                    robot_time_ns: duration_ns(now),
+                })
+            }
+            StationDatagram::Correction {
+                sequence,
+                correction,
+                valid_for_ms,
+            } => {
+                if !self.session.agreed() {
+                    self.counters.rejected_corrections += 1;
+                    return None;
+                }
+                let valid_for = Duration::from_millis(u64::from(valid_for_ms));
+                let (taken, issue) = self.correction.offer(now, sequence, correction, valid_for);
+                if taken {
+                    self.watchdog.setpoint(now);
+                }
+                match issue {
+                    Some(CorrectionIssue::Stale { .. }) => self.counters.stale_corrections += 1,
+                    Some(issue) => {
+                        if !taken {
+                            self.counters.rejected_corrections += 1;
+                        }
+                        self.push_event(AgentEvent::CorrectionRejected(issue.to_string()));
+                    }
+                    None => {}
+                }
+                None
+            }
+        }
+    }
+
+    /// One body cycle at `now` with the sensors just read.
+    pub fn cycle(&mut self, now: Duration, sensors: &BodySensors) -> CycleOutput {
+        let mut events = std::mem::take(&mut self.pending_events);
+        self.run_watchdog(now, &mut events);
+        self.detect_fall(now, sensors, &mut events);
+        if let Some(tag) = self.pending_gait.take() {
+            // Until the walk engine lands there is no cycle boundary to wait for.
+            self.gait = tag;
+            events.push(AgentEvent::GaitSwitched(tag));
+        }
+        let requested = self.requested_actuation(now, sensors);
+        let limiter = self.limiter.get_or_insert_with(|| {
+            ActuationLimiter::new(
+                &Actuation {
+                    position: sensors.position,
+                    stiffness: sensors.stiffness,
+                },
+                self.config.limiter,
+            )
+        });
+        if self.program == ProgramKind::Relaxed {
+            limiter.reset_to(&requested);
+        }
+        let (actuation, outcome) = limiter.limit(&requested);
+        match outcome {
+            LimitOutcome::Applied { clamped, .. } => {
+                self.unreported_clamps = self.unreported_clamps.saturating_add(clamped);
+                self.total_clamps = self.total_clamps.saturating_add(clamped);
+            }
+            LimitOutcome::Rejected(_) => self.counters.rejected_actuations += 1,
+        }
+        if self.unreported_clamps > 0 && now.saturating_sub(self.last_clamp_report) >= CLAMP_REPORT_INTERVAL {
+            events.push(AgentEvent::LimitClamps {
+                count: self.unreported_clamps,
+            });
+            self.unreported_clamps = 0;
+            self.last_clamp_report = now;
+        }
+        let frame = self.frame(now, sensors, &actuation);
+        self.sequence += 1;
+        CycleOutput {
+            actuation,
+            frame,
+            events,
+        }
+    }
+
+    fn push_event(&mut self, event: AgentEvent) {
+        // A flood of bad datagrams must not grow memory: beyond a cycle's worth, only counters remain.
+        if self.pending_events.len() < 16 {
+            self.pending_events.push(event);
+        }
+    }
+
+    fn is_walking(&self) -> bool {
+        matches!(self.program, ProgramKind::Gait | ProgramKind::Playback)
+    }
+
+    fn current_target(&self) -> Joints<f32> {
+        self.limiter
+            .as_ref()
+            .map_or_else(stand_pose, |limiter| limiter.previous().position)
+    }
+
+    fn begin_pose(&mut self, now: Duration, program: ProgramKind) {
+        let to = if program == ProgramKind::Sit {
+            sit_pose()
+        } else {
+            stand_pose()
+        };
+        self.transition = Some(PoseTransition {
+            from: self.current_target(),
+            to,
+            started: now,
+            duration: self.config.pose_transition,
+        });
+        self.program = program;
+    }
+
+    fn run_watchdog(&mut self, now: Duration, events: &mut Vec<AgentEvent>) {
+        let activity = Activity {
+            walking: self.is_walking(),
+            stiff: self.program != ProgramKind::Relaxed,
+        };
+        let Some(state) = self.watchdog.update(now, activity) else {
+            return;
+        };
+        events.push(AgentEvent::Watchdog(state));
+        if self.arm == ArmState::Armed {
+            self.arm = ArmState::Disarmed;
+        }
+        match state {
+            WatchdogState::Nominal => {}
+            WatchdogState::HoldingStand => self.begin_pose(now, ProgramKind::Stand),
+            WatchdogState::SittingDown => {
+                self.begin_pose(now, ProgramKind::Sit);
+                if let Some(transition) = &mut self.transition {
+                    transition.duration = self.config.watchdog.sit_duration;
+                }
+            }
+            WatchdogState::Seated => {
+                self.program = ProgramKind::Relaxed;
+                self.transition = None;
+            }
+        }
+    }
+
+    fn detect_fall(&mut self, now: Duration, sensors: &BodySensors, events: &mut Vec<AgentEvent>) {
+        let angles = sensors.imu.angles;
+        let fallen = angles.roll.abs() > FALL_TILT || angles.pitch.abs() > FALL_TILT;
+        if fallen && !self.fall_detected {
+            self.fall_detected = true;
+            events.push(AgentEvent::Fall);
+            if self.arm == ArmState::Armed {
+                self.arm = ArmState::Disarmed;
+            }
+            if self.is_walking() {
+                self.begin_pose(now, ProgramKind::Stand);
+            }
+        }
+        if !fallen && self.arm == ArmState::Armed && self.program == ProgramKind::Stand {
+            self.fall_detected = false;
+        }
+    }
+
+    fn requested_actuation(&self, now: Duration, sensors: &BodySensors) -> Actuation {
+        match self.program {
+            ProgramKind::Relaxed => Actuation {
+                position: sensors.position,
+                stiffness: Joints::splat(0.0),
+            },
+            ProgramKind::Stand | ProgramKind::Sit => {
+                let fallback = if self.program == ProgramKind::Sit {
+                    sit_pose()
+                } else {
+                    stand_pose()
+                };
+                let position = self.transition.map_or(fallback, |transition| transition.at(now));
+                Actuation {
+                    position,
+                    stiffness: active_stiffness(),
+                }
+            }
+            ProgramKind::Gait | ProgramKind::Playback => {
+                let mut position = self
+                    .transition
+                    .map_or_else(stand_pose, |transition| transition.at(now));
+                let correction = add(self.correction.at(now), self.policy_correction(sensors));
+                let offsets = correction.to_leg_offsets();
+                position.legs = position.legs.zip_with(offsets, |value, delta| value + delta);
+                Actuation {
+                    position,
+                    stiffness: active_stiffness(),
+                }
+            }
+        }
+    }
+
+    fn policy_correction(&self, sensors: &BodySensors) -> HipCorrection {
+        match &self.policy {
+            Some(policy) => control::policy::evaluate(policy, &sensors.imu, self.sequence),
+            None => HipCorrection::default(),
+        }
+    }
+
+    fn frame(&self, now: Duration, sensors: &BodySensors, actuation: &Actuation) -> SensorFrame {
+        SensorFrame {
+            sequence: self.sequence,
+            robot_time_ns: duration_ns(now),
+            phase: None,
+            imu: sensors.imu,
+            position: sensors.position,
+            stiffness: actuation.stiffness,
+            current: sensors.current,
+            temperature: sensors.temperature,
+            status: sensors.status,
+            fsr: sensors.fsr,
+            battery: sensors.battery,
+            agent: self.state(),
+        }
+    }
+}
+
+fn add(a: HipCorrection, b: HipCorrection) -> HipCorrection {
+    HipCorrection {
+        left_roll: a.left_roll + b.left_roll,
+        left_pitch: a.left_pitch + b.left_pitch,
+        right_roll: a.right_roll + b.right_roll,
+        right_pitch: a.right_pitch + b.right_pitch,
+    }
+}
+
+fn duration_ns(time: Duration) -> u64 {
+    u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
+}
+
+#[cfg(test)]
+mod tests;

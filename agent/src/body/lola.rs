@@ -1,0 +1,1 @@
+//! LoLA body: placeholder until written.

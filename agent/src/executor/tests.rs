@@ -1,0 +1,330 @@
+//! The executor on a virtual clock, fed by a stand-in body: handshake, failsafes, latches, corrections.
+
+use super::*;
+use protocol::{GaitParameters, JointId};
+
+const CYCLE: Duration = Duration::from_millis(12);
+
+fn gait() -> WalkProgram {
+    WalkProgram::Gait {
+        tag: GaitTag::Flat,
+        parameters: GaitParameters {
+            step_half_length: 0.04,
+            step_height: 0.04,
+            foot_lateral_offset: 0.05,
+            waist_advance: 0.02,
+            waist_sway: 0.065,
+            half_period_samples: 64,
+            sample_time: 0.1,
+            hip_height: 0.18,
+            torso_pitch: 0.0,
+            ankle_pitch_offset: 0.0,
+            phase_count: 32,
+        },
+    }
+}
+
+struct Rig {
+    executor: Executor,
+    sensors: BodySensors,
+    now: Duration,
+    next_id: u64,
+    last: Option<CycleOutput>,
+    events: Vec<AgentEvent>,
+}
+
+impl Rig {
+    fn new() -> Self {
+        let mut executor = Executor::new(ExecutorConfig::default());
+        let hello = executor.hello().clone();
+        assert!(matches!(
+            executor.handle_message(Duration::ZERO, StationMessage::Hello(hello)),
+            AgentMessage::Hello(_)
+        ));
+        Rig {
+            executor,
+            sensors: BodySensors::default(),
+            now: Duration::ZERO,
+            next_id: 1,
+            last: None,
+            events: Vec::new(),
+        }
+    }
+
+    fn command(&mut self, command: Command) -> Reply {
+        let id = self.next_id;
+        self.next_id += 1;
+        let message = StationMessage::Command(CommandEnvelope { id, command });
+        match self.executor.handle_message(self.now, message) {
+            AgentMessage::Reply(reply) => reply,
+            other => panic!("unexpected {other:?}"),
+        }
+    }
+
+    /// Run for `duration`, sending heartbeats and/or zero corrections every 96 ms.
+    fn run(&mut self, duration: Duration, heartbeats: bool, setpoints: bool) {
+        let end = self.now + duration;
+        let mut sequence = self.now.as_millis() as u64;
+        while self.now < end {
+            if self.now.as_millis() % 96 < 12 {
+                sequence += 1;
+                if heartbeats {
+                    self.executor.handle_datagram(
+                        self.now,
+                        StationDatagram::Heartbeat {
+                            sequence,
+                            station_time_ns: 0,
+                        },
+                    );
+                }
+                if setpoints {
+                    let datagram = StationDatagram::Correction {
+                        sequence,
+                        correction: HipCorrection::default(),
+                        valid_for_ms: 200,
+                    };
+                    self.executor.handle_datagram(self.now, datagram);
+                }
+            }
+            let output = self.executor.cycle(self.now, &self.sensors);
+            // Stand-in body: the joints follow the targets with a first-order lag.
+            self.sensors.position = self
+                .sensors
+                .position
+                .zip_with(output.actuation.position, |_, measured, target| {
+                    measured + (target - measured) * 0.3
+                });
+            self.sensors.stiffness = output.actuation.stiffness;
+            self.events.extend(output.events.iter().cloned());
+            self.last = Some(output);
+            self.now += CYCLE;
+        }
+    }
+
+    fn state(&self) -> AgentState {
+        self.last
+            .as_ref()
+            .map(|output| output.frame.agent)
+            .unwrap_or_default()
+    }
+
+    fn stiffness_sum(&self) -> f32 {
+        self.last.as_ref().map_or(0.0, |output| {
+            output.actuation.stiffness.to_lola_array().iter().sum()
+        })
+    }
+}
+
+fn acked(reply: Reply) -> bool {
+    matches!(reply, Reply::Ack { .. })
+}
+
+#[test]
+fn nothing_is_accepted_before_the_handshake() {
+    let mut executor = Executor::new(ExecutorConfig::default());
+    let reply = executor.handle_message(
+        Duration::ZERO,
+        StationMessage::Command(CommandEnvelope {
+            id: 1,
+            command: Command::Arm,
+        }),
+    );
+    assert_eq!(
+        reply,
+        AgentMessage::Reply(Reply::Nack {
+            id: 1,
+            reason: NackReason::HandshakeRequired
+        })
+    );
+    let datagram = StationDatagram::Correction {
+        sequence: 1,
+        correction: HipCorrection::default(),
+        valid_for_ms: 100,
+    };
+    assert_eq!(executor.handle_datagram(Duration::ZERO, datagram), None);
+    assert_eq!(executor.counters().rejected_corrections, 1);
+    assert_eq!(executor.state().arm, ArmState::Disarmed);
+}
+
+#[test]
+fn silence_stops_the_walk_then_seats_and_relaxes_and_nothing_resumes_until_arm() {
+    let mut rig = Rig::new();
+    assert!(acked(rig.command(Command::Arm)));
+    rig.run(Duration::from_secs(2), true, true);
+    assert!(acked(rig.command(Command::SetWalkProgram(gait()))));
+    rig.run(Duration::from_secs(2), true, true);
+    assert_eq!(rig.state().program, ProgramKind::Gait);
+    assert_eq!(rig.state().watchdog, WatchdogState::Nominal);
+
+    // The station dies: no heartbeats, no setpoints.
+    let died = rig.now;
+    let mut stopped_at = None;
+    let mut seated_at = None;
+    while rig.now < died + Duration::from_secs(4) {
+        rig.run(CYCLE, false, false);
+        if stopped_at.is_none() && rig.state().program != ProgramKind::Gait {
+            stopped_at = Some(rig.now - died);
+        }
+        if seated_at.is_none() && rig.state().watchdog == WatchdogState::Seated && rig.stiffness_sum() == 0.0
+        {
+            seated_at = Some(rig.now - died);
+        }
+    }
+    assert!(
+        stopped_at.expect("stopped") <= Duration::from_millis(550),
+        "{stopped_at:?}"
+    );
+    assert!(
+        seated_at.expect("seated") <= Duration::from_secs(3),
+        "{seated_at:?}"
+    );
+    let knee = rig.sensors.position.legs.left.knee_pitch;
+    assert!(
+        (knee - sit_pose().legs.left.knee_pitch).abs() < 0.05,
+        "not seated: knee {knee}"
+    );
+
+    // The station is back: still in fallback, motion refused until Arm.
+    rig.executor.connection_opened();
+    let hello = rig.executor.hello().clone();
+    rig.executor.handle_message(rig.now, StationMessage::Hello(hello));
+    rig.next_id = 1;
+    rig.run(Duration::from_secs(2), true, true);
+    assert_eq!(rig.state().watchdog, WatchdogState::Seated);
+    assert_eq!(rig.stiffness_sum(), 0.0);
+    assert!(matches!(
+        rig.command(Command::SetWalkProgram(gait())),
+        Reply::Nack {
+            reason: NackReason::NotArmed,
+            ..
+        }
+    ));
+    assert!(acked(rig.command(Command::Arm)));
+    rig.run(Duration::from_secs(2), true, true);
+    assert_eq!(rig.state().watchdog, WatchdogState::Nominal);
+    assert_eq!(rig.state().program, ProgramKind::Stand);
+    assert!(rig.stiffness_sum() > 0.0);
+}
+
+#[test]
+fn replayed_identifiers_are_refused_and_change_nothing() {
+    let mut rig = Rig::new();
+    assert!(acked(rig.command(Command::Arm)));
+    rig.next_id = 1;
+    assert!(matches!(
+        rig.command(Command::Disarm),
+        Reply::Nack {
+            reason: NackReason::StaleIdentifier { last: 1 },
+            ..
+        }
+    ));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().arm, ArmState::Armed);
+}
+
+#[test]
+fn emergency_stop_latches_into_a_stand_until_disarm() {
+    let mut rig = Rig::new();
+    rig.command(Command::Arm);
+    rig.command(Command::SetWalkProgram(gait()));
+    rig.run(Duration::from_millis(500), true, true);
+    assert!(acked(rig.command(Command::EmergencyStop)));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().arm, ArmState::EmergencyStopped);
+    assert_eq!(rig.state().program, ProgramKind::Stand);
+    assert!(matches!(
+        rig.command(Command::Arm),
+        Reply::Nack {
+            reason: NackReason::EmergencyStopLatched,
+            ..
+        }
+    ));
+    assert!(matches!(
+        rig.command(Command::SetWalkProgram(gait())),
+        Reply::Nack {
+            reason: NackReason::EmergencyStopLatched,
+            ..
+        }
+    ));
+    assert!(acked(rig.command(Command::Relax)));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.stiffness_sum(), 0.0);
+    assert!(acked(rig.command(Command::Disarm)));
+    assert!(acked(rig.command(Command::Arm)));
+}
+
+#[test]
+fn corrections_move_hips_and_the_opposite_ankles_and_expire() {
+    let mut rig = Rig::new();
+    rig.command(Command::Arm);
+    rig.run(Duration::from_secs(2), true, true);
+    rig.command(Command::SetWalkProgram(gait()));
+    rig.run(Duration::from_millis(200), true, true);
+    let base = rig.last.as_ref().expect("ran").actuation.position.legs.left;
+    let tilt = HipCorrection {
+        left_roll: 0.1,
+        ..HipCorrection::default()
+    };
+    let mut sequence = 1_000_000;
+    let end = rig.now + Duration::from_millis(300);
+    while rig.now < end {
+        sequence += 1;
+        rig.executor.handle_datagram(
+            rig.now,
+            StationDatagram::Correction {
+                sequence,
+                correction: tilt,
+                valid_for_ms: 100,
+            },
+        );
+        rig.run(CYCLE, true, false);
+    }
+    let corrected = rig.last.as_ref().expect("ran").actuation.position.legs.left;
+    assert!(
+        (corrected.hip_roll - base.hip_roll - 0.1).abs() < 1e-4,
+        "{corrected:?}"
+    );
+    assert!(
+        (corrected.ankle_roll - base.ankle_roll + 0.1).abs() < 1e-4,
+        "{corrected:?}"
+    );
+    // Only heartbeats now: the correction expires, decays, and the walk stops for lack of setpoints.
+    rig.run(Duration::from_millis(400), true, false);
+    let after = rig.last.as_ref().expect("ran").actuation.position.legs.left;
+    assert!((after.hip_roll - base.hip_roll).abs() < 1e-4, "{after:?}");
+}
+
+#[test]
+fn non_finite_sensors_and_corrections_never_reach_the_joints() {
+    let mut rig = Rig::new();
+    rig.command(Command::Arm);
+    rig.command(Command::SetWalkProgram(gait()));
+    let bad = HipCorrection {
+        right_pitch: f32::NAN,
+        ..HipCorrection::default()
+    };
+    rig.executor.handle_datagram(
+        rig.now,
+        StationDatagram::Correction {
+            sequence: 1,
+            correction: bad,
+            valid_for_ms: 100,
+        },
+    );
+    rig.sensors.position = Joints::splat(f32::NAN);
+    rig.sensors.imu.angles.roll = f32::NAN;
+    rig.run(Duration::from_millis(100), true, true);
+    let output = rig.last.as_ref().expect("ran");
+    for joint in JointId::ALL {
+        assert!(
+            output.actuation.position.get(joint).is_finite(),
+            "{}",
+            joint.name()
+        );
+    }
+    assert!(
+        rig.events
+            .iter()
+            .any(|event| matches!(event, AgentEvent::CorrectionRejected(_)))
+    );
+}
