@@ -1,6 +1,9 @@
 //! "Decode never panics": arbitrary bytes and mutations of valid frames (flipped, overwritten, inserted and
 //! removed bytes) only ever produce a value or a `LolaError`, and whatever decodes is finite.
 
+// An integration-test crate is test code throughout, helpers included.
+#![allow(clippy::unwrap_used)]
+
 use proptest::prelude::*;
 use protocol::lola::{
     ActuatorMessage, Leds, SENSOR_MESSAGE_SIZE, complete_message_length, decode_actuator_message,

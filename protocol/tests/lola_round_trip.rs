@@ -1,6 +1,9 @@
 //! Property tests of the LoLA codec: any finite sensor frame with a canonical `RobotConfig` encodes to
 //! exactly 896 bytes and decodes back bit for bit; any actuator message round-trips through its encoding.
 
+// An integration-test crate is test code throughout, helpers included.
+#![allow(clippy::unwrap_used)]
+
 use proptest::prelude::*;
 use protocol::lola::{
     ActuatorMessage, EyeLeds, Leds, Rgb, SENSOR_MESSAGE_SIZE, canonical_robot_config,
