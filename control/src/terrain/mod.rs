@@ -1,1 +1,15 @@
-//! Deciding the terrain from per-phase classifications with voting, hysteresis and a dwell time.
+//! Deciding the terrain from per-phase classifications with hysteresis and a dwell time, online.
+//!
+//! [`TerrainRecognizer`] runs on the station's step: sensor frames in, a classification at every phase
+//! boundary and a decision that only changes on accumulated evidence ([`TerrainDecider`]), so one
+//! misclassified phase never makes the gait flap. [`OnlineScore`] measures a run: per-phase rate, detection
+//! delay after a terrain change, and false switches.
+
+mod decider;
+mod metrics;
+mod recognizer;
+
+pub use crate::tdsm::Terrain;
+pub use decider::{DeciderConfig, DeciderConfigError, TerrainDecider};
+pub use metrics::{OnlinePhase, OnlineScore};
+pub use recognizer::{PhaseResult, RecognitionCounts, RecognitionError, RecognitionEvent, TerrainRecognizer};
