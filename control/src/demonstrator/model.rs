@@ -1,0 +1,242 @@
+//! The demonstrator's reaction model: delayed view of the torso tilt, dead zone, proportional answer,
+//! noisy and lagging hand.
+
+use std::time::Duration;
+
+use protocol::{Imu, TorsoAngles};
+use serde::{Deserialize, Serialize};
+
+use super::noise::NormalNoise;
+
+/// How many past observations are kept. At the 83 Hz body rate this covers 6 s; at a 1 kHz simulator rate
+/// still 512 ms, above the longest sensible reaction delay.
+const HISTORY: usize = 512;
+
+/// One virtual handle: roll (positive = rolled right) and pitch (positive = tilted forward), in −1..1.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct HandleTilt {
+    /// Roll, −1..1, positive to the right.
+    pub roll: f32,
+    /// Pitch, −1..1, positive forward.
+    pub pitch: f32,
+}
+
+/// Both handles: left (the paper's Nunchuk) and right (the Wiimote).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct HandleTilts {
+    /// Left handle: corrects the left half of the robot.
+    pub left: HandleTilt,
+    /// Right handle: corrects the right half.
+    pub right: HandleTilt,
+}
+
+/// The demonstrator's parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DemonstratorConfig {
+    /// How late the demonstrator sees the torso.
+    pub reaction_delay: Duration,
+    /// Handle units per radian of tilt beyond the dead zone.
+    pub gain: f32,
+    /// Tilts smaller than this (rad) get no answer.
+    pub dead_zone: f32,
+    /// Standard deviation of the hand's noise, handle units.
+    pub noise: f32,
+    /// Time constant of the hand's first-order lag.
+    pub hand_time_constant: Duration,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl Default for DemonstratorConfig {
+    fn default() -> Self {
+        DemonstratorConfig {
+            reaction_delay: Duration::from_millis(250),
+            gain: 5.0,
+            dead_zone: 0.01,
+            noise: 0.03,
+            hand_time_constant: Duration::from_millis(80),
+            seed: 1,
+        }
+    }
+}
+
+/// A demonstrator parameter that cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("demonstrator field `{field}` is {value}: {problem}")]
+pub struct DemonstratorError {
+    /// The field.
+    pub field: &'static str,
+    /// Its value, printed.
+    pub value: String,
+    /// What is wrong.
+    pub problem: &'static str,
+}
+
+impl DemonstratorConfig {
+    /// Check every field.
+    pub fn validate(&self) -> Result<(), DemonstratorError> {
+        let error = |field, value: String, problem| {
+            Err(DemonstratorError {
+                field,
+                value,
+                problem,
+            })
+        };
+        if self.reaction_delay > Duration::from_secs(2) {
+            return error(
+                "reaction_delay",
+                format!("{:?}", self.reaction_delay),
+                "must be at most 2 s",
+            );
+        }
+        if !(self.gain.is_finite() && self.gain >= 0.0) {
+            return error("gain", self.gain.to_string(), "must be finite and not negative");
+        }
+        if !(self.dead_zone.is_finite() && self.dead_zone >= 0.0) {
+            return error(
+                "dead_zone",
+                self.dead_zone.to_string(),
+                "must be finite and not negative",
+            );
+        }
+        if !(self.noise.is_finite() && self.noise >= 0.0) {
+            return error("noise", self.noise.to_string(), "must be finite and not negative");
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Observation {
+    time: Duration,
+    angles: TorsoAngles,
+}
+
+/// The scripted demonstrator. Feed it every sensor reading with its time; it answers with handle tilts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Demonstrator {
+    config: DemonstratorConfig,
+    history: Box<[Observation; HISTORY]>,
+    next: usize,
+    stored: usize,
+    hand: HandleTilts,
+    last_time: Option<Duration>,
+    noise: NormalNoise,
+}
+
+impl Demonstrator {
+    /// A demonstrator with the given parameters.
+    pub fn new(config: DemonstratorConfig) -> Result<Self, DemonstratorError> {
+        config.validate()?;
+        Ok(Demonstrator {
+            config,
+            history: Box::new([Observation::default(); HISTORY]),
+            next: 0,
+            stored: 0,
+            hand: HandleTilts::default(),
+            last_time: None,
+            noise: NormalNoise::new(config.seed),
+        })
+    }
+
+    /// The parameters.
+    pub fn config(&self) -> &DemonstratorConfig {
+        &self.config
+    }
+
+    /// See the torso at `time` and return the handle tilts. Times must not go backwards; a reading that does
+    /// or whose angles are not finite is not remembered (the hand just keeps moving toward its last aim).
+    /// Allocation-free.
+    pub fn observe(&mut self, time: Duration, imu: &Imu) -> HandleTilts {
+        let in_order = self.last_time.is_none_or(|last| time >= last);
+        if in_order && imu.angles.roll.is_finite() && imu.angles.pitch.is_finite() {
+            self.history[self.next] = Observation {
+                time,
+                angles: imu.angles,
+            };
+            self.next = (self.next + 1) % HISTORY;
+            self.stored = (self.stored + 1).min(HISTORY);
+        }
+        let elapsed = match self.last_time {
+            Some(last) if time > last => time - last,
+            Some(_) => Duration::ZERO,
+            None => Duration::ZERO,
+        };
+        if in_order {
+            self.last_time = Some(time);
+        }
+        let aim = match self.seen_at(time.saturating_sub(self.config.reaction_delay)) {
+            Some(angles) => self.answer(angles),
+            None => HandleTilts::default(),
+        };
+        self.move_hand(aim, elapsed)
+    }
+
+    /// The newest observation no later than `time`; the oldest one kept if the history does not reach back
+    /// that far; nothing before the first observation old enough.
+    fn seen_at(&self, time: Duration) -> Option<TorsoAngles> {
+        let mut oldest = None;
+        for back in 1..=self.stored {
+            let observation = self.history[(self.next + HISTORY - back) % HISTORY];
+            if observation.time <= time {
+                return Some(observation.angles);
+            }
+            oldest = Some(observation.angles);
+        }
+        if self.stored == HISTORY { oldest } else { None }
+    }
+
+    fn respond(&self, tilt: f32) -> f32 {
+        let beyond = tilt.abs() - self.config.dead_zone;
+        if beyond <= 0.0 {
+            return 0.0;
+        }
+        (-self.config.gain * beyond * tilt.signum()).clamp(-1.0, 1.0)
+    }
+
+    fn answer(&self, angles: TorsoAngles) -> HandleTilts {
+        let handle = HandleTilt {
+            roll: self.respond(angles.roll),
+            pitch: self.respond(angles.pitch),
+        };
+        HandleTilts {
+            left: handle,
+            right: handle,
+        }
+    }
+
+    fn move_hand(&mut self, aim: HandleTilts, elapsed: Duration) -> HandleTilts {
+        let tau = self.config.hand_time_constant.as_secs_f32();
+        let follow = if tau > 0.0 {
+            1.0 - (-elapsed.as_secs_f32() / tau).exp()
+        } else {
+            1.0
+        };
+        let lag = |current: f32, target: f32| current + (target - current) * follow;
+        self.hand = HandleTilts {
+            left: HandleTilt {
+                roll: lag(self.hand.left.roll, aim.left.roll),
+                pitch: lag(self.hand.left.pitch, aim.left.pitch),
+            },
+            right: HandleTilt {
+                roll: lag(self.hand.right.roll, aim.right.roll),
+                pitch: lag(self.hand.right.pitch, aim.right.pitch),
+            },
+        };
+        // The tremor is added to the output only, not to the hand's state, so a still hand jitters around its
+        // aim instead of drifting away from it.
+        let noise = f64::from(self.config.noise);
+        let mut tremble = |value: f32| (value + (noise * self.noise.sample()) as f32).clamp(-1.0, 1.0);
+        HandleTilts {
+            left: HandleTilt {
+                roll: tremble(self.hand.left.roll),
+                pitch: tremble(self.hand.left.pitch),
+            },
+            right: HandleTilt {
+                roll: tremble(self.hand.right.roll),
+                pitch: tremble(self.hand.right.pitch),
+            },
+        }
+    }
+}

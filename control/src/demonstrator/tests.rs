@@ -1,0 +1,102 @@
+//! Tests of the scripted demonstrator's reaction model.
+
+use std::time::Duration;
+
+use protocol::{Imu, TorsoAngles};
+
+use super::*;
+
+fn leaning(roll: f32, pitch: f32) -> Imu {
+    Imu {
+        angles: TorsoAngles { roll, pitch },
+        ..Imu::default()
+    }
+}
+
+fn quiet() -> DemonstratorConfig {
+    DemonstratorConfig {
+        noise: 0.0,
+        hand_time_constant: Duration::ZERO,
+        ..DemonstratorConfig::default()
+    }
+}
+
+fn at(milliseconds: u64) -> Duration {
+    Duration::from_millis(milliseconds)
+}
+
+#[test]
+fn answers_a_tilt_against_it_after_the_reaction_delay() {
+    let mut demonstrator = Demonstrator::new(quiet()).unwrap();
+    // Upright until 1 s, then leaning forward and to the right by 0.1 rad.
+    for step in 0..=100 {
+        let tilts = demonstrator.observe(at(step * 10), &leaning(0.0, 0.0));
+        assert_eq!(tilts, HandleTilts::default());
+    }
+    let mut first_reaction = None;
+    for step in 101..=200 {
+        let tilts = demonstrator.observe(at(step * 10), &leaning(0.1, 0.1));
+        if first_reaction.is_none() && tilts.left.pitch != 0.0 {
+            first_reaction = Some(step * 10);
+        }
+    }
+    // The tilt appeared at 1010 ms; the delay is 250 ms.
+    assert_eq!(first_reaction, Some(1260));
+    let tilts = demonstrator.observe(at(2010), &leaning(0.1, 0.1));
+    let expected = -5.0 * (0.1 - 0.01);
+    for handle in [tilts.left, tilts.right] {
+        assert!((handle.pitch - expected).abs() < 1e-5, "{handle:?}");
+        assert!((handle.roll - expected).abs() < 1e-5, "{handle:?}");
+    }
+}
+
+#[test]
+fn ignores_small_tilts_and_saturates_large_ones() {
+    let mut demonstrator = Demonstrator::new(quiet()).unwrap();
+    for step in 0..50 {
+        demonstrator.observe(at(step * 10), &leaning(0.005, -0.8));
+    }
+    let tilts = demonstrator.observe(at(500), &leaning(0.005, -0.8));
+    assert_eq!(tilts.left.roll, 0.0);
+    assert_eq!(tilts.right.pitch, 1.0);
+}
+
+#[test]
+fn noise_is_seeded_and_bounded() {
+    let noisy = DemonstratorConfig {
+        seed: 42,
+        noise: 0.05,
+        ..DemonstratorConfig::default()
+    };
+    let run = |config| {
+        let mut demonstrator = Demonstrator::new(config).unwrap();
+        (0..300)
+            .map(|step| demonstrator.observe(at(step * 12), &leaning(0.05, -0.05)))
+            .collect::<Vec<_>>()
+    };
+    let first = run(noisy);
+    assert_eq!(first, run(noisy));
+    assert_ne!(first, run(DemonstratorConfig { seed: 43, ..noisy }));
+    assert!(
+        first
+            .iter()
+            .all(|tilts| tilts.left.roll.abs() <= 1.0 && tilts.right.pitch.abs() <= 1.0)
+    );
+}
+
+#[test]
+fn bad_readings_and_parameters_are_refused() {
+    let mut demonstrator = Demonstrator::new(quiet()).unwrap();
+    for step in 0..40 {
+        demonstrator.observe(at(step * 10), &leaning(f32::NAN, f32::INFINITY));
+    }
+    assert_eq!(
+        demonstrator.observe(at(400), &leaning(0.0, 0.0)),
+        HandleTilts::default()
+    );
+    let bad = DemonstratorConfig {
+        gain: f32::NAN,
+        ..DemonstratorConfig::default()
+    };
+    assert!(Demonstrator::new(bad).unwrap_err().to_string().contains("`gain`"));
+}
