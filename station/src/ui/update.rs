@@ -1,0 +1,229 @@
+//! [`update`]: the pure function from the UI's state and one input to the operator's actions. The
+//! emergency stop is checked before anything else, including open dialogs.
+
+use std::time::Duration;
+
+use protocol::{ArmState, GaitTag};
+
+use super::action::{OperatorAction, Seek};
+use super::keys::{Key, KeyPress};
+use super::snapshot::RobotKind;
+use super::state::{Overlay, REVIEW_SPEEDS, UiInput, UiState};
+use super::telemetry::TerrainClass;
+use super::wizard::{CalibrationWizard, WizardOutcome};
+
+/// How far one seek key moves in review.
+pub const SEEK_STEP: Duration = Duration::from_secs(5);
+
+/// Apply one input and return what the operator asked for (often nothing).
+pub fn update(state: &mut UiState, input: UiInput) -> Vec<OperatorAction> {
+    match input {
+        UiInput::Observe(observation) => {
+            state.observation = observation;
+            if let Overlay::Wizard(wizard) = &mut state.overlay {
+                wizard.observe(&observation.pad_raw);
+            }
+            Vec::new()
+        }
+        UiInput::Key(press) => key(state, press),
+    }
+}
+
+fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
+    let keys = state.bindings;
+    let review = state.observation.review;
+    if !review && press == keys.emergency_stop {
+        state.emergency_latched = true;
+        if matches!(state.overlay, Overlay::ConfirmArm | Overlay::ConfirmQuit) {
+            state.overlay = Overlay::None;
+        }
+        state.notice = Some(format!(
+            "Emergency stop sent. Press {} to disarm and clear it.",
+            keys.disarm
+        ));
+        return vec![OperatorAction::EmergencyStop];
+    }
+    let press = if press == KeyPress::CONTROL_C {
+        keys.quit
+    } else {
+        press
+    };
+    match &mut state.overlay {
+        Overlay::None => {}
+        Overlay::Help => {
+            if press == keys.help || press == keys.cancel || press.key == Key::Escape {
+                state.overlay = Overlay::None;
+                return Vec::new();
+            }
+            if press != keys.quit {
+                return Vec::new();
+            }
+        }
+        Overlay::ConfirmArm => {
+            return confirm(state, press, OperatorAction::Arm);
+        }
+        Overlay::ConfirmQuit => {
+            let actions = confirm(state, press, OperatorAction::Quit);
+            state.quit = actions.contains(&OperatorAction::Quit);
+            return actions;
+        }
+        Overlay::Wizard(wizard) => {
+            return match wizard.key(press) {
+                WizardOutcome::Continue => Vec::new(),
+                WizardOutcome::Cancelled => {
+                    state.overlay = Overlay::None;
+                    state.notice = Some("Calibration cancelled; the previous calibration stays.".into());
+                    vec![OperatorAction::CalibrationCancelled]
+                }
+                WizardOutcome::Finished(calibration) => {
+                    state.overlay = Overlay::None;
+                    state.notice = Some("Calibration finished and handed to the station.".into());
+                    vec![OperatorAction::CalibrationFinished(calibration)]
+                }
+            };
+        }
+    }
+    if press == keys.help {
+        state.overlay = Overlay::Help;
+        return Vec::new();
+    }
+    if press == keys.next_signal {
+        state.signal = state.signal.next();
+        return Vec::new();
+    }
+    if press == keys.quit {
+        if review || state.observation.arm == ArmState::Disarmed {
+            state.quit = true;
+            return vec![OperatorAction::Quit];
+        }
+        state.overlay = Overlay::ConfirmQuit;
+        return Vec::new();
+    }
+    if review {
+        review_key(state, press)
+    } else {
+        live_key(state, press)
+    }
+}
+
+fn confirm(state: &mut UiState, press: KeyPress, action: OperatorAction) -> Vec<OperatorAction> {
+    let keys = state.bindings;
+    if press == keys.confirm || press.key == Key::Enter {
+        state.overlay = Overlay::None;
+        state.notice = None;
+        vec![action]
+    } else if press == keys.cancel || press.key == Key::Escape {
+        state.overlay = Overlay::None;
+        Vec::new()
+    } else {
+        Vec::new()
+    }
+}
+
+fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
+    let keys = state.bindings;
+    let simulator = state.observation.robot == RobotKind::Simulator;
+    let refuse = |state: &mut UiState, message: String| {
+        state.notice = Some(message);
+        Vec::new()
+    };
+    if press == keys.disarm {
+        state.emergency_latched = false;
+        state.notice = None;
+        return vec![OperatorAction::Disarm];
+    }
+    let latched = state.emergency_latched || state.observation.arm == ArmState::EmergencyStopped;
+    if latched && (press == keys.arm || press == keys.walk) {
+        return refuse(
+            state,
+            format!(
+                "Emergency stop is latched: press {} to disarm first.",
+                keys.disarm
+            ),
+        );
+    }
+    if press == keys.arm {
+        if state.observation.pad_centred {
+            state.notice = None;
+            return vec![OperatorAction::Arm];
+        }
+        state.overlay = Overlay::ConfirmArm;
+        return Vec::new();
+    }
+    if press == keys.walk {
+        return vec![OperatorAction::Walk];
+    }
+    if press == keys.stand {
+        return vec![OperatorAction::Stand];
+    }
+    if press == keys.force_gait {
+        let next = match state.forced_gait {
+            Some(GaitTag::Flat) => GaitTag::Uphill,
+            Some(GaitTag::Uphill) => GaitTag::Downhill,
+            _ => GaitTag::Flat,
+        };
+        state.forced_gait = Some(next);
+        return vec![OperatorAction::ForceGait(next)];
+    }
+    if press == keys.automatic_gait {
+        state.forced_gait = None;
+        return vec![OperatorAction::AutomaticGait];
+    }
+    if press == keys.toggle_recording {
+        return vec![OperatorAction::ToggleRecording];
+    }
+    if press == keys.calibration_wizard {
+        state.overlay = Overlay::Wizard(CalibrationWizard::new());
+        return vec![OperatorAction::CalibrationStarted];
+    }
+    if press == keys.change_terrain || press == keys.push {
+        if !simulator {
+            return refuse(state, format!("{press} works only in the simulator."));
+        }
+        if press == keys.push {
+            return vec![OperatorAction::Push];
+        }
+        let next = state
+            .observation
+            .ground_truth
+            .unwrap_or(TerrainClass::Flat)
+            .next();
+        return vec![OperatorAction::ChangeTerrain(next)];
+    }
+    Vec::new()
+}
+
+fn review_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
+    let keys = state.bindings;
+    let action = if press == keys.play_pause {
+        OperatorAction::PlayPause
+    } else if press == keys.seek_backward {
+        OperatorAction::Seek(Seek::Backward(SEEK_STEP))
+    } else if press == keys.seek_forward {
+        OperatorAction::Seek(Seek::Forward(SEEK_STEP))
+    } else if press == keys.previous_event {
+        OperatorAction::Seek(Seek::PreviousEvent)
+    } else if press == keys.next_event {
+        OperatorAction::Seek(Seek::NextEvent)
+    } else if press == keys.slower || press == keys.faster {
+        state.speed_index = if press == keys.faster {
+            (state.speed_index + 1).min(REVIEW_SPEEDS.len() - 1)
+        } else {
+            state.speed_index.saturating_sub(1)
+        };
+        OperatorAction::Speed(state.review_speed())
+    } else {
+        let live_only = [
+            keys.arm,
+            keys.walk,
+            keys.stand,
+            keys.calibration_wizard,
+            keys.push,
+        ];
+        if live_only.contains(&press) {
+            state.notice = Some(format!("{press} is for live sessions; this is a recorded log."));
+        }
+        return Vec::new();
+    };
+    vec![action]
+}

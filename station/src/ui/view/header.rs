@@ -1,0 +1,164 @@
+//! The header (arm state, link, robot, recording) and the one-line banner under it, which shows the most
+//! urgent of: emergency stop, link lost, recorder alert, fall, watchdog fallback, the UI's own notice.
+
+use protocol::{ArmState, WatchdogState};
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+
+use super::style::{DIM_STYLE, EMERGENCY_STYLE, arm_badge, bytes, link_badge, short_duration};
+use crate::ui::snapshot::{LinkState, RobotKind, UiSnapshot};
+use crate::ui::state::UiState;
+
+fn optional_duration(value: Option<std::time::Duration>) -> String {
+    value.map_or_else(|| "–".to_string(), short_duration)
+}
+
+fn watchdog_word(state: WatchdogState) -> &'static str {
+    match state {
+        WatchdogState::Nominal => "nominal",
+        WatchdogState::HoldingStand => "HOLDING STAND",
+        WatchdogState::SittingDown => "SITTING DOWN",
+        WatchdogState::Seated => "SEATED",
+    }
+}
+
+/// Two lines: state badges and link figures, then robot and recorder.
+pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnapshot) {
+    let (arm_word, arm_style) = arm_badge(snapshot.agent.arm, state.emergency_latched());
+    let link = &snapshot.link;
+    let (link_word, link_style) = link_badge(link.state);
+    let loss = if link.loss_fraction.is_finite() {
+        format!("{:.1}%", link.loss_fraction * 100.0)
+    } else {
+        "–".to_string()
+    };
+    let watchdog = snapshot.agent.watchdog;
+    let watchdog_style = if watchdog == WatchdogState::Nominal {
+        DIM_STYLE
+    } else {
+        Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD)
+    };
+    let first = Line::from(vec![
+        Span::styled(arm_word, arm_style),
+        Span::raw(" "),
+        Span::styled(link_word, link_style),
+        Span::raw(format!(
+            " last frame {} · RTT {}/{} (p50/p99) · loss {loss}",
+            optional_duration(link.since_last_frame),
+            optional_duration(link.round_trip_median),
+            optional_duration(link.round_trip_p99),
+        )),
+        Span::styled("  watchdog ", DIM_STYLE),
+        Span::styled(watchdog_word(watchdog), watchdog_style),
+    ]);
+
+    let robot = &snapshot.robot;
+    let kind = match robot.kind {
+        RobotKind::Simulator => "SIMULATOR",
+        RobotKind::Real => "REAL NAO",
+    };
+    let battery = robot
+        .battery_charge
+        .map_or_else(|| "–".to_string(), |charge| format!("{:.0}%", charge * 100.0));
+    let hottest = robot.hottest_joint.map_or_else(
+        || "–".to_string(),
+        |heat| format!("{} {:.0}°C", heat.joint.name(), heat.temperature_celsius),
+    );
+    let recording = &snapshot.recording;
+    let mut second = vec![
+        Span::styled(format!(" {kind} "), Style::new().add_modifier(Modifier::BOLD)),
+        Span::raw(format!(
+            "{} · battery {battery} · hottest {hottest}  ",
+            if robot.body_id.is_empty() {
+                "(no body ID)"
+            } else {
+                &robot.body_id
+            },
+        )),
+    ];
+    match &recording.file {
+        Some(file) => {
+            let name = file
+                .file_name()
+                .map_or_else(|| file.to_string_lossy(), |name| name.to_string_lossy());
+            second.push(Span::styled(
+                " ● REC ",
+                Style::new().fg(Color::White).bg(Color::Red),
+            ));
+            second.push(Span::raw(format!(" {name} {}", bytes(recording.bytes))));
+            if recording.dropped_messages > 0 {
+                second.push(Span::styled(
+                    format!(" ({} dropped)", recording.dropped_messages),
+                    Style::new().fg(Color::Yellow),
+                ));
+            }
+        }
+        None => second.push(Span::styled("not recording", DIM_STYLE)),
+    }
+    frame.render_widget(Paragraph::new(vec![first, Line::from(second)]), area);
+}
+
+/// The banner: one line, the most urgent message first.
+pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnapshot) {
+    let keys = state.bindings();
+    let alarm = Style::new()
+        .fg(Color::Black)
+        .bg(Color::Yellow)
+        .add_modifier(Modifier::BOLD);
+    let (text, style) = if state.emergency_latched() || snapshot.agent.arm == ArmState::EmergencyStopped {
+        let confirmed = if snapshot.agent.arm == ArmState::EmergencyStopped {
+            "latched on the robot"
+        } else {
+            "sent, waiting for the robot"
+        };
+        (
+            format!(
+                " EMERGENCY STOP {confirmed}: press {} to disarm and clear it",
+                keys.disarm
+            ),
+            EMERGENCY_STYLE,
+        )
+    } else if snapshot.link.state == LinkState::Lost {
+        (
+            format!(
+                " LINK LOST for {}: the robot stands, then sits, on its own; re-arm once the link is back",
+                optional_duration(snapshot.link.since_last_frame)
+            ),
+            EMERGENCY_STYLE,
+        )
+    } else if let Some(alert) = &snapshot.recording.alert {
+        (format!(" RECORDER: {alert}"), alarm)
+    } else if snapshot.agent.fall_detected {
+        (
+            format!(
+                " FALL DETECTED: press {} then {} to re-arm",
+                keys.disarm, keys.arm
+            ),
+            alarm,
+        )
+    } else if snapshot.agent.watchdog != WatchdogState::Nominal {
+        (
+            format!(
+                " WATCHDOG {}: re-arm to continue",
+                watchdog_word(snapshot.agent.watchdog)
+            ),
+            alarm,
+        )
+    } else if snapshot.link.state == LinkState::TelemetryOnly {
+        (
+            " Version or schema mismatch with the agent: telemetry only, commands are refused".to_string(),
+            alarm,
+        )
+    } else if let Some(notice) = state.notice() {
+        (format!(" {notice}"), Style::new().fg(Color::Cyan))
+    } else {
+        (String::new(), Style::new())
+    };
+    frame.render_widget(
+        Paragraph::new(Line::from(Span::styled(text, style))).style(style),
+        area,
+    );
+}

@@ -1,0 +1,202 @@
+//! Dialogs drawn over the panels: help, the two confirmations (arm with the pad off centre, quit while
+//! not disarmed) and the gamepad calibration wizard.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
+
+use super::style::{DIM_STYLE, KEY_STYLE};
+use crate::ui::keys::{KeyBindings, KeyPress};
+use crate::ui::pad_status::PadAxis;
+use crate::ui::snapshot::UiSnapshot;
+use crate::ui::state::{Overlay, UiState};
+use crate::ui::wizard::{CalibrationWizard, WizardStep};
+
+/// A rectangle of at most `width`×`height` in the middle of `area`.
+fn centred(area: Rect, width: u16, height: u16) -> Rect {
+    let width = width.min(area.width);
+    let height = height.min(area.height);
+    Rect {
+        x: area.x + (area.width - width) / 2,
+        y: area.y + (area.height - height) / 2,
+        width,
+        height,
+    }
+}
+
+fn dialog(frame: &mut Frame, area: Rect, title: &str, border: Color, lines: Vec<Line>) {
+    frame.render_widget(Clear, area);
+    let block = Block::bordered()
+        .title(format!(" {title} "))
+        .border_style(Style::new().fg(border).add_modifier(Modifier::BOLD));
+    frame.render_widget(
+        Paragraph::new(lines).block(block).wrap(Wrap { trim: false }),
+        area,
+    );
+}
+
+fn key_line(key: KeyPress, text: &'static str) -> Line<'static> {
+    Line::from(vec![
+        Span::styled(format!(" {key:^9} "), KEY_STYLE),
+        Span::raw(format!(" {text}")),
+    ])
+}
+
+fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
+    let entries: Vec<(KeyPress, &'static str)> = if review {
+        vec![
+            (keys.play_pause, "play or pause (no robot in review, so no stop)"),
+            (keys.seek_backward, "seek back 5 s"),
+            (keys.seek_forward, "seek forward 5 s"),
+            (keys.previous_event, "previous timeline event"),
+            (keys.next_event, "next timeline event"),
+            (keys.slower, "half speed"),
+            (keys.faster, "double speed"),
+            (keys.next_signal, "chart the next IMU signal"),
+            (keys.help, "close this help"),
+            (keys.quit, "quit (Ctrl-C too)"),
+        ]
+    } else {
+        vec![
+            (
+                keys.emergency_stop,
+                "EMERGENCY STOP: latches, works in every dialog",
+            ),
+            (keys.arm, "arm (asks first if the pad is not centred)"),
+            (keys.disarm, "disarm; clears a latched emergency stop"),
+            (keys.walk, "walk"),
+            (keys.stand, "stop and stand"),
+            (keys.force_gait, "force a gait: flat, uphill, downhill"),
+            (keys.automatic_gait, "automatic gait from the terrain estimate"),
+            (keys.toggle_recording, "start or stop recording"),
+            (keys.calibration_wizard, "gamepad calibration wizard"),
+            (keys.change_terrain, "simulator: change the terrain"),
+            (keys.push, "simulator: push the robot"),
+            (keys.next_signal, "chart the next IMU signal"),
+            (keys.help, "close this help"),
+            (keys.quit, "quit (asks unless disarmed; Ctrl-C too)"),
+        ]
+    };
+    let mut lines: Vec<Line> = entries
+        .into_iter()
+        .map(|(key, text)| key_line(key, text))
+        .collect();
+    lines.push(Line::from(Span::styled(
+        " Keys are set in the [keys] table of station.toml (see docs/ui.md).",
+        DIM_STYLE,
+    )));
+    lines
+}
+
+fn step_text(step: WizardStep) -> &'static str {
+    match step {
+        WizardStep::Centre => "Leave the stick at rest, then press Enter.",
+        WizardStep::Range => "Move the stick fully to both ends a few times, then press Enter.",
+        WizardStep::Deadband => {
+            "←/→ sets the deadband (readings this near the centre count as 0). Enter accepts."
+        }
+        WizardStep::Expo => "←/→ sets the expo, y = e·x³ + (1−e)·x. Enter accepts.",
+        WizardStep::Reverse => "←/→ toggles reverse. Enter accepts and goes to the next axis.",
+    }
+}
+
+fn wizard_lines(wizard: &CalibrationWizard) -> Vec<Line<'static>> {
+    let steps = [
+        (WizardStep::Centre, "centre"),
+        (WizardStep::Range, "range"),
+        (WizardStep::Deadband, "deadband"),
+        (WizardStep::Expo, "expo"),
+        (WizardStep::Reverse, "reverse"),
+    ];
+    let mut progress = vec![Span::styled("steps ", DIM_STYLE)];
+    for (step, name) in steps {
+        let style = if step == wizard.step() {
+            Style::new()
+                .fg(Color::Black)
+                .bg(Color::Cyan)
+                .add_modifier(Modifier::BOLD)
+        } else {
+            DIM_STYLE
+        };
+        progress.push(Span::styled(format!(" {name} "), style));
+    }
+    let current = wizard.current();
+    let raw = wizard
+        .latest_raw()
+        .map_or_else(|| "no reading".to_string(), |value| format!("{value:+.3}"));
+    let mut lines = vec![
+        Line::from(vec![
+            Span::styled(
+                format!("axis {}/{} ", wizard.axis().index() + 1, PadAxis::ALL.len()),
+                DIM_STYLE,
+            ),
+            Span::styled(wizard.axis().label(), Style::new().add_modifier(Modifier::BOLD)),
+        ]),
+        Line::from(progress),
+        Line::from(step_text(wizard.step())),
+        Line::from(vec![Span::styled("raw now  ", DIM_STYLE), Span::raw(raw)]),
+        Line::from(format!(
+            "centre {:+.3} ({} samples)  range {:+.3}..{:+.3}",
+            current.centre,
+            wizard.centre_samples(),
+            current.minimum,
+            current.maximum
+        )),
+        Line::from(format!(
+            "deadband {:.2}  expo {:.2}  reverse {}",
+            current.deadband,
+            current.expo,
+            if current.reverse { "yes" } else { "no" }
+        )),
+    ];
+    if let Some(hint) = wizard.hint() {
+        lines.push(Line::from(Span::styled(hint, Style::new().fg(Color::Yellow))));
+    }
+    lines
+}
+
+/// Draw the open dialog, if any.
+pub fn render(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnapshot) {
+    let keys = state.bindings();
+    match state.overlay() {
+        Overlay::None => {}
+        Overlay::Help => {
+            let lines = help_lines(keys, snapshot.review.is_some());
+            let height = lines.len() as u16 + 2;
+            dialog(frame, centred(area, 72, height), "Keys", Color::Cyan, lines);
+        }
+        Overlay::ConfirmArm => {
+            let tilt = snapshot.pad.tilt;
+            let lines = vec![
+                Line::from("The pad is not centred: arming applies its tilt as a correction at once."),
+                Line::from(format!(
+                    "left {:+.2} {:+.2}   right {:+.2} {:+.2}",
+                    tilt.left_x, tilt.left_y, tilt.right_x, tilt.right_y
+                )),
+                Line::from(format!("Arm anyway?  {} yes   {} no", keys.confirm, keys.cancel)),
+            ];
+            dialog(frame, centred(area, 64, 7), "Arm?", Color::Yellow, lines);
+        }
+        Overlay::ConfirmQuit => {
+            let lines = vec![
+                Line::from("The robot is not disarmed. Quitting stops the heartbeat:"),
+                Line::from("the agent stops walking, stands, then sits down on its own."),
+                Line::from(format!("Quit anyway?  {} yes   {} no", keys.confirm, keys.cancel)),
+            ];
+            dialog(frame, centred(area, 64, 7), "Quit?", Color::Yellow, lines);
+        }
+        Overlay::Wizard(wizard) => {
+            let lines = wizard_lines(wizard);
+            let height = lines.len() as u16 + 4;
+            dialog(
+                frame,
+                centred(area, 72, height),
+                "Gamepad calibration",
+                Color::Cyan,
+                lines,
+            );
+        }
+    }
+}

@@ -1,0 +1,92 @@
+//! The terrain panel: the classifier's estimate with its confidence, the simulator's ground truth next to
+//! it, and a strip of the recent per-phase decisions (newest on the right) over the truth.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Paragraph};
+
+use super::style::{DIM_STYLE, terrain_colour};
+use crate::ui::snapshot::UiSnapshot;
+use crate::ui::telemetry::TerrainClass;
+
+fn class_span(class: TerrainClass, text: String) -> Span<'static> {
+    Span::styled(
+        text,
+        Style::new()
+            .fg(terrain_colour(class))
+            .add_modifier(Modifier::BOLD),
+    )
+}
+
+/// Draw the panel.
+pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
+    let block = Block::bordered().title(" Terrain ");
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    let terrain = &snapshot.terrain;
+
+    let estimate = match terrain.estimate {
+        Some(estimate) if estimate.confidence.is_finite() => Line::from(vec![
+            Span::styled("estimate ", DIM_STYLE),
+            class_span(estimate.class, estimate.class.label().to_uppercase()),
+            Span::raw(format!(" {:.0}%", estimate.confidence.clamp(0.0, 1.0) * 100.0)),
+        ]),
+        _ => Line::from(vec![Span::styled("estimate ", DIM_STYLE), Span::raw("none yet")]),
+    };
+    let truth = match terrain.ground_truth {
+        Some(class) => {
+            let verdict = match terrain.estimate {
+                Some(estimate) if estimate.class == class => "  ✓ agrees",
+                Some(_) => "  ✗ differs",
+                None => "",
+            };
+            Line::from(vec![
+                Span::styled("truth    ", DIM_STYLE),
+                class_span(class, class.label().to_string()),
+                Span::raw(verdict),
+            ])
+        }
+        None => Line::from(Span::styled("truth    – (real robot)", DIM_STYLE)),
+    };
+
+    let prefix = 5;
+    let room = usize::from(inner.width).saturating_sub(prefix);
+    let shown = terrain.phases.len().min(room);
+    let recent = terrain.phases.iter().skip(terrain.phases.len() - shown);
+    let mut estimates = vec![Span::styled("est  ", DIM_STYLE)];
+    let mut truths = vec![Span::styled("true ", DIM_STYLE)];
+    let mut any_truth = false;
+    for decision in recent {
+        let letter = decision.estimate.letter().to_string();
+        estimates.push(Span::styled(
+            letter,
+            Style::new().fg(terrain_colour(decision.estimate)),
+        ));
+        match decision.ground_truth {
+            Some(class) => {
+                any_truth = true;
+                truths.push(Span::styled(
+                    class.letter().to_string(),
+                    Style::new().fg(terrain_colour(class)),
+                ));
+            }
+            None => truths.push(Span::styled("·", DIM_STYLE)),
+        }
+    }
+    let mut lines = vec![
+        estimate,
+        truth,
+        Line::from(Span::styled("per phase, newest right:", DIM_STYLE)),
+        Line::from(estimates),
+    ];
+    if any_truth {
+        lines.push(Line::from(truths));
+    }
+    if terrain.phases.is_empty() {
+        lines.truncate(3);
+        lines.push(Line::from(Span::styled("no decisions yet", DIM_STYLE)));
+    }
+    frame.render_widget(Paragraph::new(lines), inner);
+}
