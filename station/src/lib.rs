@@ -10,4 +10,5 @@ pub mod link_client;
 pub mod lockstep;
 pub mod pad;
 pub mod runtime;
+pub mod topics;
 pub mod ui;
