@@ -34,10 +34,11 @@ pub mod topic;
 pub use clock::{FIXED_EPOCH_UNIX_NS, LogClock, MonotonicClock, PublishTimeMapper, VirtualClock};
 pub use error::LogsError;
 pub use event::{LogEvent, LogLevel};
-// pub use reader::{
-//    LogIndex, LogInfo, RecordedMessage, RecoveryReport, StartupRecovery, check, cut, export, info,
-//    recover, recover_unfinished_in,
-// };
+pub use reader::{
+    CheckReport, CutReport, ExportFormat, LogIndex, LogInfo, RecordedMessage, RecoveryReport,
+    StartupRecovery, Window, check, cut, default_recovery_path, export, info, is_finished, recover,
+    recover_unfinished_in,
+};
 pub use recorder::{
     EVENTS_TOPIC, FinishHandle, FinishReport, MessageTime, Recorded, Recorder, RecorderAlert,
     RecorderOptions, RecorderStats, is_being_recorded,

@@ -123,6 +123,13 @@ pub fn unused_path(directory: &Path, name: &str) -> PathBuf {
         .unwrap_or(first)
 }
 
+/// `2026-12-12T11:05:40.123Z` for Unix nanoseconds.
+pub fn utc_string(unix_ns: u64) -> String {
+    let (year, month, day, hour, minute, second) = civil_time(unix_ns / 1_000_000_000);
+    let millis = unix_ns % 1_000_000_000 / 1_000_000;
+    format!("{year:04}-{month:02}-{day:02}T{hour:02}:{minute:02}:{second:02}.{millis:03}Z")
+}
+
 fn file_name_part(text: &str) -> String {
     let cleaned: String = text
         .chars()

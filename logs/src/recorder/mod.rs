@@ -156,6 +156,10 @@ impl Recorder {
 
     /// Record `message` with explicit times and sequence. Never blocks.
     pub fn try_record_at<T: Serialize>(&self, topic: &Topic<T>, message: &T, time: MessageTime) -> Recorded {
+        if self.shared.is_closing() {
+            Counters::add(&self.shared.counters.dropped_stopped);
+            return Recorded::Stopped;
+        }
         let Some(entry) = self.prepare(topic, message, time) else {
             return Recorded::Rejected;
         };
@@ -180,6 +184,10 @@ impl Recorder {
     /// Record `message`, waiting for queue space: for lockstep and batch runs, where a dropped message
     /// would make the log differ from the run. Never use it on the live control path.
     pub fn record_waiting<T: Serialize>(&self, topic: &Topic<T>, message: &T, time: MessageTime) -> Recorded {
+        if self.shared.is_closing() {
+            Counters::add(&self.shared.counters.dropped_stopped);
+            return Recorded::Stopped;
+        }
         let Some(entry) = self.prepare(topic, message, time) else {
             return Recorded::Rejected;
         };

@@ -72,6 +72,8 @@ pub(crate) struct Shared {
     pub(crate) counters: Counters,
     /// Set when a finish could not be queued (queue full): the thread checks it every message.
     pub(crate) finish_requested: AtomicBool,
+    /// Set by the thread when it has stopped (finished or failed), before its receiver goes away.
+    pub(crate) stopped: AtomicBool,
     /// Set when a key event could not be queued.
     pub(crate) sync_requested: AtomicBool,
     outcome: Mutex<Outcome>,
@@ -125,11 +127,17 @@ impl Shared {
         }
     }
 
+    /// Whether new messages can no longer be written.
+    pub(crate) fn is_closing(&self) -> bool {
+        self.finish_requested.load(Ordering::Relaxed) || self.stopped.load(Ordering::Acquire)
+    }
+
     pub(crate) fn alert(&self) -> Option<RecorderAlert> {
         self.lock_outcome().alert.clone()
     }
 
     pub(crate) fn set_result(&self, result: Result<FinishReport, RecorderAlert>) {
+        self.stopped.store(true, Ordering::Release);
         self.lock_outcome().result = Some(result);
         self.done.notify_all();
     }

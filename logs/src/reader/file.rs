@@ -1,0 +1,165 @@
+//! Random access to a finished MCAP file: its summary, and chunks and message indexes read on demand, so
+//! review and `logs info` never decompress what they do not need.
+
+use std::fs::File;
+use std::io::{Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+use mcap::records::{ChunkIndex, MessageHeader, MessageIndex, Record, op};
+use mcap::sans_io::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+use mcap::{McapError, Summary};
+
+use crate::error::LogsError;
+
+/// One message as stored, before its channel is looked up.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct RawRecord {
+    pub(crate) header: MessageHeader,
+    pub(crate) data: Vec<u8>,
+}
+
+/// An open, finished MCAP file.
+pub(crate) struct LogFile {
+    file: File,
+    pub(crate) path: PathBuf,
+    pub(crate) bytes: u64,
+    pub(crate) summary: Summary,
+}
+
+impl LogFile {
+    /// Open `path` and read its summary; [`LogsError::Unfinished`] if it has none.
+    pub(crate) fn open(path: &Path) -> Result<LogFile, LogsError> {
+        let mut file = File::open(path).map_err(|source| LogsError::io("open log", path, source))?;
+        let bytes = file
+            .metadata()
+            .map_err(|source| LogsError::io("stat log", path, source))?
+            .len();
+        let summary = read_summary(&mut file, bytes)
+            .ok()
+            .flatten()
+            .ok_or_else(|| LogsError::Unfinished {
+                path: path.to_path_buf(),
+            })?;
+        Ok(LogFile {
+            file,
+            path: path.to_path_buf(),
+            bytes,
+            summary,
+        })
+    }
+
+    fn read_range(&mut self, offset: u64, length: u64) -> Result<Vec<u8>, LogsError> {
+        let end = offset.checked_add(length).filter(|end| *end <= self.bytes);
+        let (Some(_), Ok(length)) = (end, usize::try_from(length)) else {
+            return Err(self.corrupt("index points past the end of the file"));
+        };
+        let mut buffer = vec![0_u8; length];
+        self.file
+            .seek(SeekFrom::Start(offset))
+            .and_then(|_| self.file.read_exact(&mut buffer))
+            .map_err(|source| LogsError::io("read log", &self.path, source))?;
+        Ok(buffer)
+    }
+
+    /// Every message record of one chunk, in file order.
+    pub(crate) fn chunk_messages(&mut self, index: &ChunkIndex) -> Result<Vec<RawRecord>, LogsError> {
+        let record = self.read_range(index.chunk_start_offset, index.chunk_length)?;
+        decode_chunk_record(&record).map_err(|source| LogsError::mcap("read chunk", &self.path, source))
+    }
+
+    /// The message index records that follow one chunk (log times per channel, no decompression).
+    pub(crate) fn message_indexes(&mut self, index: &ChunkIndex) -> Result<Vec<MessageIndex>, LogsError> {
+        let start = index.chunk_start_offset + index.chunk_length;
+        let buffer = self.read_range(start, index.message_index_length)?;
+        let mut indexes = Vec::new();
+        for record in mcap::read::LinearReader::sans_magic(&buffer) {
+            match record {
+                Ok(Record::MessageIndex(message_index)) => indexes.push(message_index),
+                Ok(_) => {}
+                Err(source) => return Err(LogsError::mcap("read message index", &self.path, source)),
+            }
+        }
+        Ok(indexes)
+    }
+
+    /// All metadata records, by name.
+    pub(crate) fn metadata(&mut self) -> Vec<mcap::records::Metadata> {
+        let indexes = self.summary.metadata_indexes.clone();
+        indexes
+            .iter()
+            .filter_map(|index| {
+                let buffer = self.read_range(index.offset, index.length).ok()?;
+                match mcap::read::LinearReader::sans_magic(&buffer).next()? {
+                    Ok(Record::Metadata(metadata)) => Some(metadata),
+                    _ => None,
+                }
+            })
+            .collect()
+    }
+
+    fn corrupt(&self, what: &str) -> LogsError {
+        LogsError::mcap(
+            "read",
+            &self.path,
+            McapError::Io(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                what.to_string(),
+            )),
+        )
+    }
+}
+
+/// The summary of a file, `Ok(None)` if it has none.
+pub(crate) fn read_summary(file: &mut File, bytes: u64) -> Result<Option<Summary>, McapError> {
+    let mut reader = SummaryReader::new_with_options(SummaryReaderOptions::default().with_file_size(bytes));
+    while let Some(event) = reader.next_event() {
+        match event? {
+            SummaryReadEvent::ReadRequest(need) => {
+                let read = file.read(reader.insert(need))?;
+                reader.notify_read(read);
+            }
+            SummaryReadEvent::SeekRequest(to) => {
+                let position = file.seek(to)?;
+                reader.notify_seeked(position);
+            }
+        }
+    }
+    Ok(reader.finish())
+}
+
+/// Whether `path` is a finished MCAP file (end magic and a readable summary).
+pub fn is_finished(path: &Path) -> bool {
+    let Ok(mut file) = File::open(path) else {
+        return false;
+    };
+    let Ok(metadata) = file.metadata() else {
+        return false;
+    };
+    matches!(read_summary(&mut file, metadata.len()), Ok(Some(_)))
+}
+
+/// Decode a whole chunk record (opcode and length included) into its messages.
+pub(crate) fn decode_chunk_record(record: &[u8]) -> Result<Vec<RawRecord>, McapError> {
+    let body = record.get(9..).ok_or(McapError::UnexpectedEof)?;
+    match mcap::parse_record(op::CHUNK, body)? {
+        Record::Chunk { header, data } => decode_chunk(header, &data),
+        _ => Err(McapError::BadIndex),
+    }
+}
+
+/// Decompress a chunk's records and keep the messages.
+pub(crate) fn decode_chunk(
+    header: mcap::records::ChunkHeader,
+    data: &[u8],
+) -> Result<Vec<RawRecord>, McapError> {
+    let mut messages = Vec::new();
+    for record in mcap::read::ChunkReader::new(header, data)? {
+        if let Record::Message { header, data } = record? {
+            messages.push(RawRecord {
+                header,
+                data: data.into_owned(),
+            });
+        }
+    }
+    Ok(messages)
+}

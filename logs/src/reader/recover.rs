@@ -1,0 +1,204 @@
+//! Recovery: turn a file a crash left without summary or footer into a valid, indexed, finished one, and
+//! say what was lost; and the start-up pass that finds such files from earlier sessions by itself.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::UNIX_EPOCH;
+
+use serde::Serialize;
+
+use super::file::is_finished;
+use super::rewrite::{Contents, write_finished};
+use super::scan::scan;
+use crate::clock::duration_ns;
+use crate::error::LogsError;
+use crate::recorder::is_being_recorded;
+
+/// What `recover` did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecoveryReport {
+    /// The damaged file.
+    pub input: PathBuf,
+    /// The finished copy.
+    pub output: PathBuf,
+    /// The input already had a summary (it is rewritten anyway).
+    pub input_was_finished: bool,
+    /// Messages in the copy.
+    pub messages_recovered: u64,
+    /// Messages per topic in the copy.
+    pub per_topic: BTreeMap<String, u64>,
+    /// Log time of the last recovered message, Unix ns (0 if none).
+    pub last_message_unix_ns: u64,
+    /// Bytes after the last complete record: the chunk that was open when the writer stopped.
+    pub bytes_lost: u64,
+    /// Why reading stopped.
+    pub stopped_by: Option<String>,
+    /// Last write to the input (its modification time) minus the last recovered message: roughly how much
+    /// recording time was lost, for live clocks.
+    pub estimated_seconds_lost: Option<f64>,
+    /// Size of the copy.
+    pub output_bytes: u64,
+}
+
+impl std::fmt::Display for RecoveryReport {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            formatter,
+            "recovered {} messages from {} into {} ({} bytes lost",
+            self.messages_recovered,
+            self.input.display(),
+            self.output.display(),
+            self.bytes_lost
+        )?;
+        if let Some(seconds) = self.estimated_seconds_lost {
+            write!(formatter, ", about {seconds:.2} s of recording")?;
+        }
+        write!(formatter, ")")?;
+        if let Some(reason) = &self.stopped_by {
+            write!(formatter, "; reading stopped: {reason}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Where `recover` writes when no output is given: `X.recovered.mcap` beside `X.mcap`.
+pub fn default_recovery_path(input: &Path) -> PathBuf {
+    let stem = input
+        .file_stem()
+        .map(|stem| stem.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "log".into());
+    input.with_file_name(format!("{stem}.recovered.mcap"))
+}
+
+/// Read every complete record of `input` and write a finished copy to `output`.
+pub fn recover(input: &Path, output: &Path) -> Result<RecoveryReport, LogsError> {
+    if input == output {
+        return Err(LogsError::io(
+            "recover onto itself",
+            output,
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, "choose another output"),
+        ));
+    }
+    let input_was_finished = is_finished(input);
+    let bytes = std::fs::read(input).map_err(|source| LogsError::io("read log", input, source))?;
+    let modified_unix_ns = std::fs::metadata(input)
+        .and_then(|metadata| metadata.modified())
+        .ok()
+        .and_then(|modified| modified.duration_since(UNIX_EPOCH).ok())
+        .map(duration_ns);
+    let log = scan(&bytes);
+    drop(bytes);
+    let output_bytes = write_finished(
+        output,
+        &Contents {
+            schemas: &log.schemas,
+            channels: &log.channels,
+            messages: &log.messages,
+            metadata: &log.metadata,
+            attachments: &log.attachments,
+        },
+    )?;
+    let mut per_topic = BTreeMap::new();
+    for message in &log.messages {
+        if let Some(channel) = log.channels.get(&message.header.channel_id) {
+            *per_topic.entry(channel.topic.clone()).or_insert(0) += 1;
+        }
+    }
+    let last_message_unix_ns = log
+        .messages
+        .iter()
+        .map(|message| message.header.log_time)
+        .max()
+        .unwrap_or(0);
+    let estimated_seconds_lost = match (input_was_finished, modified_unix_ns) {
+        (false, Some(modified)) if last_message_unix_ns > 0 && modified > last_message_unix_ns => {
+            Some((modified - last_message_unix_ns) as f64 / 1e9)
+        }
+        _ => None,
+    };
+    Ok(RecoveryReport {
+        input: input.to_path_buf(),
+        output: output.to_path_buf(),
+        input_was_finished,
+        messages_recovered: log.messages.len() as u64,
+        per_topic,
+        last_message_unix_ns,
+        bytes_lost: log.total_bytes - log.good_bytes,
+        stopped_by: if input_was_finished { None } else { log.stopped_by },
+        estimated_seconds_lost,
+        output_bytes,
+    })
+}
+
+/// What the start-up pass did, for the station to show.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct StartupRecovery {
+    /// Files recovered in place; each original is kept as `X.mcap.unfinished`.
+    pub recovered: Vec<RecoveryReport>,
+    /// Unfinished files another process is still recording: left alone.
+    pub in_use: Vec<PathBuf>,
+    /// Files that could not be recovered, with the reason.
+    pub failed: Vec<(PathBuf, String)>,
+}
+
+impl std::fmt::Display for StartupRecovery {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.recovered.is_empty() && self.failed.is_empty() {
+            return write!(formatter, "no unfinished logs");
+        }
+        for report in &self.recovered {
+            writeln!(formatter, "{report}")?;
+        }
+        for (path, reason) in &self.failed {
+            writeln!(formatter, "could not recover {}: {reason}", path.display())?;
+        }
+        Ok(())
+    }
+}
+
+/// Find unfinished `*.mcap` files in `directory` (not recursively) and recover each in place: the finished
+/// copy takes the original name and the original is kept as `X.mcap.unfinished`, so the next start-up does
+/// not see it again. Files being recorded right now are skipped. A missing directory is not an error.
+pub fn recover_unfinished_in(directory: &Path) -> Result<StartupRecovery, LogsError> {
+    let mut outcome = StartupRecovery::default();
+    let entries = match std::fs::read_dir(directory) {
+        Ok(entries) => entries,
+        Err(error) if error.kind() == std::io::ErrorKind::NotFound => return Ok(outcome),
+        Err(source) => return Err(LogsError::io("list log directory", directory, source)),
+    };
+    let mut candidates: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .map(|entry| entry.path())
+        .filter(|path| path.extension().is_some_and(|extension| extension == "mcap"))
+        .filter(|path| path.is_file())
+        .collect();
+    candidates.sort();
+    for path in candidates {
+        if is_finished(&path) {
+            continue;
+        }
+        if is_being_recorded(&path) {
+            outcome.in_use.push(path);
+            continue;
+        }
+        match recover_in_place(&path) {
+            Ok(report) => outcome.recovered.push(report),
+            Err(error) => outcome.failed.push((path, error.to_string())),
+        }
+    }
+    Ok(outcome)
+}
+
+fn recover_in_place(path: &Path) -> Result<RecoveryReport, LogsError> {
+    let mut kept = path.as_os_str().to_os_string();
+    kept.push(".unfinished");
+    let kept = PathBuf::from(kept);
+    let temporary = path.with_extension("recovering.mcap");
+    let mut report = recover(path, &temporary)?;
+    std::fs::rename(path, &kept).map_err(|source| LogsError::io("keep unfinished original", path, source))?;
+    std::fs::rename(&temporary, path)
+        .map_err(|source| LogsError::io("move recovered file into place", path, source))?;
+    report.input = kept;
+    report.output = path.to_path_buf();
+    Ok(report)
+}
