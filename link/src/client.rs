@@ -1,0 +1,483 @@
+//! The station's side of the link: connect to a pinned agent, handshake, heartbeat at 10 Hz, keep the
+//! latest sensor frame and the health statistics available without blocking, send commands and await
+//! their replies, send datagrams, and reconnect with backoff when the connection ends.
+//!
+//! A version or schema mismatch leaves the link in [`ControlState::TelemetryOnly`]: frames still arrive,
+//! but [`StationLink::command`] and corrections are refused here, before anything is sent.
+
+use std::collections::HashMap;
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use protocol::{
+    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, Hello, Reply, SensorFrame,
+    StationDatagram, StationMessage,
+};
+use tokio::sync::{broadcast, mpsc, oneshot, watch};
+
+use crate::backoff::Backoff;
+use crate::channel::{MessageReader, MessageWriter, receive_datagram, send_datagram};
+use crate::counters::{DropCounters, DropCounts};
+use crate::error::LinkError;
+use crate::health::{HealthSnapshot, LinkHealth};
+use crate::identity::Identity;
+use crate::transport;
+use crate::trust::TrustStore;
+
+/// How the station link is set up.
+#[derive(Debug, Clone)]
+pub struct ClientSettings {
+    /// The agent's address.
+    pub agent: SocketAddr,
+    /// The station's identity.
+    pub identity: Identity,
+    /// The agents the station trusts.
+    pub trust: TrustStore,
+    /// The station's `Hello`.
+    pub hello: Hello,
+    /// Heartbeat period (10 Hz).
+    pub heartbeat_interval: Duration,
+    /// How long a command waits for its reply.
+    pub command_timeout: Duration,
+    /// Reconnection delays.
+    pub backoff: Backoff,
+}
+
+impl ClientSettings {
+    /// The usual settings for `agent`.
+    pub fn new(agent: SocketAddr, identity: Identity, trust: TrustStore, hello: Hello) -> Self {
+        ClientSettings {
+            agent,
+            identity,
+            trust,
+            hello,
+            heartbeat_interval: Duration::from_millis(100),
+            command_timeout: Duration::from_secs(1),
+            backoff: Backoff::default(),
+        }
+    }
+}
+
+/// Whether this station may control the agent.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum ControlState {
+    /// Not connected, or the handshake has not finished.
+    #[default]
+    NotConnected,
+    /// The handshake agreed.
+    Allowed,
+    /// The handshake disagreed: telemetry only, for this reason.
+    TelemetryOnly(String),
+}
+
+/// Everything the operator wants to know about the link.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LinkStatistics {
+    /// Round trip, loss, rate, staleness, clock offset.
+    pub health: HealthSnapshot,
+    /// Inputs dropped on this link, by category.
+    pub drops: DropCounts,
+    /// Whether a QUIC connection is open.
+    pub connected: bool,
+    /// Connections made since start (the first included).
+    pub connections: u64,
+    /// Heartbeats sent.
+    pub heartbeats_sent: u64,
+    /// Control permission.
+    pub control: ControlState,
+    /// The last connection error, for the operator.
+    pub last_error: Option<String>,
+}
+
+struct Live {
+    connection: quinn::Connection,
+    commands: mpsc::UnboundedSender<CommandEnvelope>,
+}
+
+struct Shared {
+    started: Instant,
+    health: Mutex<LinkHealth>,
+    frames: watch::Sender<Option<SensorFrame>>,
+    events: broadcast::Sender<AgentEvent>,
+    live: Mutex<Option<Live>>,
+    control: Mutex<ControlState>,
+    counters: Arc<DropCounters>,
+    pending: Mutex<HashMap<u64, oneshot::Sender<Reply>>>,
+    next_id: AtomicU64,
+    connections: AtomicU64,
+    heartbeats_sent: AtomicU64,
+    last_error: Mutex<Option<String>>,
+    stopping: AtomicBool,
+}
+
+impl Shared {
+    fn now(&self) -> Duration {
+        self.started.elapsed()
+    }
+
+    fn set_control(&self, state: ControlState) {
+        if let Ok(mut control) = self.control.lock() {
+            *control = state;
+        }
+    }
+
+    fn set_error(&self, error: &LinkError) {
+        if let Ok(mut last) = self.last_error.lock() {
+            *last = Some(error.to_string());
+        }
+    }
+}
+
+/// A running station link. Dropping it stops the connection task.
+pub struct StationLink {
+    shared: Arc<Shared>,
+    task: tokio::task::JoinHandle<()>,
+    command_timeout: Duration,
+}
+
+impl std::fmt::Debug for StationLink {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("StationLink")
+            .field("statistics", &self.statistics())
+            .finish()
+    }
+}
+
+impl Drop for StationLink {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+impl StationLink {
+    /// Start connecting to the agent on `runtime`; returns at once.
+    pub fn start(settings: ClientSettings, runtime: &tokio::runtime::Handle) -> Result<Self, LinkError> {
+        let counters = Arc::new(DropCounters::default());
+        let config = transport::client_config(&settings.identity, settings.trust.clone(), &counters)?;
+        let endpoint = {
+            let _guard = runtime.enter();
+            let mut endpoint = transport::client_endpoint(settings.agent)?;
+            endpoint.set_default_client_config(config);
+            endpoint
+        };
+        let shared = Arc::new(Shared {
+            started: Instant::now(),
+            health: Mutex::new(LinkHealth::default()),
+            frames: watch::channel(None).0,
+            events: broadcast::channel(256).0,
+            live: Mutex::new(None),
+            control: Mutex::new(ControlState::NotConnected),
+            counters,
+            pending: Mutex::new(HashMap::new()),
+            next_id: AtomicU64::new(1),
+            connections: AtomicU64::new(0),
+            heartbeats_sent: AtomicU64::new(0),
+            last_error: Mutex::new(None),
+            stopping: AtomicBool::new(false),
+        });
+        let command_timeout = settings.command_timeout;
+        let task = runtime.spawn(run(endpoint, settings, Arc::clone(&shared)));
+        Ok(StationLink {
+            shared,
+            task,
+            command_timeout,
+        })
+    }
+
+    /// The newest sensor frame, if any has arrived. Never blocks.
+    pub fn latest_frame(&self) -> Option<SensorFrame> {
+        *self.shared.frames.borrow()
+    }
+
+    /// A receiver that wakes on every new frame.
+    pub fn subscribe_frames(&self) -> watch::Receiver<Option<SensorFrame>> {
+        self.shared.frames.subscribe()
+    }
+
+    /// A receiver of the agent's events.
+    pub fn subscribe_events(&self) -> broadcast::Receiver<AgentEvent> {
+        self.shared.events.subscribe()
+    }
+
+    /// Whether this station may control the agent.
+    pub fn control(&self) -> ControlState {
+        self.shared
+            .control
+            .lock()
+            .map(|control| control.clone())
+            .unwrap_or_default()
+    }
+
+    /// A statistics snapshot. Never blocks for long (a few short locks).
+    pub fn statistics(&self) -> LinkStatistics {
+        let now = self.shared.now();
+        LinkStatistics {
+            health: self
+                .shared
+                .health
+                .lock()
+                .map(|health| health.snapshot(now))
+                .unwrap_or_default(),
+            drops: self.shared.counters.snapshot(),
+            connected: self.shared.live.lock().is_ok_and(|live| live.is_some()),
+            connections: self.shared.connections.load(Ordering::Relaxed),
+            heartbeats_sent: self.shared.heartbeats_sent.load(Ordering::Relaxed),
+            control: self.control(),
+            last_error: self.shared.last_error.lock().ok().and_then(|error| error.clone()),
+        }
+    }
+
+    /// Send `command` and wait for the agent's reply.
+    pub async fn command(&self, command: Command) -> Result<Reply, LinkError> {
+        let (sender, receiver) = oneshot::channel();
+        let id = self.shared.next_id.fetch_add(1, Ordering::Relaxed);
+        self.ensure_control()?;
+        {
+            let live = self.shared.live.lock().map_err(|_| LinkError::NotConnected)?;
+            let live = live.as_ref().ok_or(LinkError::NotConnected)?;
+            if let Ok(mut pending) = self.shared.pending.lock() {
+                pending.insert(id, sender);
+            }
+            live.commands
+                .send(CommandEnvelope { id, command })
+                .map_err(|_| LinkError::NotConnected)?;
+        }
+        let timeout_ms = u64::try_from(self.command_timeout.as_millis()).unwrap_or(u64::MAX);
+        let result = tokio::time::timeout(self.command_timeout, receiver).await;
+        if let Ok(mut pending) = self.shared.pending.lock() {
+            pending.remove(&id);
+        }
+        match result {
+            Ok(Ok(reply)) => Ok(reply),
+            Ok(Err(_)) => Err(LinkError::NotConnected),
+            Err(_) => Err(LinkError::Timeout { id, timeout_ms }),
+        }
+    }
+
+    /// Send a datagram (a correction). Heartbeats are the link's own business and are sent at 10 Hz
+    /// regardless; a heartbeat passed here is sent as well, harmlessly.
+    pub fn send_datagram(&self, datagram: &StationDatagram) -> Result<(), LinkError> {
+        if matches!(datagram, StationDatagram::Correction { .. }) {
+            self.ensure_control()?;
+        }
+        let live = self.shared.live.lock().map_err(|_| LinkError::NotConnected)?;
+        let live = live.as_ref().ok_or(LinkError::NotConnected)?;
+        send_datagram(&live.connection, datagram, &mut Vec::new())
+    }
+
+    fn ensure_control(&self) -> Result<(), LinkError> {
+        match self.control() {
+            ControlState::Allowed => Ok(()),
+            ControlState::NotConnected => Err(LinkError::NotConnected),
+            ControlState::TelemetryOnly(reason) => {
+                self.shared.counters.refused_control();
+                Err(LinkError::ControlRefused { reason })
+            }
+        }
+    }
+
+    /// Stop: close the connection and end the task.
+    pub fn shutdown(&self) {
+        self.shared.stopping.store(true, Ordering::Relaxed);
+        if let Ok(live) = self.shared.live.lock()
+            && let Some(live) = live.as_ref()
+        {
+            live.connection.close(0u32.into(), b"station stopping");
+        }
+        self.task.abort();
+    }
+}
+
+async fn run(endpoint: quinn::Endpoint, settings: ClientSettings, shared: Arc<Shared>) {
+    let mut backoff = settings.backoff.clone();
+    while !shared.stopping.load(Ordering::Relaxed) {
+        match session(&endpoint, &settings, &shared, &mut backoff).await {
+            Ok(()) => {}
+            Err(error) => shared.set_error(&error),
+        }
+        if let Ok(mut live) = shared.live.lock() {
+            *live = None;
+        }
+        shared.set_control(ControlState::NotConnected);
+        if let Ok(mut pending) = shared.pending.lock() {
+            pending.clear();
+        }
+        tokio::time::sleep(backoff.next_delay()).await;
+    }
+}
+
+async fn session(
+    endpoint: &quinn::Endpoint,
+    settings: &ClientSettings,
+    shared: &Arc<Shared>,
+    backoff: &mut Backoff,
+) -> Result<(), LinkError> {
+    let address = settings.agent;
+    let connect_error = |reason: String| LinkError::Connect { address, reason };
+    let connecting = endpoint
+        .connect(address, transport::SERVER_NAME)
+        .map_err(|e| connect_error(e.to_string()))?;
+    let connection = connecting.await.map_err(|e| connect_error(e.to_string()))?;
+    backoff.reset();
+    shared.connections.fetch_add(1, Ordering::Relaxed);
+    let (send, receive) = connection
+        .open_bi()
+        .await
+        .map_err(|e| LinkError::Connection(format!("opening the command stream: {e}")))?;
+    let mut writer = MessageWriter::<StationMessage>::new(send);
+    let mut reader = MessageReader::<AgentMessage>::new(receive, Arc::clone(&shared.counters));
+    writer
+        .send(&StationMessage::Hello(settings.hello.clone()))
+        .await?;
+    let agent_hello = tokio::time::timeout(Duration::from_secs(2), async {
+        loop {
+            match reader.next().await? {
+                Some(AgentMessage::Hello(hello)) => return Ok(hello),
+                Some(_) => continue,
+                None => return Err(LinkError::Handshake("the agent closed the stream".into())),
+            }
+        }
+    })
+    .await
+    .map_err(|_| LinkError::Handshake("no Hello from the agent within 2 s".into()))??;
+    let control = match compare(&settings.hello, &agent_hello) {
+        None => ControlState::Allowed,
+        Some(reason) => ControlState::TelemetryOnly(reason),
+    };
+    if let Ok(mut health) = shared.health.lock() {
+        health.reconnected();
+    }
+    let (commands, mut outgoing) = mpsc::unbounded_channel::<CommandEnvelope>();
+    if let Ok(mut live) = shared.live.lock() {
+        *live = Some(Live {
+            connection: connection.clone(),
+            commands,
+        });
+    }
+    shared.set_control(control);
+
+    let heartbeat = tokio::spawn(heartbeats(
+        connection.clone(),
+        Arc::clone(shared),
+        settings.heartbeat_interval,
+    ));
+    let datagrams = tokio::spawn(datagrams(connection.clone(), Arc::clone(shared)));
+    let replies = tokio::spawn(replies(reader, Arc::clone(shared)));
+    let commands = tokio::spawn(async move {
+        while let Some(envelope) = outgoing.recv().await {
+            if writer.send(&StationMessage::Command(envelope)).await.is_err() {
+                break;
+            }
+        }
+    });
+    let reason = connection.closed().await;
+    for task in [heartbeat, datagrams, replies, commands] {
+        task.abort();
+    }
+    Err(LinkError::Connection(reason.to_string()))
+}
+
+fn compare(ours: &Hello, theirs: &Hello) -> Option<String> {
+    if ours.protocol_version != theirs.protocol_version {
+        return Some(format!(
+            "agent speaks protocol version {}, this station {}",
+            theirs.protocol_version, ours.protocol_version
+        ));
+    }
+    if ours.schema_hash != theirs.schema_hash {
+        let short = |hash: &str| hash.chars().take(12).collect::<String>();
+        return Some(format!(
+            "agent message schema {} differs from this station's {} ({})",
+            short(&theirs.schema_hash),
+            short(&ours.schema_hash),
+            theirs.software
+        ));
+    }
+    None
+}
+
+async fn heartbeats(connection: quinn::Connection, shared: Arc<Shared>, interval: Duration) {
+    let mut ticker = tokio::time::interval(interval);
+    ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    let mut buffer = Vec::new();
+    let mut sequence = 0u64;
+    loop {
+        ticker.tick().await;
+        sequence += 1;
+        let station_time_ns = u64::try_from(shared.now().as_nanos()).unwrap_or(u64::MAX);
+        let heartbeat = StationDatagram::Heartbeat {
+            sequence,
+            station_time_ns,
+        };
+        if send_datagram(&connection, &heartbeat, &mut buffer).is_ok() {
+            shared.heartbeats_sent.fetch_add(1, Ordering::Relaxed);
+            if let Ok(mut health) = shared.health.lock() {
+                health.heartbeat_sent();
+            }
+        }
+    }
+}
+
+async fn datagrams(connection: quinn::Connection, shared: Arc<Shared>) {
+    let mut last_sequence: Option<u64> = None;
+    while let Ok(datagram) = receive_datagram::<AgentDatagram>(&connection, &shared.counters).await {
+        let now = shared.now();
+        match datagram {
+            AgentDatagram::Sensors(frame) => {
+                // Latest value wins: an older frame arriving late is counted, not shown.
+                if last_sequence.is_some_and(|last| frame.sequence <= last) {
+                    shared.counters.replayed();
+                    continue;
+                }
+                last_sequence = Some(frame.sequence);
+                if let Ok(mut health) = shared.health.lock() {
+                    health.frame(now, frame.sequence);
+                }
+                shared.frames.send_replace(Some(frame));
+            }
+            AgentDatagram::HeartbeatEcho {
+                station_time_ns,
+                robot_time_ns,
+                ..
+            } => {
+                if let Ok(mut health) = shared.health.lock() {
+                    health.echo(
+                        now,
+                        Duration::from_nanos(station_time_ns),
+                        Duration::from_nanos(robot_time_ns),
+                    );
+                }
+            }
+        }
+    }
+}
+
+async fn replies(mut reader: MessageReader<AgentMessage>, shared: Arc<Shared>) {
+    while let Ok(Some(message)) = reader.next().await {
+        match message {
+            AgentMessage::Reply(reply) => {
+                let id = match &reply {
+                    Reply::Ack { id } | Reply::Nack { id, .. } => *id,
+                };
+                let waiting = shared
+                    .pending
+                    .lock()
+                    .ok()
+                    .and_then(|mut pending| pending.remove(&id));
+                match waiting {
+                    Some(sender) => {
+                        let _ = sender.send(reply);
+                    }
+                    None => shared.counters.replayed(),
+                }
+            }
+            AgentMessage::Event(event) => {
+                let _ = shared.events.send(event);
+            }
+            AgentMessage::Hello(_) => {}
+        }
+    }
+}
