@@ -10,5 +10,6 @@ pub mod link_client;
 pub mod lockstep;
 pub mod pad;
 pub mod runtime;
+pub mod setup;
 pub mod topics;
 pub mod ui;

@@ -1,8 +1,15 @@
 //! `station run`: a headless session, lockstep by default.
 
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, SystemTime};
+
 use clap::Args;
 
 use super::{CommandResult, not_available};
+use crate::lockstep::walk::{NoCorrection, run_walk};
+use crate::lockstep::{LockstepConfig, LockstepRecorder};
+use crate::setup::{WalkChoice, station_config};
 
 /// Arguments of `station run`.
 #[derive(Debug, Args)]
@@ -22,12 +29,73 @@ pub struct RunArgs {
     /// Use the real-time loopback link instead of lockstep.
     #[arg(long)]
     pub realtime: bool,
+    /// Record to this MCAP file instead of the default log directory.
+    #[arg(long, value_name = "PATH")]
+    pub record: Option<PathBuf>,
+    /// Do not record.
+    #[arg(long, conflicts_with = "record")]
+    pub no_record: bool,
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,
 }
 
 /// Run `station run`.
-pub fn run(_args: RunArgs) -> CommandResult {
-    not_available("run")
+pub fn run(args: RunArgs) -> CommandResult {
+    if args.realtime {
+        return not_available("run --realtime");
+    }
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(format!(
+            "--duration {} must be a positive number of seconds",
+            args.duration
+        )
+        .into());
+    }
+    let walk = WalkChoice::parse(&args.walk)?;
+    let course = sim::Course::parse(&args.terrain)?;
+    let sim = sim::SimConfig {
+        course,
+        seed: args.seed,
+        ..sim::SimConfig::default()
+    };
+    let config = LockstepConfig {
+        sim,
+        executor: Default::default(),
+        station: station_config(&walk)?,
+    };
+    let recorder = if args.no_record {
+        None
+    } else {
+        let session = logs::SessionInfo::new("lockstep", "sim").with_seed(args.seed);
+        let path = match args.record {
+            Some(path) => path,
+            None => logs::default_log_path(&session, SystemTime::now())?,
+        };
+        Some(LockstepRecorder::create(&path, &session)?)
+    };
+    let summary = run_walk(
+        config,
+        Duration::from_secs_f64(args.duration),
+        recorder,
+        &mut NoCorrection,
+    )?;
+    if args.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        println!(
+            "walked {:.2} m in {:.1} s{}; {} gait switches; log {}",
+            summary.distance_m,
+            summary.duration_s,
+            summary
+                .fall_time_s
+                .map_or(String::new(), |t| format!(", fell at {t:.1} s")),
+            summary.gait_switches,
+            summary
+                .log
+                .as_ref()
+                .map_or("not recorded".into(), |p| p.display().to_string()),
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -7,6 +7,7 @@
 //! delivered before the next cycle.
 
 mod record;
+pub mod walk;
 
 use std::time::Duration;
 
@@ -119,7 +120,12 @@ impl Lockstep {
         self.frame = cycle.frame;
         self.agent_events.clear();
         self.agent_events.extend(cycle.events);
-        let tick = Tick { time: self.now, sensors: Some(&self.frame), demonstration, events };
+        let tick = Tick {
+            time: self.now,
+            sensors: Some(&self.frame),
+            demonstration,
+            events,
+        };
         self.station.step(&tick, &mut self.output);
         self.deliver();
         self.now += CYCLE;
@@ -137,9 +143,15 @@ impl Lockstep {
         self.replies.clear();
         // Cloned, not drained: the commands stay in the output for the log.
         for command in self.output.commands.iter().cloned() {
-            let envelope = CommandEnvelope { id: self.next_command_id, command };
+            let envelope = CommandEnvelope {
+                id: self.next_command_id,
+                command,
+            };
             self.next_command_id += 1;
-            match self.executor.handle_message(self.now, StationMessage::Command(envelope)) {
+            match self
+                .executor
+                .handle_message(self.now, StationMessage::Command(envelope))
+            {
                 AgentMessage::Reply(reply) => self.replies.push(reply),
                 AgentMessage::Event(event) => self.agent_events.push(event),
                 AgentMessage::Hello(_) => {}

@@ -11,7 +11,9 @@ use sim::{GroundTruth, SegmentKind};
 use control::station::OperatorEvent;
 
 use super::CycleReport;
-use crate::topics::{GaitSwitchRecord, GroundTruthRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics};
+use crate::topics::{
+    GaitSwitchRecord, GroundTruthRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics,
+};
 
 /// The terrain label of a course segment kind.
 pub fn terrain_label(kind: SegmentKind) -> TerrainLabel {
@@ -51,7 +53,12 @@ impl LockstepRecorder {
     pub fn create(path: &Path, session: &SessionInfo) -> Result<LockstepRecorder, LogsError> {
         let clock = VirtualClock::starting_at(FIXED_EPOCH_UNIX_NS);
         let recorder = Recorder::create(path, session, RecorderOptions::default(), clock.clone())?;
-        Ok(LockstepRecorder { recorder, clock, topics: Topics::default(), rejected: 0 })
+        Ok(LockstepRecorder {
+            recorder,
+            clock,
+            topics: Topics::default(),
+            rejected: 0,
+        })
     }
 
     /// Messages that could not be recorded (serialisation failures or a stopped recorder).
@@ -78,8 +85,14 @@ impl LockstepRecorder {
         let plain = MessageTime::at(now);
         let topics = self.topics.clone();
         let mut outcomes = [Recorded::Queued; 4];
-        outcomes[0] = self.recorder.record_waiting(&topics.sensors, report.frame, stamped);
-        outcomes[1] = self.recorder.record_waiting(&topics.ground_truth, &truth_record(&report.truth, sequence), stamped);
+        outcomes[0] = self
+            .recorder
+            .record_waiting(&topics.sensors, report.frame, stamped);
+        outcomes[1] = self.recorder.record_waiting(
+            &topics.ground_truth,
+            &truth_record(&report.truth, sequence),
+            stamped,
+        );
         let input = StepInputRecord {
             time_ns: step_time,
             sensor_sequence: Some(sequence),
@@ -97,9 +110,14 @@ impl LockstepRecorder {
             gait_switch: output
                 .telemetry
                 .gait_switch
-                .map(|(gait, reason)| GaitSwitchRecord { gait, reason: reason.to_owned() }),
+                .map(|(gait, reason)| GaitSwitchRecord {
+                    gait,
+                    reason: reason.to_owned(),
+                }),
         };
-        outcomes[3] = self.recorder.record_waiting(&topics.outputs, &output_record, plain);
+        outcomes[3] = self
+            .recorder
+            .record_waiting(&topics.outputs, &output_record, plain);
         for reply in report.replies {
             self.count(self.recorder.record_waiting(&topics.replies, reply, plain));
         }

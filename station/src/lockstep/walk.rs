@@ -1,0 +1,103 @@
+//! A scripted lockstep walk: arm, stand up, walk until a fall or the time limit, optionally recording —
+//! the common core of `station run`, `collect`, `trial` and `demonstrate`.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use control::station::OperatorEvent;
+use protocol::{GaitTag, HipCorrection};
+use serde::Serialize;
+
+use super::{Lockstep, LockstepConfig, LockstepRecorder};
+
+/// When the scripted operator asks to walk: after arming, the agent stands up over 1.5 s first.
+pub const WALK_AFTER: Duration = Duration::from_secs(2);
+
+/// How a scripted walk ends and what it measured. Field names are relied on by scripts (`--json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WalkSummary {
+    /// Simulated seconds run.
+    pub duration_s: f64,
+    /// Distance along the course from ground truth, m (from the start of the walk).
+    pub distance_m: f64,
+    /// Whether the robot fell.
+    pub fell: bool,
+    /// Simulated time of the fall, s.
+    pub fall_time_s: Option<f64>,
+    /// Gait switches the station decided.
+    pub gait_switches: u32,
+    /// The gait at the end.
+    pub final_gait: GaitTag,
+    /// The MCAP log, when recorded.
+    pub log: Option<PathBuf>,
+    /// The seed.
+    pub seed: u64,
+}
+
+/// Something that corrects the walk each cycle (the scripted demonstrator, a test double).
+pub trait Corrector {
+    /// The correction for this cycle, given the frame the station just received.
+    fn correction(&mut self, frame: &protocol::SensorFrame) -> Option<HipCorrection>;
+}
+
+/// Nobody corrects.
+pub struct NoCorrection;
+
+impl Corrector for NoCorrection {
+    fn correction(&mut self, _frame: &protocol::SensorFrame) -> Option<HipCorrection> {
+        None
+    }
+}
+
+/// Run a scripted walk for `duration` of simulated time.
+pub fn run_walk(
+    config: LockstepConfig,
+    duration: Duration,
+    mut recorder: Option<LockstepRecorder>,
+    corrector: &mut dyn Corrector,
+) -> Result<WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
+    let seed = config.sim.seed;
+    let mut lockstep = Lockstep::new(config)?;
+    let mut start_distance = None;
+    let mut last_distance = 0.0;
+    let (mut fall_time, mut switches) = (None, 0u32);
+    let mut demonstration = None;
+    while lockstep.now() < duration {
+        let now = lockstep.now();
+        let events: &[OperatorEvent] = if now.is_zero() {
+            &[OperatorEvent::Arm]
+        } else if now == WALK_AFTER {
+            &[OperatorEvent::Walk]
+        } else {
+            &[]
+        };
+        let report = lockstep.cycle(events, demonstration);
+        if report.output.telemetry.gait_switch.is_some() {
+            switches += 1;
+        }
+        if now >= WALK_AFTER {
+            let start = *start_distance.get_or_insert(report.truth.distance);
+            last_distance = report.truth.distance - start;
+        }
+        if let Some(recorder) = recorder.as_mut() {
+            recorder.record(&report, events, demonstration);
+        }
+        let fell = report.truth.fallen;
+        demonstration = corrector.correction(report.frame);
+        if fell {
+            fall_time = Some(now.as_secs_f64());
+            break;
+        }
+    }
+    let log = recorder.map(LockstepRecorder::finish).transpose()?;
+    Ok(WalkSummary {
+        duration_s: lockstep.now().as_secs_f64(),
+        distance_m: last_distance,
+        fell: fall_time.is_some(),
+        fall_time_s: fall_time,
+        gait_switches: switches,
+        final_gait: lockstep.station().gait(),
+        log,
+        seed,
+    })
+}
