@@ -1,0 +1,385 @@
+//! Building the rigid-body NAO in a rapier world and reading and driving its 12 leg joints.
+//!
+//! The robot is one reduced-coordinate multibody rooted at the torso: 13 links (torso with the head and
+//! arms fixed to it, and six links per leg), so joint angles are exact coordinates that never drift apart
+//! and the start pose is written straight into them (no spawn above the ground, no landing jolt). Motors
+//! are rapier's force-based model; only the robot-to-ground pairs collide.
+
+use protocol::limits::JOINT_LIMITS;
+use rapier3d::prelude::*;
+
+use crate::course::Profile;
+use crate::nao::{self, LinkInertia};
+
+/// Collision group of every robot collider.
+const ROBOT_GROUP: Group = Group::GROUP_1;
+/// Collision group of the ground.
+const GROUND_GROUP: Group = Group::GROUP_2;
+/// Half the width of the ground across the walking direction, m: wide enough for any heading drift.
+const GROUND_HALF_WIDTH: f32 = 50.0;
+/// Depth of the ground solids below their surface, m.
+const GROUND_DEPTH: f32 = 1.0;
+
+/// Which leg joint, in the order of the chain from torso to foot.
+pub const LEG_JOINT_COUNT: usize = 6;
+
+/// Handles of one leg.
+#[derive(Debug, Clone, Copy)]
+pub struct LegHandles {
+    /// Pelvis, hip, thigh, tibia, ankle, foot.
+    pub bodies: [RigidBodyHandle; LEG_JOINT_COUNT],
+    /// Multibody link index of each joint's child (same order).
+    pub links: [usize; LEG_JOINT_COUNT],
+    /// The foot's collision box.
+    pub foot_collider: ColliderHandle,
+}
+
+/// Handles of the whole robot.
+#[derive(Debug, Clone, Copy)]
+pub struct RobotHandles {
+    /// The torso (root of the multibody).
+    pub torso: RigidBodyHandle,
+    /// Any joint of the multibody, to reach it.
+    pub multibody_joint: MultibodyJointHandle,
+    /// Left then right.
+    pub legs: [LegHandles; 2],
+}
+
+/// Position, rate and motor command of one leg joint.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct JointState {
+    /// rad.
+    pub angle: f32,
+    /// rad/s.
+    pub rate: f32,
+}
+
+/// A motor command for one joint for one physics step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MotorCommand {
+    /// Target angle, rad.
+    pub target: f32,
+    /// Target rate, rad/s.
+    pub rate: f32,
+    /// N·m/rad.
+    pub stiffness: f32,
+    /// N·m·s/rad.
+    pub damping: f32,
+    /// N·m.
+    pub torque_limit: f32,
+}
+
+fn mass_properties(link: &LinkInertia) -> MassProperties {
+    let [ixx, iyy, izz, ixy, ixz, iyz] = link.inertia;
+    let matrix = Matrix::from_cols(
+        Vector::new(ixx, ixy, ixz),
+        Vector::new(ixy, iyy, iyz),
+        Vector::new(ixz, iyz, izz),
+    );
+    MassProperties::with_inertia_matrix(link.centre_of_mass, link.mass, matrix)
+}
+
+fn robot_collider(shape: ColliderBuilder, friction: f32) -> ColliderBuilder {
+    shape
+        .density(0.0)
+        .friction(friction)
+        .restitution(0.0)
+        .collision_groups(InteractionGroups::new(
+            ROBOT_GROUP,
+            GROUND_GROUP,
+            InteractionTestMode::And,
+        ))
+}
+
+/// Add the ground of `profile` as fixed convex solids sharing their vertical end faces. Neighbouring
+/// pieces of equal slope become one solid, so a single-slope course has no seam a foot could catch on.
+pub fn build_ground(world: &mut PhysicsWorld, profile: &Profile, friction: f32) {
+    let mut merged: Vec<(f32, f32, f32, f32)> = Vec::new();
+    for piece in profile.pieces() {
+        let (x0, x1) = (piece.start_x as f32, piece.end_x as f32);
+        let (z0, z1) = (piece.start_z as f32, piece.end_z() as f32);
+        match merged.last_mut() {
+            Some(last) if ((last.3 - last.2) / (last.1 - last.0) - (z1 - z0) / (x1 - x0)).abs() < 1e-6 => {
+                last.1 = x1;
+                last.3 = z1;
+            }
+            _ => merged.push((x0, x1, z0, z1)),
+        }
+    }
+    for (x0, x1, z0, z1) in merged {
+        let bottom = z0.min(z1) - GROUND_DEPTH;
+        let mut points = Vec::with_capacity(8);
+        for y in [-GROUND_HALF_WIDTH, GROUND_HALF_WIDTH] {
+            points.extend([
+                Vector::new(x0, y, z0),
+                Vector::new(x1, y, z1),
+                Vector::new(x0, y, bottom),
+                Vector::new(x1, y, bottom),
+            ]);
+        }
+        if let Some(builder) = ColliderBuilder::convex_hull(&points) {
+            let collider =
+                builder
+                    .friction(friction)
+                    .restitution(0.0)
+                    .collision_groups(InteractionGroups::new(
+                        GROUND_GROUP,
+                        ROBOT_GROUP,
+                        InteractionTestMode::And,
+                    ));
+            world.insert_collider(collider, None);
+        }
+    }
+}
+
+fn leg_joint_axis(index: usize, side_sign: f32) -> Vector {
+    let half = std::f32::consts::FRAC_1_SQRT_2;
+    match index {
+        // HipYawPitch turns about an axis 45° between y and z (the left and right axes mirror).
+        0 => Vector::new(0.0, half, -half * side_sign),
+        1 | 5 => Vector::X,
+        _ => Vector::Y,
+    }
+}
+
+fn leg_joint_anchor(index: usize, side_sign: f32) -> Vector {
+    match index {
+        0 => Vector::new(0.0, nao::HIP_OFFSET_Y * side_sign, -nao::HIP_OFFSET_Z),
+        3 => Vector::new(0.0, 0.0, -nao::THIGH_LENGTH),
+        4 => Vector::new(0.0, 0.0, -nao::TIBIA_LENGTH),
+        _ => Vector::ZERO,
+    }
+}
+
+/// The joint limits of one leg in chain order, rad.
+pub fn leg_limits(side: usize) -> [[f32; 2]; LEG_JOINT_COUNT] {
+    let leg = if side == 0 {
+        JOINT_LIMITS.legs.left
+    } else {
+        JOINT_LIMITS.legs.right
+    };
+    let hip_yaw_pitch = JOINT_LIMITS.hip_yaw_pitch;
+    [
+        [hip_yaw_pitch.min, hip_yaw_pitch.max],
+        [leg.hip_roll.min, leg.hip_roll.max],
+        [leg.hip_pitch.min, leg.hip_pitch.max],
+        [leg.knee_pitch.min, leg.knee_pitch.max],
+        [leg.ankle_pitch.min, leg.ankle_pitch.max],
+        [leg.ankle_roll.min, leg.ankle_roll.max],
+    ]
+}
+
+fn torso_mass() -> MassProperties {
+    let right_arm = nao::LEFT_ARM.mirrored();
+    [nao::TORSO, nao::NECK, nao::HEAD, nao::LEFT_ARM, right_arm]
+        .iter()
+        .map(mass_properties)
+        .fold(MassProperties::default(), |sum, part| sum + part)
+}
+
+fn add_torso(world: &mut PhysicsWorld, pose: Pose, friction: f32) -> RigidBodyHandle {
+    let torso = world.insert_body(
+        RigidBodyBuilder::dynamic()
+            .pose(pose)
+            .can_sleep(false)
+            .additional_mass_properties(torso_mass()),
+    );
+    let shapes = [
+        ColliderBuilder::cuboid(0.045, 0.055, 0.085).translation(Vector::new(-0.005, 0.0, 0.02)),
+        ColliderBuilder::ball(0.065).translation(Vector::new(0.0, 0.0, nao::NECK_OFFSET_Z + 0.05)),
+        ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, 0.11, 0.01)),
+        ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, -0.11, 0.01)),
+    ];
+    for shape in shapes {
+        world.insert_collider(robot_collider(shape, friction), Some(torso));
+    }
+    torso
+}
+
+/// Build the robot with its torso at `root`, and the leg angles (chain order, left then right) written
+/// into the joint coordinates. Returns `None` if rapier refused a joint (it cannot for this tree).
+pub fn build_robot(
+    world: &mut PhysicsWorld,
+    root: Pose,
+    angles: [[f32; LEG_JOINT_COUNT]; 2],
+    friction: f32,
+) -> Option<RobotHandles> {
+    let torso = add_torso(world, root, friction);
+    let mut legs = Vec::with_capacity(2);
+    let mut any_joint = None;
+    for side in 0..2 {
+        let side_sign = if side == 0 { 1.0 } else { -1.0 };
+        let limits = leg_limits(side);
+        let mut parent = torso;
+        let mut offset = Vector::ZERO;
+        let mut bodies = [torso; LEG_JOINT_COUNT];
+        let mut joints = Vec::with_capacity(LEG_JOINT_COUNT);
+        let mut foot_collider = None;
+        for index in 0..LEG_JOINT_COUNT {
+            let inertia = if side == 0 {
+                nao::LEFT_LEG[index]
+            } else {
+                nao::LEFT_LEG[index].mirrored()
+            };
+            let anchor = leg_joint_anchor(index, side_sign);
+            offset += anchor;
+            let body = world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .pose(root * Pose::from_translation(offset))
+                    .can_sleep(false)
+                    .additional_mass_properties(mass_properties(&inertia)),
+            );
+            match index {
+                2 => {
+                    let shape =
+                        ColliderBuilder::capsule_z(0.03, 0.025).translation(Vector::new(0.0, 0.0, -0.05));
+                    world.insert_collider(robot_collider(shape, friction), Some(body));
+                }
+                3 => {
+                    let shape =
+                        ColliderBuilder::capsule_z(0.03, 0.022).translation(Vector::new(0.0, 0.0, -0.05));
+                    world.insert_collider(robot_collider(shape, friction), Some(body));
+                }
+                5 => {
+                    let half = nao::FOOT_HALF_EXTENTS;
+                    let centre = nao::FOOT_BOX_CENTRE;
+                    let shape = ColliderBuilder::cuboid(half.x, half.y, half.z).translation(Vector::new(
+                        centre.x,
+                        centre.y * side_sign,
+                        centre.z,
+                    ));
+                    foot_collider = Some(world.insert_collider(robot_collider(shape, friction), Some(body)));
+                }
+                _ => {}
+            }
+            let joint = RevoluteJointBuilder::new(leg_joint_axis(index, side_sign))
+                .local_anchor1(anchor)
+                .local_anchor2(Vector::ZERO)
+                .contacts_enabled(false)
+                .limits(limits[index])
+                .motor_model(MotorModel::ForceBased)
+                .motor(angles[side][index], 0.0, 0.0, 0.0)
+                .motor_max_force(0.0);
+            let handle = world.insert_multibody_joint(parent, body, joint)?;
+            any_joint = Some(handle);
+            joints.push(handle);
+            bodies[index] = body;
+            parent = body;
+        }
+        let mut links = [0; LEG_JOINT_COUNT];
+        for (index, handle) in joints.iter().enumerate() {
+            links[index] = world.multibody_joints.get(*handle)?.1;
+        }
+        legs.push(LegHandles {
+            bodies,
+            links,
+            foot_collider: foot_collider?,
+        });
+    }
+    let robot = RobotHandles {
+        torso,
+        multibody_joint: any_joint?,
+        legs: [legs[0], legs[1]],
+    };
+    let (multibody, _) = world.multibody_joints.get_mut(robot.multibody_joint)?;
+    for (side, leg) in robot.legs.iter().enumerate() {
+        for (index, link) in leg.links.iter().enumerate() {
+            if let Some(link) = multibody.link_mut(*link) {
+                link.joint.apply_displacement(&[angles[side][index]]);
+            }
+        }
+    }
+    multibody.forward_kinematics(&world.bodies, true);
+    multibody.update_rigid_bodies(&mut world.bodies, true);
+    Some(robot)
+}
+
+/// Move the whole robot by `displacement` (world frame), keeping its joint angles.
+pub fn translate_robot(world: &mut PhysicsWorld, robot: &RobotHandles, displacement: Vector) {
+    if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) {
+        multibody.root_mut().joint.apply_displacement(&[
+            displacement.x,
+            displacement.y,
+            displacement.z,
+            0.0,
+            0.0,
+            0.0,
+        ]);
+        multibody.forward_kinematics(&world.bodies, false);
+        multibody.update_rigid_bodies(&mut world.bodies, true);
+    }
+}
+
+/// The lowest point of either sole relative to the ground under it, m (negative = below ground).
+pub fn sole_clearance(world: &PhysicsWorld, robot: &RobotHandles, profile: &Profile) -> f32 {
+    let mut lowest = f32::INFINITY;
+    for (side, leg) in robot.legs.iter().enumerate() {
+        let side_sign = if side == 0 { 1.0 } else { -1.0 };
+        let Some(foot) = world.bodies.get(leg.bodies[LEG_JOINT_COUNT - 1]) else {
+            continue;
+        };
+        let half = nao::FOOT_HALF_EXTENTS;
+        let centre = nao::FOOT_BOX_CENTRE;
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                let corner = Vector::new(
+                    centre.x + sx * half.x,
+                    centre.y * side_sign + sy * half.y,
+                    centre.z - half.z,
+                );
+                let world_corner = foot.position().transform_point(corner);
+                let ground = profile.height_at(f64::from(world_corner.x)) as f32;
+                lowest = lowest.min(world_corner.z - ground);
+            }
+        }
+    }
+    lowest
+}
+
+/// Read the 12 leg joints (chain order, left then right).
+pub fn read_joints(world: &PhysicsWorld, robot: &RobotHandles) -> [[JointState; LEG_JOINT_COUNT]; 2] {
+    let mut states = [[JointState::default(); LEG_JOINT_COUNT]; 2];
+    let Some((multibody, _)) = world.multibody_joints.get(robot.multibody_joint) else {
+        return states;
+    };
+    for (side, leg) in robot.legs.iter().enumerate() {
+        for (index, link_id) in leg.links.iter().enumerate() {
+            if let Some(link) = multibody.link(*link_id) {
+                let rate = multibody.joint_velocity(link);
+                states[side][index] = JointState {
+                    angle: link.joint.coords()[3],
+                    rate: if rate.is_empty() { 0.0 } else { rate[0] },
+                };
+            }
+        }
+    }
+    states
+}
+
+/// Set the 12 leg motors for the next physics step.
+pub fn drive_joints(
+    world: &mut PhysicsWorld,
+    robot: &RobotHandles,
+    commands: &[[MotorCommand; LEG_JOINT_COUNT]; 2],
+) {
+    let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) else {
+        return;
+    };
+    for (side, leg) in robot.legs.iter().enumerate() {
+        for (index, link_id) in leg.links.iter().enumerate() {
+            if let Some(link) = multibody.link_mut(*link_id) {
+                let command = commands[side][index];
+                link.joint
+                    .data
+                    .set_motor(
+                        JointAxis::AngX,
+                        command.target,
+                        command.rate,
+                        command.stiffness,
+                        command.damping,
+                    )
+                    .set_motor_max_force(JointAxis::AngX, command.torque_limit);
+            }
+        }
+    }
+}

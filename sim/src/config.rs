@@ -1,0 +1,341 @@
+//! The simulator's configuration: course, seed, sensor noise, disturbances, friction, servo gains,
+//! timestep and fall thresholds, with the documented defaults and their validation.
+//!
+//! Noise defaults sit inside REFERENCE.md §2's assumed ranges. Disturbance defaults follow §6 (a 1.5 N·s,
+//! 50 ms push about every 3 s made an open-loop walk fall in about a quarter of 60 s runs), so an
+//! uncorrected walk falls now and then. Servo gains are §6's force-based motor that walked.
+
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::course::{Course, CourseError};
+
+/// The LoLA cycle: one [`crate::Simulation::step`] advances this much.
+pub const CYCLE: Duration = Duration::from_millis(12);
+
+/// Sensor noise, bias and quantization. Biases are drawn once per run, uniformly in ±the given bound.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseConfig {
+    /// Accelerometer white noise σ, m/s².
+    pub accelerometer_noise: f64,
+    /// Accelerometer bias bound per axis, m/s².
+    pub accelerometer_bias: f64,
+    /// Accelerometer resolution, m/s² (0 = none). ±2 g over 16 bits.
+    pub accelerometer_resolution: f64,
+    /// Gyroscope white noise σ, rad/s.
+    pub gyroscope_noise: f64,
+    /// Gyroscope bias bound per axis, rad/s.
+    pub gyroscope_bias: f64,
+    /// Gyroscope resolution, rad/s (0 = none). ±500 °/s over 16 bits.
+    pub gyroscope_resolution: f64,
+    /// Joint encoder resolution, rad (0 = none). The NAO's 12-bit magnetic encoders.
+    pub joint_resolution: f64,
+    /// FSR white noise σ, kg.
+    pub fsr_noise: f64,
+}
+
+impl NoiseConfig {
+    /// Perfect sensors: no noise, bias or quantization.
+    pub fn none() -> Self {
+        NoiseConfig {
+            accelerometer_noise: 0.0,
+            accelerometer_bias: 0.0,
+            accelerometer_resolution: 0.0,
+            gyroscope_noise: 0.0,
+            gyroscope_bias: 0.0,
+            gyroscope_resolution: 0.0,
+            joint_resolution: 0.0,
+            fsr_noise: 0.0,
+        }
+    }
+}
+
+impl Default for NoiseConfig {
+    fn default() -> Self {
+        NoiseConfig {
+            accelerometer_noise: 0.03,
+            accelerometer_bias: 0.2,
+            accelerometer_resolution: 4.0 * 9.81 / 65536.0,
+            gyroscope_noise: 0.007,
+            gyroscope_bias: 0.02,
+            gyroscope_resolution: 2.0 * 500.0_f64.to_radians() / 65536.0,
+            joint_resolution: std::f64::consts::TAU / 4096.0,
+            fsr_noise: 0.01,
+        }
+    }
+}
+
+/// Random pushes on the torso and imperfect actuation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceConfig {
+    /// Mean pushes per second (a Poisson process; 0 = none).
+    pub push_rate: f64,
+    /// Impulse of each push, N·s, in a uniformly random horizontal direction.
+    pub push_impulse: f64,
+    /// How long each push lasts.
+    pub push_duration: Duration,
+    /// σ of the white noise added to every leg joint target each cycle, rad.
+    pub actuation_noise: f64,
+    /// Gear backlash (dead band between command and output), rad.
+    pub backlash: f64,
+}
+
+impl DisturbanceConfig {
+    /// No pushes and perfect actuation.
+    pub fn none() -> Self {
+        DisturbanceConfig {
+            push_rate: 0.0,
+            push_impulse: 0.0,
+            push_duration: Duration::from_millis(50),
+            actuation_noise: 0.0,
+            backlash: 0.0,
+        }
+    }
+}
+
+impl Default for DisturbanceConfig {
+    fn default() -> Self {
+        DisturbanceConfig {
+            push_rate: 1.0 / 3.0,
+            push_impulse: 1.5,
+            push_duration: Duration::from_millis(50),
+            actuation_noise: 0.002,
+            backlash: 0.2_f64.to_radians(),
+        }
+    }
+}
+
+/// The position servo of every leg joint: torque = s·(K·(target − q) + D·(target rate − q̇)), limited to
+/// ±s·τmax, where s is the commanded stiffness (0..1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoConfig {
+    /// K, N·m/rad.
+    pub stiffness: f64,
+    /// D, N·m·s/rad.
+    pub damping: f64,
+    /// τmax, N·m.
+    pub torque_limit: f64,
+}
+
+impl Default for ServoConfig {
+    fn default() -> Self {
+        ServoConfig {
+            stiffness: 200.0,
+            damping: 10.0,
+            torque_limit: 5.0,
+        }
+    }
+}
+
+/// When the robot counts as fallen (the state latches until reset).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FallConfig {
+    /// Torso tilt from vertical beyond which it has fallen, rad.
+    pub max_tilt: f64,
+    /// Torso height above the ground below which it has fallen, m (standing is about 0.32 m).
+    pub min_torso_height: f64,
+}
+
+impl Default for FallConfig {
+    fn default() -> Self {
+        FallConfig {
+            max_tilt: 50.0_f64.to_radians(),
+            min_torso_height: 0.20,
+        }
+    }
+}
+
+/// Everything that defines a simulation run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimConfig {
+    /// The terrain.
+    pub course: Course,
+    /// Seeds every random draw.
+    pub seed: u64,
+    /// Sensor noise.
+    pub noise: NoiseConfig,
+    /// Pushes and actuation imperfections.
+    pub disturbances: DisturbanceConfig,
+    /// Coulomb friction coefficient between feet and ground.
+    pub friction: f64,
+    /// Physics step; must divide the 12 ms cycle. 4 ms (three steps per cycle) by default.
+    pub timestep: Duration,
+    /// Leg servo model.
+    pub servo: ServoConfig,
+    /// Fall detection.
+    pub fall: FallConfig,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            course: Course::flat(),
+            seed: 0,
+            noise: NoiseConfig::default(),
+            disturbances: DisturbanceConfig::default(),
+            friction: 0.8,
+            timestep: Duration::from_millis(4),
+            servo: ServoConfig::default(),
+            fall: FallConfig::default(),
+        }
+    }
+}
+
+/// Why a simulation could not be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SimError {
+    /// A numeric setting is negative, NaN or out of its range.
+    #[error("simulator config field {field} = {value} is invalid: {reason}")]
+    InvalidField {
+        /// The field's path, e.g. `noise.gyroscope_noise`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// The timestep does not divide the 12 ms cycle.
+    #[error(
+        "simulator timestep {timestep:?} must be between 0.5 ms and 12 ms and divide the 12 ms LoLA cycle"
+    )]
+    InvalidTimestep {
+        /// The timestep given.
+        timestep: Duration,
+    },
+    /// The course string was rejected.
+    #[error(transparent)]
+    Course(#[from] CourseError),
+}
+
+fn check(field: &'static str, value: f64, low: f64, high: f64, reason: &'static str) -> Result<(), SimError> {
+    if value.is_finite() && value >= low && value <= high {
+        Ok(())
+    } else {
+        Err(SimError::InvalidField { field, value, reason })
+    }
+}
+
+impl SimConfig {
+    /// How many physics steps make one 12 ms cycle.
+    pub fn substeps(&self) -> Result<u32, SimError> {
+        let step = self.timestep.as_nanos();
+        let cycle = CYCLE.as_nanos();
+        if step < 500_000 || step > cycle || !cycle.is_multiple_of(step) {
+            return Err(SimError::InvalidTimestep {
+                timestep: self.timestep,
+            });
+        }
+        u32::try_from(cycle / step).map_err(|_| SimError::InvalidTimestep {
+            timestep: self.timestep,
+        })
+    }
+
+    /// Check every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.substeps()?;
+        const NONNEG: &str = "must be finite and not negative";
+        let n = &self.noise;
+        check(
+            "noise.accelerometer_noise",
+            n.accelerometer_noise,
+            0.0,
+            10.0,
+            NONNEG,
+        )?;
+        check(
+            "noise.accelerometer_bias",
+            n.accelerometer_bias,
+            0.0,
+            10.0,
+            NONNEG,
+        )?;
+        check(
+            "noise.accelerometer_resolution",
+            n.accelerometer_resolution,
+            0.0,
+            1.0,
+            NONNEG,
+        )?;
+        check("noise.gyroscope_noise", n.gyroscope_noise, 0.0, 10.0, NONNEG)?;
+        check("noise.gyroscope_bias", n.gyroscope_bias, 0.0, 10.0, NONNEG)?;
+        check(
+            "noise.gyroscope_resolution",
+            n.gyroscope_resolution,
+            0.0,
+            1.0,
+            NONNEG,
+        )?;
+        check("noise.joint_resolution", n.joint_resolution, 0.0, 0.1, NONNEG)?;
+        check("noise.fsr_noise", n.fsr_noise, 0.0, 10.0, NONNEG)?;
+        let d = &self.disturbances;
+        check("disturbances.push_rate", d.push_rate, 0.0, 100.0, NONNEG)?;
+        check("disturbances.push_impulse", d.push_impulse, 0.0, 100.0, NONNEG)?;
+        check(
+            "disturbances.push_duration",
+            d.push_duration.as_secs_f64(),
+            0.0,
+            10.0,
+            "must be at most 10 s",
+        )?;
+        check(
+            "disturbances.actuation_noise",
+            d.actuation_noise,
+            0.0,
+            0.5,
+            NONNEG,
+        )?;
+        check("disturbances.backlash", d.backlash, 0.0, 0.5, NONNEG)?;
+        check("friction", self.friction, 0.0, 10.0, NONNEG)?;
+        let s = &self.servo;
+        check("servo.stiffness", s.stiffness, 0.0, 1.0e5, NONNEG)?;
+        check("servo.damping", s.damping, 0.0, 1.0e4, NONNEG)?;
+        check("servo.torque_limit", s.torque_limit, 0.0, 100.0, NONNEG)?;
+        check(
+            "fall.max_tilt",
+            self.fall.max_tilt,
+            0.0,
+            std::f64::consts::PI,
+            "must be within 0..π rad",
+        )?;
+        check(
+            "fall.min_torso_height",
+            self.fall.min_torso_height,
+            0.0,
+            1.0,
+            "must be within 0..1 m",
+        )?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_are_named() {
+        assert_eq!(SimConfig::default().validate(), Ok(()));
+        assert_eq!(SimConfig::default().substeps(), Ok(3));
+        let mut config = SimConfig::default();
+        config.noise.gyroscope_noise = f64::NAN;
+        let message = config.validate().err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(message.contains("noise.gyroscope_noise"), "{message}");
+        let config = SimConfig {
+            timestep: Duration::from_millis(5),
+            ..SimConfig::default()
+        };
+        assert!(matches!(config.validate(), Err(SimError::InvalidTimestep { .. })));
+        let config = SimConfig {
+            friction: -1.0,
+            ..SimConfig::default()
+        };
+        assert!(config.validate().is_err());
+    }
+}

@@ -1,0 +1,183 @@
+//! The inertial unit: true specific force and rate turned into LoLA readings with bias, noise,
+//! saturation and quantization, and the roll/pitch fusion the IMU board performs.
+//!
+//! LoLA's accelerometer reads the negated specific force, Rᵀ(g − a): about (0, 0, −9.81) upright, and its
+//! x component has the sign of the torso pitch (leaning forward or standing downhill reads positive).
+//! The `Angles` are a complementary filter: the gyroscope integrated through the Euler-rate equations,
+//! pulled toward the accelerometer's tilt with a time constant of about 0.6 s, as the board's fusion does.
+
+use protocol::sensors::{Imu, TorsoAngles, Vector3};
+
+use crate::config::NoiseConfig;
+use crate::random::Random;
+
+/// Accelerometer range, m/s² (±2 g).
+pub const ACCELEROMETER_RANGE: f64 = 2.0 * 9.81;
+/// Gyroscope range, rad/s (±500 °/s).
+pub const GYROSCOPE_RANGE: f64 = 500.0 * std::f64::consts::PI / 180.0;
+/// Fraction of the accelerometer tilt blended in per 12 ms cycle (time constant ≈ 12 ms / 0.02 = 0.6 s).
+pub const FUSION_GAIN: f64 = 0.02;
+
+/// One sensor channel's imperfections applied to a true value.
+pub fn degrade(value: f64, bias: f64, sigma: f64, range: f64, resolution: f64, random: &mut Random) -> f64 {
+    let noisy = value
+        + bias
+        + if sigma > 0.0 {
+            sigma * random.gaussian()
+        } else {
+            0.0
+        };
+    let saturated = noisy.clamp(-range, range);
+    if resolution > 0.0 {
+        (saturated / resolution).round() * resolution
+    } else {
+        saturated
+    }
+}
+
+/// Roll and pitch of the gravity direction seen by a LoLA-signed accelerometer reading.
+pub fn tilt_from_accelerometer(lola: [f64; 3]) -> (f64, f64) {
+    let [x, y, z] = lola;
+    let roll = (-y).atan2(-z);
+    let pitch = x.atan2((y * y + z * z).sqrt());
+    (roll, pitch)
+}
+
+/// The IMU's state across cycles: per-run biases and the fused angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImuModel {
+    accelerometer_bias: [f64; 3],
+    gyroscope_bias: [f64; 3],
+    roll: f64,
+    pitch: f64,
+    started: bool,
+}
+
+impl ImuModel {
+    /// Draw the run's biases.
+    pub fn new(noise: &NoiseConfig, random: &mut Random) -> Self {
+        let mut draw = |bound: f64| {
+            if bound > 0.0 {
+                random.uniform_range(-bound, bound)
+            } else {
+                0.0
+            }
+        };
+        let accelerometer_bias = [
+            draw(noise.accelerometer_bias),
+            draw(noise.accelerometer_bias),
+            draw(noise.accelerometer_bias),
+        ];
+        let gyroscope_bias = [
+            draw(noise.gyroscope_bias),
+            draw(noise.gyroscope_bias),
+            draw(noise.gyroscope_bias),
+        ];
+        ImuModel {
+            accelerometer_bias,
+            gyroscope_bias,
+            roll: 0.0,
+            pitch: 0.0,
+            started: false,
+        }
+    }
+
+    /// One cycle's reading from the true LoLA-signed specific force (m/s²) and torso-frame rate (rad/s).
+    pub fn measure(
+        &mut self,
+        accelerometer: [f64; 3],
+        gyroscope: [f64; 3],
+        cycle_seconds: f64,
+        noise: &NoiseConfig,
+        random: &mut Random,
+    ) -> Imu {
+        let mut acc = [0.0; 3];
+        let mut gyro = [0.0; 3];
+        for axis in 0..3 {
+            acc[axis] = degrade(
+                accelerometer[axis],
+                self.accelerometer_bias[axis],
+                noise.accelerometer_noise,
+                ACCELEROMETER_RANGE,
+                noise.accelerometer_resolution,
+                random,
+            );
+            gyro[axis] = degrade(
+                gyroscope[axis],
+                self.gyroscope_bias[axis],
+                noise.gyroscope_noise,
+                GYROSCOPE_RANGE,
+                noise.gyroscope_resolution,
+                random,
+            );
+        }
+        let (tilt_roll, tilt_pitch) = tilt_from_accelerometer(acc);
+        if self.started {
+            let (sin_roll, cos_roll) = self.roll.sin_cos();
+            let tan_pitch = self.pitch.tan().clamp(-10.0, 10.0);
+            let roll_rate = gyro[0] + (sin_roll * gyro[1] + cos_roll * gyro[2]) * tan_pitch;
+            let pitch_rate = cos_roll * gyro[1] - sin_roll * gyro[2];
+            let predicted_roll = self.roll + roll_rate * cycle_seconds;
+            let predicted_pitch = self.pitch + pitch_rate * cycle_seconds;
+            self.roll = predicted_roll + FUSION_GAIN * (tilt_roll - predicted_roll);
+            self.pitch = predicted_pitch + FUSION_GAIN * (tilt_pitch - predicted_pitch);
+        } else {
+            // The board starts from the accelerometer's tilt: the robot is at rest at power-up.
+            self.roll = tilt_roll;
+            self.pitch = tilt_pitch;
+            self.started = true;
+        }
+        Imu {
+            accelerometer: Vector3::new(acc[0] as f32, acc[1] as f32, acc[2] as f32),
+            gyroscope: Vector3::new(gyro[0] as f32, gyro[1] as f32, gyro[2] as f32),
+            angles: TorsoAngles {
+                roll: self.roll as f32,
+                pitch: self.pitch as f32,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tilt_signs_follow_lola() {
+        let g = 9.81_f64;
+        let pitch = 0.1_f64;
+        // Leaning forward by `pitch`: gravity has a positive x component in the torso frame.
+        let (roll, measured) = tilt_from_accelerometer([g * pitch.sin(), 0.0, -g * pitch.cos()]);
+        assert!((measured - pitch).abs() < 1e-12);
+        assert!(roll.abs() < 1e-12);
+        let roll_angle = 0.2_f64;
+        let (roll, _) = tilt_from_accelerometer([0.0, -g * roll_angle.sin(), -g * roll_angle.cos()]);
+        assert!((roll - roll_angle).abs() < 1e-12);
+    }
+
+    #[test]
+    fn filter_converges_to_the_tilt_and_degrade_quantizes() {
+        let noise = NoiseConfig::none();
+        let mut random = Random::new(3);
+        let mut imu = ImuModel::new(&noise, &mut random);
+        let g = 9.81_f64;
+        let first = imu.measure([0.0, 0.0, -g], [0.0; 3], 0.012, &noise, &mut random);
+        assert_eq!(first.angles.pitch, 0.0);
+        let mut last = first;
+        for _ in 0..500 {
+            last = imu.measure(
+                [g * 0.1_f64.sin(), 0.0, -g * 0.1_f64.cos()],
+                [0.0; 3],
+                0.012,
+                &noise,
+                &mut random,
+            );
+        }
+        assert!((f64::from(last.angles.pitch) - 0.1).abs() < 1e-3);
+        assert_eq!(
+            degrade(0.26, 0.0, 0.0, 10.0, 0.1, &mut random),
+            0.30000000000000004
+        );
+        assert_eq!(degrade(50.0, 0.0, 0.0, 19.62, 0.0, &mut random), 19.62);
+    }
+}

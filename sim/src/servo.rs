@@ -1,0 +1,234 @@
+//! The leg servos: the LoLA command's one-cycle delay, NaN rejection and limit clamping, actuation noise,
+//! gear backlash, the ramp between cycles, the torque estimate behind `Current`, and motor heating.
+//!
+//! Each motor is a force-based PD, torque = s·(K·(target − q) + D·(target rate − q̇)) limited to ±s·τmax
+//! with s the commanded stiffness, solved implicitly by rapier. The target ramps linearly from the last
+//! cycle's command to this one's over the cycle's physics steps (the motor boards interpolate), so a
+//! 12 ms step never hits the joints as an impulse. Backlash is modelled as a dead band between the
+//! commanded and the effective target, which makes the output lag on every reversal by the play.
+
+use protocol::limits::JOINT_LIMITS;
+use protocol::{Actuation, Joints};
+
+use crate::body::{JointState, LEG_JOINT_COUNT, MotorCommand};
+use crate::config::{DisturbanceConfig, ServoConfig};
+use crate::random::Random;
+
+/// Output torque per motor current, N·m/A: about 5 N·m at the motors' 4 A stall current.
+pub const TORQUE_PER_AMPERE: f32 = 1.25;
+/// Current a powered motor draws at no load, A.
+pub const IDLE_CURRENT: f32 = 0.03;
+/// Air temperature around the motors, °C.
+pub const AMBIENT_TEMPERATURE: f32 = 30.0;
+/// Steady-state temperature rise per squared ampere, °C/A².
+pub const HEATING_PER_SQUARED_AMPERE: f32 = 20.0;
+/// Thermal time constant of a motor, s.
+pub const THERMAL_TIME_CONSTANT: f32 = 120.0;
+
+/// Replace NaN or infinite values by the previous command's and clamp targets to the joint limits, so
+/// that bad input can never reach a motor.
+pub fn sanitize(command: &Actuation, previous: &Actuation) -> Actuation {
+    let position = command.position.zip_with(previous.position, |joint, new, old| {
+        let value = if new.is_finite() { new } else { old };
+        let range = JOINT_LIMITS.get(joint);
+        range.clamp(value)
+    });
+    let stiffness = command.stiffness.zip_with(previous.stiffness, |_, new, old| {
+        let value = if new.is_finite() { new } else { old };
+        value.clamp(0.0, 1.0)
+    });
+    Actuation { position, stiffness }
+}
+
+/// The leg joints of a command in chain order (HipYawPitch, HipRoll, HipPitch, Knee, AnklePitch,
+/// AnkleRoll), left then right; both hips take the one HipYawPitch value since they share a motor.
+pub fn leg_chain(joints: &Joints<f32>) -> [[f32; LEG_JOINT_COUNT]; 2] {
+    let chain = |leg: &protocol::Leg<f32>| {
+        [
+            joints.hip_yaw_pitch,
+            leg.hip_roll,
+            leg.hip_pitch,
+            leg.knee_pitch,
+            leg.ankle_pitch,
+            leg.ankle_roll,
+        ]
+    };
+    [chain(&joints.legs.left), chain(&joints.legs.right)]
+}
+
+/// The state of the 12 leg servos between cycles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ServoBank {
+    previous_target: [[f32; LEG_JOINT_COUNT]; 2],
+    target: [[f32; LEG_JOINT_COUNT]; 2],
+    stiffness: [[f32; LEG_JOINT_COUNT]; 2],
+    torque_sum: [[f32; LEG_JOINT_COUNT]; 2],
+    torque_steps: u32,
+    temperature: [[f32; LEG_JOINT_COUNT]; 2],
+}
+
+impl ServoBank {
+    /// Servos holding `angles` at full stiffness, at ambient temperature.
+    pub fn new(angles: [[f32; LEG_JOINT_COUNT]; 2]) -> Self {
+        ServoBank {
+            previous_target: angles,
+            target: angles,
+            stiffness: [[1.0; LEG_JOINT_COUNT]; 2],
+            torque_sum: [[0.0; LEG_JOINT_COUNT]; 2],
+            torque_steps: 0,
+            temperature: [[AMBIENT_TEMPERATURE + 5.0; LEG_JOINT_COUNT]; 2],
+        }
+    }
+
+    /// Take the (already delayed and sanitized) command for the coming cycle.
+    pub fn begin_cycle(
+        &mut self,
+        command: &Actuation,
+        disturbances: &DisturbanceConfig,
+        random: &mut Random,
+    ) {
+        let targets = leg_chain(&command.position);
+        let stiffness = leg_chain(&command.stiffness);
+        let play = (disturbances.backlash / 2.0) as f32;
+        let limits = [crate::body::leg_limits(0), crate::body::leg_limits(1)];
+        self.previous_target = self.target;
+        for side in 0..2 {
+            for index in 0..LEG_JOINT_COUNT {
+                let noise = if disturbances.actuation_noise > 0.0 {
+                    (disturbances.actuation_noise * random.gaussian()) as f32
+                } else {
+                    0.0
+                };
+                let commanded = targets[side][index] + noise;
+                let effective = &mut self.target[side][index];
+                if commanded - *effective > play {
+                    *effective = commanded - play;
+                } else if commanded - *effective < -play {
+                    *effective = commanded + play;
+                }
+                let [low, high] = limits[side][index];
+                *effective = effective.clamp(low, high);
+                self.stiffness[side][index] = stiffness[side][index];
+            }
+        }
+    }
+
+    /// Motor commands for physics step `step` (1-based) of `steps`, and the torque each motor applies
+    /// now (accumulated for the current reading).
+    pub fn motor_commands(
+        &mut self,
+        step: u32,
+        steps: u32,
+        cycle_seconds: f32,
+        joints: &[[JointState; LEG_JOINT_COUNT]; 2],
+        servo: &ServoConfig,
+    ) -> [[MotorCommand; LEG_JOINT_COUNT]; 2] {
+        let fraction = step as f32 / steps.max(1) as f32;
+        let mut commands = [[MotorCommand::default(); LEG_JOINT_COUNT]; 2];
+        for side in 0..2 {
+            for index in 0..LEG_JOINT_COUNT {
+                let from = self.previous_target[side][index];
+                let to = self.target[side][index];
+                let s = self.stiffness[side][index];
+                let command = MotorCommand {
+                    target: from + (to - from) * fraction,
+                    rate: (to - from) / cycle_seconds,
+                    stiffness: s * servo.stiffness as f32,
+                    damping: s * servo.damping as f32,
+                    torque_limit: s * servo.torque_limit as f32,
+                };
+                let state = joints[side][index];
+                let torque = command.stiffness * (command.target - state.angle)
+                    + command.damping * (command.rate - state.rate);
+                self.torque_sum[side][index] +=
+                    torque.clamp(-command.torque_limit, command.torque_limit).abs();
+                commands[side][index] = command;
+            }
+        }
+        self.torque_steps += 1;
+        commands
+    }
+
+    /// The cycle's mean motor currents (A) and the motors' new temperatures (°C), in chain order.
+    pub fn end_cycle(
+        &mut self,
+        cycle_seconds: f32,
+    ) -> ([[f32; LEG_JOINT_COUNT]; 2], [[f32; LEG_JOINT_COUNT]; 2]) {
+        let steps = self.torque_steps.max(1) as f32;
+        let mut currents = [[0.0; LEG_JOINT_COUNT]; 2];
+        let blend = cycle_seconds / THERMAL_TIME_CONSTANT;
+        for side in 0..2 {
+            for index in 0..LEG_JOINT_COUNT {
+                let powered = if self.stiffness[side][index] > 0.0 {
+                    IDLE_CURRENT
+                } else {
+                    0.0
+                };
+                let current = powered + self.torque_sum[side][index] / steps / TORQUE_PER_AMPERE;
+                currents[side][index] = current;
+                let steady = AMBIENT_TEMPERATURE + HEATING_PER_SQUARED_AMPERE * current * current;
+                let temperature = &mut self.temperature[side][index];
+                *temperature += (steady - *temperature) * blend;
+            }
+        }
+        self.torque_sum = [[0.0; LEG_JOINT_COUNT]; 2];
+        self.torque_steps = 0;
+        (currents, self.temperature)
+    }
+}
+
+/// LoLA's motor status from temperature: 0 normal, 1 hot, 2 very hot, 3 critical.
+pub fn status_from_temperature(celsius: f32) -> u8 {
+    match celsius {
+        t if t >= 95.0 => 3,
+        t if t >= 85.0 => 2,
+        t if t >= 75.0 => 1,
+        _ => 0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sanitize_rejects_nan_and_clamps() {
+        let previous = Actuation {
+            position: Joints::splat(0.1),
+            stiffness: Joints::splat(0.5),
+        };
+        let mut command = previous;
+        command.position.legs.left.knee_pitch = f32::NAN;
+        command.position.legs.right.knee_pitch = 10.0;
+        command.stiffness.head_yaw = 3.0;
+        let clean = sanitize(&command, &previous);
+        assert_eq!(clean.position.legs.left.knee_pitch, 0.1);
+        assert_eq!(
+            clean.position.legs.right.knee_pitch,
+            JOINT_LIMITS.legs.right.knee_pitch.max
+        );
+        assert_eq!(clean.stiffness.head_yaw, 1.0);
+    }
+
+    #[test]
+    fn backlash_lags_reversals_by_the_play() {
+        let mut bank = ServoBank::new([[0.0; LEG_JOINT_COUNT]; 2]);
+        let disturbances = DisturbanceConfig {
+            backlash: 0.02,
+            ..DisturbanceConfig::none()
+        };
+        let mut random = Random::new(1);
+        let mut command = Actuation::default();
+        command.position.legs.left.hip_pitch = 0.1;
+        bank.begin_cycle(&command, &disturbances, &mut random);
+        assert!((bank.target[0][2] - 0.09).abs() < 1e-6);
+        command.position.legs.left.hip_pitch = 0.095;
+        bank.begin_cycle(&command, &disturbances, &mut random);
+        assert!(
+            (bank.target[0][2] - 0.09).abs() < 1e-6,
+            "inside the play nothing moves"
+        );
+        assert_eq!(status_from_temperature(40.0), 0);
+        assert_eq!(status_from_temperature(90.0), 2);
+    }
+}

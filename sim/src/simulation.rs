@@ -1,0 +1,425 @@
+//! [`Simulation`]: the lockstep simulator. Each [`Simulation::step`] takes one LoLA actuation, advances
+//! one 12 ms cycle and returns the LoLA-level sensors; [`Simulation::ground_truth`] reports what really
+//! happened, kept apart so that no controller reads it by accident.
+
+use std::time::Duration;
+
+use protocol::sensors::{Battery, Fsr};
+use protocol::{Actuation, Arm, BodySensors, Joints, LegJoints, RobotConfig};
+use rapier3d::prelude::*;
+
+use crate::body::{self, LEG_JOINT_COUNT, RobotHandles};
+use crate::config::{CYCLE, SimConfig, SimError};
+use crate::course::{Course, Profile, SegmentKind};
+use crate::disturbance::PushScheduler;
+use crate::fsr::FsrAccumulator;
+use crate::imu::ImuModel;
+use crate::nao;
+use crate::random::Random;
+use crate::servo::{self, ServoBank};
+use crate::truth::{GroundTruth, TorsoPose};
+
+const GRAVITY: f32 = 9.81;
+/// Battery capacity, A·h (NAO V6).
+const BATTERY_CAPACITY: f32 = 2.9;
+/// Current drawn by the electronics besides the motors, A.
+const ELECTRONICS_CURRENT: f32 = 1.2;
+/// What the sonars read with nothing in front, m.
+const SONAR_NOTHING: f32 = 2.55;
+
+/// Purposes of the independent random streams.
+const STREAM_IMU: u64 = 1;
+const STREAM_PUSHES: u64 = 2;
+const STREAM_ACTUATION: u64 = 3;
+const STREAM_SENSORS: u64 = 4;
+
+/// The LoLA identification the simulator reports: canonical widths (20-character IDs, "6.0.0"
+/// versions), so that the sensor message is exactly 896 bytes like a real V6's.
+pub fn robot_config() -> RobotConfig {
+    RobotConfig {
+        body_id: "SIMULATEDNAOBODY0001".to_owned(),
+        body_version: "6.0.0".to_owned(),
+        head_id: "SIMULATEDNAOHEAD0001".to_owned(),
+        head_version: "6.0.0".to_owned(),
+    }
+}
+
+fn left_arm_stand() -> Arm<f32> {
+    let [
+        shoulder_pitch,
+        shoulder_roll,
+        elbow_yaw,
+        elbow_roll,
+        wrist_yaw,
+        hand,
+    ] = nao::ARM_STAND;
+    Arm {
+        shoulder_pitch,
+        shoulder_roll,
+        elbow_yaw,
+        elbow_roll,
+        wrist_yaw,
+        hand,
+    }
+}
+
+fn right_arm_stand() -> Arm<f32> {
+    let left = left_arm_stand();
+    Arm {
+        shoulder_roll: -left.shoulder_roll,
+        elbow_yaw: -left.elbow_yaw,
+        elbow_roll: -left.elbow_roll,
+        ..left
+    }
+}
+
+/// The start pose at full stiffness: knees bent 0.8 rad, torso upright, soles flat, arms hanging. This
+/// is also what the servos hold until the first command arrives.
+pub fn stand_actuation() -> Actuation {
+    let half = nao::STAND_KNEE / 2.0;
+    let mut position = Joints::splat(0.0);
+    position.left_arm = left_arm_stand();
+    position.right_arm = right_arm_stand();
+    position.legs = LegJoints::splat(0.0);
+    for leg in [&mut position.legs.left, &mut position.legs.right] {
+        leg.hip_pitch = -half;
+        leg.knee_pitch = nao::STAND_KNEE;
+        leg.ankle_pitch = -half;
+    }
+    Actuation {
+        position,
+        stiffness: Joints::splat(1.0),
+    }
+}
+
+/// The rigid-body NAO on its course.
+pub struct Simulation {
+    config: SimConfig,
+    substeps: u32,
+    world: PhysicsWorld,
+    robot: RobotHandles,
+    profile: Profile,
+    servos: ServoBank,
+    imu: ImuModel,
+    fsr: FsrAccumulator,
+    pushes: PushScheduler,
+    actuation_random: Random,
+    sensor_random: Random,
+    pending: Actuation,
+    cycles: u64,
+    fallen: bool,
+    battery_charge: f32,
+}
+
+impl Simulation {
+    /// Build the world and stand the robot on the start of the course.
+    pub fn new(config: SimConfig) -> Result<Simulation, SimError> {
+        config.validate()?;
+        let substeps = config.substeps()?;
+        let profile = config.course.profile();
+        let mut world = PhysicsWorld {
+            gravity: Vector::new(0.0, 0.0, -GRAVITY),
+            ..PhysicsWorld::default()
+        };
+        let parameters = &mut world.integration_parameters;
+        parameters.dt = config.timestep.as_secs_f32();
+        // Without friction in the bias pass the feet creep and a standing robot turns (REFERENCE §6).
+        parameters.friction_in_bias_pass = true;
+        let friction = config.friction as f32;
+        body::build_ground(&mut world, &profile, friction);
+
+        let stand = stand_actuation();
+        let angles = servo::leg_chain(&stand.position);
+        let slope = profile.slope_at(0.0) as f32;
+        // Stand the robot perpendicular to the ground under it, soles flat on the surface.
+        let root = Pose::from_parts(Vector::new(0.0, 0.0, 0.4), Rotation::from_rotation_y(-slope));
+        let robot = body::build_robot(&mut world, root, angles, friction).ok_or(SimError::InvalidField {
+            field: "robot",
+            value: 0.0,
+            reason: "rapier rejected the NAO's joint tree",
+        })?;
+        let clearance = body::sole_clearance(&world, &robot, &profile);
+        body::translate_robot(&mut world, &robot, Vector::new(0.0, 0.0, -clearance));
+
+        let mut imu_random = Random::derive(config.seed, STREAM_IMU);
+        let imu = ImuModel::new(&config.noise, &mut imu_random);
+        Ok(Simulation {
+            substeps,
+            world,
+            robot,
+            profile,
+            servos: ServoBank::new(angles),
+            imu,
+            fsr: FsrAccumulator::default(),
+            pushes: PushScheduler::new(&config.disturbances, Random::derive(config.seed, STREAM_PUSHES)),
+            actuation_random: Random::derive(config.seed, STREAM_ACTUATION),
+            sensor_random: Random::derive(config.seed, STREAM_SENSORS),
+            pending: stand,
+            cycles: 0,
+            fallen: false,
+            battery_charge: 1.0,
+            config,
+        })
+    }
+
+    /// The configuration this run was built from.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Simulated time since the start (or the last reset).
+    pub fn time(&self) -> Duration {
+        CYCLE * u32::try_from(self.cycles).unwrap_or(u32::MAX)
+    }
+
+    /// See [`robot_config`].
+    pub fn robot_config() -> RobotConfig {
+        robot_config()
+    }
+
+    /// Advance one 12 ms LoLA cycle. The servos execute the *previous* call's actuation (one cycle of
+    /// command delay, like LoLA); `actuation` takes effect on the next call. NaN targets are ignored and
+    /// targets are clamped to the joint limits.
+    pub fn step(&mut self, actuation: &Actuation) -> BodySensors {
+        let next = servo::sanitize(actuation, &self.pending);
+        let applied = std::mem::replace(&mut self.pending, next);
+        self.servos
+            .begin_cycle(&applied, &self.config.disturbances, &mut self.actuation_random);
+
+        let cycle_seconds = CYCLE.as_secs_f32();
+        let dt = self.config.timestep.as_secs_f32();
+        let velocity_before = self.imu_velocity();
+        let (_, _, momentum_before) = self.mass_state();
+        for step in 1..=self.substeps {
+            let joints = body::read_joints(&self.world, &self.robot);
+            let commands =
+                self.servos
+                    .motor_commands(step, self.substeps, cycle_seconds, &joints, &self.config.servo);
+            body::drive_joints(&mut self.world, &self.robot, &commands);
+            let time = self.cycles as f64 * CYCLE.as_secs_f64() + f64::from(step - 1) * f64::from(dt);
+            let push = self
+                .pushes
+                .force_for_step(time, f64::from(dt), &self.config.disturbances);
+            if let Some(torso) = self.world.bodies.get_mut(self.robot.torso) {
+                torso.reset_forces(false);
+                if let Some([x, y, z]) = push {
+                    torso.add_force(Vector::new(x as f32, y as f32, z as f32), true);
+                }
+            }
+            self.world.step();
+            self.fsr.accumulate(&self.world, &self.robot, dt);
+        }
+        self.cycles += 1;
+        let velocity_after = self.imu_velocity();
+        let (mass, centre_of_mass, momentum_after) = self.mass_state();
+        // The ground's total push on the robot from its momentum balance: exact, unlike the solver's
+        // per-contact impulses, which also carry the penetration-correction pass.
+        let ground_force =
+            (momentum_after - momentum_before) / cycle_seconds - Vector::new(0.0, 0.0, -GRAVITY) * mass;
+        let slope = self.profile.slope_at(f64::from(centre_of_mass.x)) as f32;
+        let normal = Vector::new(-slope.sin(), 0.0, slope.cos());
+        let normal_force = ground_force.dot(normal).max(0.0);
+        let sensors = self.read_sensors(&applied, velocity_before, velocity_after, normal_force);
+        self.update_fall();
+        sensors
+    }
+
+    fn imu_velocity(&self) -> Vector {
+        self.world
+            .bodies
+            .get(self.robot.torso)
+            .map_or(Vector::ZERO, |torso| {
+                torso.velocity_at_point(torso.position().transform_point(nao::IMU_POSITION))
+            })
+    }
+
+    fn read_sensors(
+        &mut self,
+        applied: &Actuation,
+        velocity_before: Vector,
+        velocity_after: Vector,
+        normal_force: f32,
+    ) -> BodySensors {
+        let cycle_seconds = CYCLE.as_secs_f32();
+        let (rotation, angular_velocity) = self
+            .world
+            .bodies
+            .get(self.robot.torso)
+            .map_or((Rotation::IDENTITY, Vector::ZERO), |torso| {
+                (*torso.rotation(), torso.angvel())
+            });
+        let acceleration = (velocity_after - velocity_before) / cycle_seconds;
+        let gravity = Vector::new(0.0, 0.0, -GRAVITY);
+        let inverse = rotation.inverse();
+        let accelerometer = inverse * (gravity - acceleration);
+        let gyroscope = inverse * angular_velocity;
+        let imu = self.imu.measure(
+            [accelerometer.x, accelerometer.y, accelerometer.z].map(f64::from),
+            [gyroscope.x, gyroscope.y, gyroscope.z].map(f64::from),
+            CYCLE.as_secs_f64(),
+            &self.config.noise,
+            &mut self.sensor_random,
+        );
+
+        let joints = body::read_joints(&self.world, &self.robot);
+        let resolution = self.config.noise.joint_resolution as f32;
+        let quantize = |angle: f32| {
+            if resolution > 0.0 {
+                (angle / resolution).round() * resolution
+            } else {
+                angle
+            }
+        };
+        let (leg_currents, leg_temperatures) = self.servos.end_cycle(cycle_seconds);
+        let mut position = stand_actuation().position;
+        let mut current = applied
+            .stiffness
+            .map(|s| if s > 0.0 { servo::IDLE_CURRENT } else { 0.0 });
+        let mut temperature = Joints::splat(servo::AMBIENT_TEMPERATURE + 5.0);
+        position.head_yaw = 0.0;
+        position.head_pitch = 0.0;
+        position.hip_yaw_pitch = quantize(joints[0][0].angle);
+        current.hip_yaw_pitch = leg_currents[0][0] + leg_currents[1][0];
+        temperature.hip_yaw_pitch = leg_temperatures[0][0].max(leg_temperatures[1][0]);
+        for (side, leg) in [&mut position.legs.left, &mut position.legs.right]
+            .into_iter()
+            .enumerate()
+        {
+            let angles: [f32; LEG_JOINT_COUNT] = std::array::from_fn(|i| quantize(joints[side][i].angle));
+            *leg = protocol::Leg::from_array([angles[1], angles[2], angles[3], angles[4], angles[5]]);
+        }
+        for (side, leg) in [&mut current.legs.left, &mut current.legs.right]
+            .into_iter()
+            .enumerate()
+        {
+            let c = leg_currents[side];
+            *leg = protocol::Leg::from_array([c[1], c[2], c[3], c[4], c[5]]);
+        }
+        for (side, leg) in [&mut temperature.legs.left, &mut temperature.legs.right]
+            .into_iter()
+            .enumerate()
+        {
+            let t = leg_temperatures[side];
+            *leg = protocol::Leg::from_array([t[1], t[2], t[3], t[4], t[5]]);
+        }
+        let status = temperature.map(servo::status_from_temperature);
+        let fsr: Fsr = self
+            .fsr
+            .take(normal_force, &self.config.noise, &mut self.sensor_random);
+
+        let total_current: f32 = current.to_lola_array().iter().sum::<f32>() + ELECTRONICS_CURRENT;
+        self.battery_charge =
+            (self.battery_charge - total_current * cycle_seconds / (BATTERY_CAPACITY * 3600.0)).max(0.0);
+        BodySensors {
+            imu,
+            position,
+            stiffness: applied.stiffness,
+            current,
+            temperature,
+            status,
+            fsr,
+            battery: Battery {
+                charge: self.battery_charge,
+                status: 0.0,
+                current: -total_current,
+                temperature: servo::AMBIENT_TEMPERATURE + 5.0,
+            },
+            touch: [0.0; 14],
+            sonar: [SONAR_NOTHING; 2],
+        }
+    }
+
+    fn robot_handles(&self) -> impl Iterator<Item = RigidBodyHandle> + '_ {
+        std::iter::once(self.robot.torso)
+            .chain(self.robot.legs.iter().flat_map(|leg| leg.bodies.iter().copied()))
+    }
+
+    /// Total mass (kg), mass-weighted centre of mass (m) and linear momentum (kg·m/s) of the robot.
+    fn mass_state(&self) -> (f32, Vector, Vector) {
+        let (mut mass, mut moment, mut momentum) = (0.0, Vector::ZERO, Vector::ZERO);
+        for handle in self.robot_handles() {
+            if let Some(body) = self.world.bodies.get(handle) {
+                mass += body.mass();
+                moment += body.center_of_mass() * body.mass();
+                momentum += body.linvel() * body.mass();
+            }
+        }
+        (mass, moment / mass.max(1e-6), momentum)
+    }
+
+    fn torso_pose(&self) -> TorsoPose {
+        let pose = self
+            .world
+            .bodies
+            .get(self.robot.torso)
+            .map_or(Pose::IDENTITY, |torso| *torso.position());
+        TorsoPose::from_pose(&pose)
+    }
+
+    fn update_fall(&mut self) {
+        if self.fallen {
+            return;
+        }
+        let torso = self.torso_pose();
+        let height = torso.position[2] - self.profile.height_at(torso.position[0]);
+        self.fallen = torso.tilt() > self.config.fall.max_tilt || height < self.config.fall.min_torso_height;
+    }
+
+    /// What really happened: time, progress along the course, the terrain under the robot, the true
+    /// torso pose and whether it has fallen. Not a sensor: controllers must not read it.
+    pub fn ground_truth(&self) -> GroundTruth {
+        let torso = self.torso_pose();
+        let x = torso.position[0];
+        let piece = self.profile.piece_at(x);
+        let segment_kind = self
+            .config
+            .course
+            .segments()
+            .get(piece.segment)
+            .map_or(SegmentKind::Flat, |segment| segment.kind);
+        let (_, centre_of_mass, _) = self.mass_state();
+        GroundTruth {
+            centre_of_mass: [centre_of_mass.x, centre_of_mass.y, centre_of_mass.z].map(f64::from),
+            time: self.time(),
+            distance: self.profile.distance_at(x),
+            segment: piece.segment,
+            segment_kind,
+            slope: piece.slope,
+            torso_height: torso.position[2] - piece.height_at(x),
+            torso,
+            fallen: self.fallen,
+            pushes: self.pushes.count(),
+        }
+    }
+
+    /// Start the run again from the start pose, with the same seed: the same inputs replay exactly.
+    pub fn reset(&mut self) {
+        if let Ok(fresh) = Simulation::new(self.config.clone()) {
+            *self = fresh;
+        }
+    }
+
+    /// Start again with another seed (new noise biases, pushes and actuation noise).
+    pub fn reset_with_seed(&mut self, seed: u64) {
+        self.config.seed = seed;
+        self.reset();
+    }
+
+    /// Apply an instantaneous impulse to the torso's centre of mass, N·s in the world frame.
+    /// Non-finite components are ignored.
+    pub fn push(&mut self, impulse_newton_seconds: [f64; 3]) {
+        if !impulse_newton_seconds.iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let [x, y, z] = impulse_newton_seconds.map(|v| v as f32);
+        if let Some(torso) = self.world.bodies.get_mut(self.robot.torso) {
+            torso.apply_impulse(Vector::new(x, y, z), true);
+        }
+    }
+
+    /// Replace the terrain and restart the run on it.
+    pub fn set_course(&mut self, course: Course) {
+        self.config.course = course;
+        self.reset();
+    }
+}
