@@ -1,1 +1,17 @@
-//! Walk programs executed one body cycle at a time: stand, gait, playback and sit, with gait switches at cycle boundaries.
+//! Walk programs executed one body cycle at a time: stand, gait, playback and sit, with gait switches at
+//! cycle boundaries, plus the extraction of walk cycles from logged commands.
+//!
+//! [`WalkEngine`] is what the agent's executor steps every 12 ms; [`blend`] makes its transitions smooth,
+//! [`playback`] loops recorded cycles, and [`extraction`] turns a log of gait commands into the mean cycle
+//! that playback loops (the playback paper's phase one).
+
+pub mod blend;
+pub mod engine;
+pub mod extraction;
+pub mod playback;
+#[cfg(test)]
+mod tests;
+
+pub use engine::{WalkEngine, WalkError, WalkOutput};
+pub use extraction::{CommandSample, Extraction, ExtractionError, ExtractionSettings, extract_walk_cycle};
+pub use playback::{CycleError, cycle_duration, sample_cycle, validate_cycle};
