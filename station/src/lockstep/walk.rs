@@ -62,11 +62,13 @@ pub fn run_walk(
     let mut last_distance = 0.0;
     let (mut fall_time, mut switches) = (None, 0u32);
     let mut demonstration = None;
+    let mut walk_requested = false;
     while lockstep.now() < duration {
         let now = lockstep.now();
         let events: &[OperatorEvent] = if now.is_zero() {
             &[OperatorEvent::Arm]
-        } else if now == WALK_AFTER {
+        } else if now >= WALK_AFTER && !walk_requested {
+            walk_requested = true;
             &[OperatorEvent::Walk]
         } else {
             &[]
