@@ -44,6 +44,9 @@ pub struct TrainingConfig {
     pub max_iterations: u32,
     /// Seed of the weight initialisation; phase p uses a seed derived from it and p.
     pub seed: u64,
+    /// L2 penalty on the weights, added to the squared residuals as `weight_decay · Σθ²`: with the few
+    /// dozen windows a phase has, an unpenalised fit to 1e-10 memorises the noise.
+    pub weight_decay: f64,
 }
 
 impl Default for TrainingConfig {
@@ -56,6 +59,7 @@ impl Default for TrainingConfig {
             target_mse: 1e-10,
             max_iterations: 60,
             seed: 1,
+            weight_decay: 1e-2,
         }
     }
 }
@@ -132,6 +136,13 @@ impl TrainingConfig {
         }
         if !(self.target_mse.is_finite() && self.target_mse >= 0.0) {
             return setting("target_mse", self.target_mse.to_string(), "a finite value ≥ 0");
+        }
+        if !(self.weight_decay.is_finite() && self.weight_decay >= 0.0) {
+            return setting(
+                "weight_decay",
+                self.weight_decay.to_string(),
+                "a finite value ≥ 0",
+            );
         }
         let (field, value) = match self.optimizer {
             Optimizer::Adam { learning_rate } => ("optimizer.learning_rate", learning_rate),
@@ -299,12 +310,17 @@ fn levenberg_marquardt(
     network.copy_parameters_to(&mut parameters);
     let mut candidate = network.clone();
     let mut damping = initial_damping;
-    let mut current = mean_squared_error(network, problem);
+    let decay = config.weight_decay;
+    let penalty = |parameters: &[f64]| decay * parameters.iter().map(|p| p * p).sum::<f64>();
+    let residual_scale = residual_count as f64;
+    // Minimised: Σr² + decay·Σθ²; reported and compared with the target: the data MSE alone.
+    let mut data_error = mean_squared_error(network, problem);
+    let mut current = data_error * residual_scale + penalty(&parameters);
     let mut jacobian = DMatrix::<f64>::zeros(residual_count, parameter_count);
     let mut residuals = DVector::<f64>::zeros(residual_count);
     let mut row = vec![0.0; parameter_count];
     let mut iterations = 0;
-    while iterations < config.max_iterations && current > config.target_mse {
+    while iterations < config.max_iterations && data_error > config.target_mse {
         iterations += 1;
         for (sample, (inputs, label)) in problem.rows().enumerate() {
             let trace = network.forward(inputs);
@@ -325,12 +341,15 @@ fn levenberg_marquardt(
             }
         }
         let normal = jacobian.tr_mul(&jacobian);
-        let gradient = jacobian.tr_mul(&residuals);
+        let mut gradient = jacobian.tr_mul(&residuals);
+        for (entry, parameter) in gradient.iter_mut().zip(&parameters) {
+            *entry += decay * parameter;
+        }
         let mut improved = false;
         while damping < 1e12 {
             let mut damped = normal.clone();
             for diagonal in 0..parameter_count {
-                damped[(diagonal, diagonal)] += damping;
+                damped[(diagonal, diagonal)] += damping + decay;
             }
             let Some(factor) = damped.cholesky() else {
                 damping *= 10.0;
@@ -339,11 +358,13 @@ fn levenberg_marquardt(
             let step = factor.solve(&gradient);
             let trial: Vec<f64> = parameters.iter().zip(step.iter()).map(|(p, s)| p - s).collect();
             candidate.set_parameters(&trial);
-            let trial_error = mean_squared_error(&candidate, problem);
+            let trial_data_error = mean_squared_error(&candidate, problem);
+            let trial_error = trial_data_error * residual_scale + penalty(&trial);
             if trial_error.is_finite() && trial_error < current {
                 parameters = trial;
                 network.set_parameters(&parameters);
                 current = trial_error;
+                data_error = trial_data_error;
                 damping = (damping * 0.1).max(1e-15);
                 improved = true;
                 break;
@@ -355,7 +376,7 @@ fn levenberg_marquardt(
             break;
         }
     }
-    (iterations, current)
+    (iterations, data_error)
 }
 
 fn adam(network: &mut Mlp, problem: &Problem, learning_rate: f64, config: &TrainingConfig) -> (u32, f64) {
@@ -401,7 +422,7 @@ fn adam(network: &mut Mlp, problem: &Problem, learning_rate: f64, config: &Train
         let first_correction = 1.0 - FIRST_DECAY.powf(step);
         let second_correction = 1.0 - SECOND_DECAY.powf(step);
         for index in 0..parameter_count {
-            let g = gradient[index];
+            let g = gradient[index] + scale * config.weight_decay * parameters[index];
             first_moment[index] = FIRST_DECAY * first_moment[index] + (1.0 - FIRST_DECAY) * g;
             second_moment[index] = SECOND_DECAY * second_moment[index] + (1.0 - SECOND_DECAY) * g * g;
             let corrected_first = first_moment[index] / first_correction;
@@ -483,6 +504,7 @@ mod tests {
             hidden_count: 6,
             target_mse: 1e-8,
             max_iterations: 200,
+            weight_decay: 0.0,
             ..TrainingConfig::default()
         };
         let (first, report) = train_phase(0, 2, &references, &config).unwrap();
@@ -501,6 +523,7 @@ mod tests {
             target_mse: 1e-3,
             max_iterations: 3000,
             seed: 5,
+            weight_decay: 0.0,
         };
         let (classifier, report) = train_phase(0, 2, &references, &config).unwrap();
         assert!(report.mse < 0.02, "{report:?}");
