@@ -2,6 +2,8 @@
 //! Every key is optional on the wire; the agent sends `Position` and `Stiffness` every cycle, and the
 //! simulator's LoLA server decodes whatever subset a client sends.
 
+use serde::{Deserialize, Serialize};
+
 use crate::body::Actuation;
 use crate::joints::{JOINT_COUNT, Joints};
 
@@ -29,7 +31,7 @@ pub const ACTUATOR_KEYS: [&str; 11] = [
 ];
 
 /// One RGB LED, each channel 0..1.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[allow(missing_docs)]
 pub struct Rgb {
     pub red: f32,
@@ -48,7 +50,7 @@ impl Rgb {
 }
 
 /// One eye's 8 segments, sent by LoLA as 8 red, then 8 green, then 8 blue intensities (0..1).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[allow(missing_docs)]
 pub struct EyeLeds {
     pub red: [f32; 8],
@@ -80,7 +82,7 @@ impl EyeLeds {
 }
 
 /// Every LED LoLA drives. Arrays are in LoLA's own segment order (the right ear's runs in reverse).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Leds {
     /// The chest button (`Chest`).
     pub chest: Rgb,
@@ -101,7 +103,7 @@ pub struct Leds {
 }
 
 /// One actuator message. `None` leaves the key out of the message, and LoLA keeps what it had.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ActuatorMessage {
     /// Target joint positions, rad (`Position`).
     pub position: Option<Joints<f32>>,
