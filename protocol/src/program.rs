@@ -12,12 +12,13 @@ use crate::joints::LegJoints;
 /// The parameters of the TDSM paper's pendulum-function gait (eq. 1 and 2, Table 2), plus the slope
 /// adaptations of the gait database. Lengths in metres, angles in radians.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct GaitParameters {
     /// α₁: half the length of a foot's stride trajectory.
     pub step_half_length: f64,
     /// h₁: height of the swing foot's arc.
     pub step_height: f64,
-    /// y: lateral distance from the hip joint to the foot centre line.
+    /// y: lateral distance from the waist's centre line to each foot's centre line (50 mm: under the hips).
     pub foot_lateral_offset: f64,
     /// α₂: half the waist's forward advance per half cycle.
     pub waist_advance: f64,
@@ -62,6 +63,7 @@ pub enum GaitTag {
 
 /// A recorded walk cycle: per-timestep mean (and variance) of the 10 leg-joint commands.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct WalkCycle {
     /// Time between samples, in seconds.
     pub sample_time: f64,
