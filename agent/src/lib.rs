@@ -6,6 +6,7 @@
 //! from the station, and the agent only executes them within its limits.
 
 pub mod body;
+pub mod cli;
 pub mod executor;
 pub mod server;
 pub mod watchdog;

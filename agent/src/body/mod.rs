@@ -54,4 +54,8 @@ pub trait Body: Send {
     fn pacing(&self) -> Pacing;
     /// A short name for logs.
     fn name(&self) -> &'static str;
+    /// Cycles the body had to drop because the agent answered too late (LoLA frames drained unread).
+    fn missed_cycles(&self) -> u64 {
+        0
+    }
 }

@@ -1,1 +1,236 @@
-//! The agent's QUIC server side: handshake, commands, datagrams.
+//! The agent's server side: it starts the body loop on its own thread and the QUIC listener on a small
+//! tokio runtime, and hands each authenticated station connection to [`connection::serve`]. A newer
+//! connection replaces an older one: the robot answers to one station at a time.
+
+pub mod body_loop;
+pub mod connection;
+
+use std::net::SocketAddr;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use link::{AgentListener, DropCounts, Identity, LinkError, TrustStore};
+use protocol::AgentState;
+use tokio::sync::{broadcast, watch};
+
+use crate::body::Body;
+use crate::executor::{Executor, ExecutorConfig, ExecutorCounters};
+use body_loop::{LoopCounters, LoopShared};
+use connection::ConnectionContext;
+
+/// How to start an agent.
+#[derive(Debug, Clone)]
+pub struct AgentSettings {
+    /// Where to listen (port 0 picks one).
+    pub listen: SocketAddr,
+    /// The agent's identity.
+    pub identity: Identity,
+    /// The stations it trusts.
+    pub trust: TrustStore,
+    /// Executor tuning.
+    pub executor: ExecutorConfig,
+}
+
+/// Why the agent could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum AgentError {
+    /// The link could not be set up.
+    #[error(transparent)]
+    Link(#[from] LinkError),
+    /// A thread or runtime could not be started.
+    #[error("starting {what}: {source}")]
+    Start {
+        /// The thread or runtime.
+        what: &'static str,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+/// A snapshot of what the agent has done.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AgentStatistics {
+    /// Body cycles completed.
+    pub cycles: u64,
+    /// Body cycles missed (see [`LoopCounters::missed_cycles`]).
+    pub missed_cycles: u64,
+    /// Cycles that finished after their deadline.
+    pub late_cycles: u64,
+    /// Body read or write errors.
+    pub body_errors: u64,
+    /// Longest single cycle of work.
+    pub longest_cycle: Duration,
+    /// Bad input dropped on the link (unauthenticated peers included).
+    pub link_drops: DropCounts,
+    /// Input dropped by the executor.
+    pub executor: ExecutorCounters,
+    /// Connections accepted.
+    pub connections: u64,
+}
+
+/// A running agent: body loop thread plus network runtime. Dropping it stops both.
+pub struct RunningAgent {
+    local_addr: SocketAddr,
+    runtime: Option<tokio::runtime::Runtime>,
+    body_thread: Option<std::thread::JoinHandle<()>>,
+    stop: Arc<AtomicBool>,
+    counters: Arc<LoopCounters>,
+    executor: Arc<Mutex<Executor>>,
+    link_counters: Arc<link::DropCounters>,
+    connections: Arc<std::sync::atomic::AtomicU64>,
+    frames: watch::Receiver<Option<protocol::SensorFrame>>,
+}
+
+impl std::fmt::Debug for RunningAgent {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("RunningAgent")
+            .field("local_addr", &self.local_addr)
+            .finish()
+    }
+}
+
+impl RunningAgent {
+    /// Start the body loop on `body` and listen for stations.
+    pub fn start(body: Box<dyn Body>, settings: AgentSettings) -> Result<Self, AgentError> {
+        let runtime = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .thread_name("agent-network")
+            .enable_all()
+            .build()
+            .map_err(|source| AgentError::Start {
+                what: "network runtime",
+                source,
+            })?;
+        let listener = {
+            let _guard = runtime.enter();
+            AgentListener::bind(settings.listen, &settings.identity, settings.trust.clone())?
+        };
+        let local_addr = listener.local_addr()?;
+        let link_counters = listener.counters();
+        let executor = Arc::new(Mutex::new(Executor::new(settings.executor)));
+        let (frames, frame_receiver) = watch::channel(None);
+        let (events, _) = broadcast::channel(256);
+        let stop = Arc::new(AtomicBool::new(false));
+        let counters = Arc::new(LoopCounters::default());
+        let start = Instant::now();
+        let shared = LoopShared {
+            executor: Arc::clone(&executor),
+            start,
+            frames,
+            events: events.clone(),
+            counters: Arc::clone(&counters),
+            stop: Arc::clone(&stop),
+        };
+        let body_thread = std::thread::Builder::new()
+            .name("agent-body".into())
+            .spawn(move || body_loop::run(body, shared))
+            .map_err(|source| AgentError::Start {
+                what: "body thread",
+                source,
+            })?;
+        let context = ConnectionContext {
+            executor: Arc::clone(&executor),
+            start,
+            frames: frame_receiver.clone(),
+            events,
+            counters: Arc::clone(&link_counters),
+        };
+        let connections = Arc::new(std::sync::atomic::AtomicU64::new(0));
+        runtime.spawn(accept_loop(listener, context, Arc::clone(&connections)));
+        Ok(RunningAgent {
+            local_addr,
+            runtime: Some(runtime),
+            body_thread: Some(body_thread),
+            stop,
+            counters,
+            executor,
+            link_counters,
+            connections,
+            frames: frame_receiver,
+        })
+    }
+
+    /// The address the agent listens on.
+    pub fn local_addr(&self) -> SocketAddr {
+        self.local_addr
+    }
+
+    /// The agent state in the newest frame.
+    pub fn state(&self) -> AgentState {
+        self.executor
+            .lock()
+            .map(|executor| executor.state())
+            .unwrap_or_default()
+    }
+
+    /// The newest frame the body loop produced.
+    pub fn latest_frame(&self) -> Option<protocol::SensorFrame> {
+        *self.frames.borrow()
+    }
+
+    /// A statistics snapshot.
+    pub fn statistics(&self) -> AgentStatistics {
+        let load = |counter: &std::sync::atomic::AtomicU64| counter.load(Ordering::Relaxed);
+        AgentStatistics {
+            cycles: load(&self.counters.cycles),
+            missed_cycles: load(&self.counters.missed_cycles),
+            late_cycles: load(&self.counters.late_cycles),
+            body_errors: load(&self.counters.body_errors),
+            longest_cycle: Duration::from_nanos(load(&self.counters.longest_cycle_ns)),
+            link_drops: self.link_counters.snapshot(),
+            executor: self
+                .executor
+                .lock()
+                .map(|executor| executor.counters())
+                .unwrap_or_default(),
+            connections: load(&self.connections),
+        }
+    }
+
+    /// Stop the body loop and the network.
+    pub fn stop(mut self) {
+        self.shutdown();
+    }
+
+    fn shutdown(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(thread) = self.body_thread.take() {
+            let _ = thread.join();
+        }
+        if let Some(runtime) = self.runtime.take() {
+            runtime.shutdown_timeout(Duration::from_millis(200));
+        }
+    }
+}
+
+impl Drop for RunningAgent {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+async fn accept_loop(
+    listener: AgentListener,
+    context: ConnectionContext,
+    connections: Arc<std::sync::atomic::AtomicU64>,
+) {
+    let mut current: Option<(quinn::Connection, tokio::task::JoinHandle<()>)> = None;
+    while let Some(attempt) = listener.accept().await {
+        match attempt {
+            Ok(connection) => {
+                connections.fetch_add(1, Ordering::Relaxed);
+                if let Some((old, task)) = current.take() {
+                    old.close(1u32.into(), b"replaced by a newer station connection");
+                    task.abort();
+                }
+                let quic = connection.connection.clone();
+                let task = tokio::spawn(connection::serve(connection, context.clone()));
+                current = Some((quic, task));
+            }
+            // Refused peers are counted by the verifier; the message names the address only.
+            Err(error) => eprintln!("agent: refused a connection: {error}"),
+        }
+    }
+}

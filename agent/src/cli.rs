@@ -1,0 +1,59 @@
+//! The `agent` command line.
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+
+use clap::{Parser, ValueEnum};
+
+/// Which body the agent drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BodyKind {
+    /// The real robot through the LoLA socket.
+    Lola,
+    /// The simulator (currently the stand-in body: no physics yet).
+    Sim,
+}
+
+/// The robot-side agent of the NAO control station.
+#[derive(Debug, Parser)]
+#[command(name = "agent", version, about)]
+pub struct AgentCli {
+    /// The body to drive.
+    #[arg(long, value_enum)]
+    pub body: BodyKind,
+    /// The LoLA socket (with `--body lola`).
+    #[arg(long, value_name = "PATH", default_value = crate::body::lola::DEFAULT_SOCKET)]
+    pub lola_socket: PathBuf,
+    /// Terrain course for `--body sim`, e.g. `flat` or `uphill:4`.
+    #[arg(long, value_name = "COURSE", default_value = "flat")]
+    pub terrain: String,
+    /// Seed of the simulator's noise and disturbances.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// UDP address to listen on for the station.
+    #[arg(long, value_name = "ADDR", default_value = "0.0.0.0:47800")]
+    pub listen: SocketAddr,
+    /// Where the agent keeps its key pair and the trusted station fingerprints
+    /// (default `$HOME/.config/nao-agent`).
+    #[arg(long, value_name = "DIR")]
+    pub config_dir: Option<PathBuf>,
+    /// Trust this station fingerprint (saved in the config directory) before starting.
+    #[arg(long, value_name = "FINGERPRINT")]
+    pub trust: Vec<String>,
+    /// Print the agent's fingerprint and exit.
+    #[arg(long)]
+    pub print_fingerprint: bool,
+}
+
+impl AgentCli {
+    /// The config directory to use.
+    pub fn config_directory(&self) -> PathBuf {
+        self.config_dir.clone().unwrap_or_else(|| {
+            std::env::var_os("HOME")
+                .map(PathBuf::from)
+                .unwrap_or_else(|| PathBuf::from("."))
+                .join(".config")
+                .join("nao-agent")
+        })
+    }
+}
