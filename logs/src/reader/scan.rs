@@ -90,6 +90,16 @@ pub(crate) fn scan(bytes: &[u8]) -> ScannedLog {
                 offset = record_end;
                 log.good_bytes = offset;
             }
+            Err(mcap::McapError::RecordTooLarge {
+                opcode: mcap::records::op::CHUNK,
+                len: u64::MAX,
+            }) => {
+                // The writer leaves the length open until it closes a chunk.
+                log.stopped_by = Some(format!(
+                    "the chunk open when writing stopped (at byte {offset}) was never closed"
+                ));
+                return log;
+            }
             Err(error) => {
                 log.stopped_by = Some(format!("{error} at byte {offset}"));
                 return log;

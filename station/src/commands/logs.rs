@@ -1,6 +1,8 @@
 //! `station logs`: review, check, recover, export, cut and replay MCAP logs.
 
+use std::io::Write;
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 
@@ -83,6 +85,80 @@ pub enum LogsAction {
 }
 
 /// Run `station logs`.
-pub fn run(_args: LogsArgs) -> CommandResult {
-    not_available("logs")
+pub fn run(args: LogsArgs) -> CommandResult {
+    match args.action {
+        LogsAction::Info { file, json } => {
+            let report = logs::info(&file)?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&report)?);
+            } else {
+                print!("{report}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        LogsAction::Check { file } => {
+            let report = logs::check(&file)?;
+            println!(
+                "{}: {} messages in {} chunks, {}",
+                file.display(),
+                report.messages,
+                report.chunks,
+                if report.finished { "finished" } else { "unfinished" }
+            );
+            for problem in &report.problems {
+                println!("  problem: {problem}");
+            }
+            if report.is_ok() {
+                println!("ok");
+                Ok(ExitCode::SUCCESS)
+            } else {
+                Ok(ExitCode::FAILURE)
+            }
+        }
+        LogsAction::Recover { file, out } => {
+            let out = out.unwrap_or_else(|| logs::default_recovery_path(&file));
+            let report = logs::recover(&file, &out)?;
+            println!("{report}");
+            for (topic, count) in &report.per_topic {
+                println!("  {topic}: {count}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        LogsAction::Export {
+            file,
+            topic,
+            format,
+            from,
+            to,
+        } => {
+            let format: logs::ExportFormat = format.parse()?;
+            let window = logs::Window {
+                from_s: from,
+                to_s: to,
+            };
+            let stdout = std::io::stdout();
+            let mut out = std::io::BufWriter::new(stdout.lock());
+            let rows = logs::export(&file, &topic, format, window, &mut out)?;
+            out.flush()?;
+            eprintln!("exported {rows} messages of {topic}");
+            Ok(ExitCode::SUCCESS)
+        }
+        LogsAction::Cut { file, from, to, out } => {
+            let window = logs::Window {
+                from_s: Some(from),
+                to_s: Some(to),
+            };
+            let report = logs::cut(&file, window, &out)?;
+            println!(
+                "wrote {} messages ({} bytes) to {}",
+                report.messages,
+                report.bytes,
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        // Replay needs the station core driving control::Station; the integrator wires it to
+        // logs::LogIndex::replay().
+        LogsAction::Replay { .. } => not_available("logs replay"),
+    }
 }
