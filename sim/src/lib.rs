@@ -31,6 +31,7 @@ pub mod course;
 pub mod disturbance;
 pub mod fsr;
 pub mod imu;
+pub mod lola_server;
 pub mod nao;
 pub mod random;
 pub mod servo;

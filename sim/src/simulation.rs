@@ -36,12 +36,7 @@ const STREAM_SENSORS: u64 = 4;
 /// The LoLA identification the simulator reports: canonical widths (20-character IDs, "6.0.0"
 /// versions), so that the sensor message is exactly 896 bytes like a real V6's.
 pub fn robot_config() -> RobotConfig {
-    RobotConfig {
-        body_id: "SIMULATEDNAOBODY0001".to_owned(),
-        body_version: "6.0.0".to_owned(),
-        head_id: "SIMULATEDNAOHEAD0001".to_owned(),
-        head_version: "6.0.0".to_owned(),
-    }
+    protocol::lola::simulator_robot_config()
 }
 
 fn left_arm_stand() -> Arm<f32> {
@@ -109,6 +104,8 @@ pub struct Simulation {
     cycles: u64,
     fallen: bool,
     battery_charge: f32,
+    /// An impulse from [`Simulation::push`] waiting for the next physics step, N·s.
+    pending_impulse: Vector,
 }
 
 impl Simulation {
@@ -158,6 +155,7 @@ impl Simulation {
             cycles: 0,
             fallen: false,
             battery_charge: 1.0,
+            pending_impulse: Vector::ZERO,
             config,
         })
     }
@@ -200,10 +198,17 @@ impl Simulation {
             let push = self
                 .pushes
                 .force_for_step(time, f64::from(dt), &self.config.disturbances);
+            // Multibody links take external forces, not velocity changes, so an impulse is applied as
+            // its force over one physics step.
+            let impulse_force = std::mem::replace(&mut self.pending_impulse, Vector::ZERO) / dt;
             if let Some(torso) = self.world.bodies.get_mut(self.robot.torso) {
                 torso.reset_forces(false);
-                if let Some([x, y, z]) = push {
-                    torso.add_force(Vector::new(x as f32, y as f32, z as f32), true);
+                let random_force = push.map_or(Vector::ZERO, |[x, y, z]| {
+                    Vector::new(x as f32, y as f32, z as f32)
+                });
+                let force = random_force + impulse_force;
+                if force != Vector::ZERO {
+                    torso.add_force(force, true);
                 }
             }
             self.world.step();
@@ -405,16 +410,14 @@ impl Simulation {
         self.reset();
     }
 
-    /// Apply an instantaneous impulse to the torso's centre of mass, N·s in the world frame.
-    /// Non-finite components are ignored.
+    /// Push the torso's centre of mass with an impulse (N·s, world frame), delivered during the first
+    /// physics step of the next cycle. Non-finite components are ignored.
     pub fn push(&mut self, impulse_newton_seconds: [f64; 3]) {
         if !impulse_newton_seconds.iter().all(|v| v.is_finite()) {
             return;
         }
         let [x, y, z] = impulse_newton_seconds.map(|v| v as f32);
-        if let Some(torso) = self.world.bodies.get_mut(self.robot.torso) {
-            torso.apply_impulse(Vector::new(x, y, z), true);
-        }
+        self.pending_impulse += Vector::new(x, y, z);
     }
 
     /// Replace the terrain and restart the run on it.
