@@ -46,3 +46,30 @@ pub fn station_config(walk: &WalkChoice) -> Result<StationConfig, SetupError> {
     };
     Ok(config)
 }
+
+/// Parse a gait database tag: `flat`, `uphill` or `downhill`.
+pub fn gait_tag(text: &str) -> Result<protocol::GaitTag, SetupError> {
+    match text.trim() {
+        "flat" => Ok(protocol::GaitTag::Flat),
+        "uphill" => Ok(protocol::GaitTag::Uphill),
+        "downhill" => Ok(protocol::GaitTag::Downhill),
+        other => Err(format!("gait {other:?}: expected flat, uphill or downhill").into()),
+    }
+}
+
+/// The same gaits at the TDSM paper's timing (T = 64 samples of 0.1 s, a 12.8 s period, 32 phases),
+/// which the terrain data sets and the shipped classifier use.
+pub fn paper_timing(gaits: &GaitChoices) -> GaitChoices {
+    let paper = control::gait::parameters::paper_parameters();
+    let retime = |mut parameters: protocol::GaitParameters| {
+        parameters.half_period_samples = paper.half_period_samples;
+        parameters.sample_time = paper.sample_time;
+        parameters.phase_count = paper.phase_count;
+        parameters
+    };
+    GaitChoices {
+        flat: retime(gaits.flat),
+        uphill: retime(gaits.uphill),
+        downhill: retime(gaits.downhill),
+    }
+}

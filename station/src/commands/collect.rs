@@ -1,8 +1,21 @@
-//! `station collect`: record terrain data sets in the lockstep simulator.
+//! `station collect`: record terrain data sets in the lockstep simulator, one MCAP log per set, labelled
+//! from the simulator's ground truth (`/sim/ground_truth`).
+//!
+//! The walks use the TDSM paper's timing (12.8 s period, 32 phases, Table 2 stride), and each set can be
+//! walked with any gait of the database, because the IMU signature of a slope depends on the active gait.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::Args;
+use protocol::GaitTag;
 
-use super::{CommandResult, not_available};
+use super::CommandResult;
+use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use crate::lockstep::{LockstepConfig, LockstepRecorder};
+use crate::setup::{WalkChoice, gait_tag, paper_timing, station_config};
+use control::station::OperatorEvent;
 
 /// Arguments of `station collect`.
 #[derive(Debug, Args)]
@@ -10,21 +23,117 @@ pub struct CollectArgs {
     /// Terrains, e.g. `flat,uphill:4,downhill:4`.
     #[arg(long, default_value = "flat,uphill:4,downhill:4")]
     pub terrains: String,
-    /// Data sets per terrain.
+    /// Gaits of the database to walk each terrain with, e.g. `flat` or `flat,uphill,downhill`.
+    #[arg(long, default_value = "flat,uphill,downhill")]
+    pub gaits: String,
+    /// Data sets per terrain and gait.
     #[arg(long, default_value_t = 10)]
     pub sets: u32,
     /// Walk periods per data set.
     #[arg(long, default_value_t = 10)]
     pub periods: u32,
-    /// Seed of the first set.
+    /// Seed of the first set; set k uses seed + k.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Output directory for the MCAP logs.
     #[arg(long)]
-    pub out: std::path::PathBuf,
+    pub out: PathBuf,
 }
 
 /// Run `station collect`.
-pub fn run(_args: CollectArgs) -> CommandResult {
-    not_available("collect")
+pub fn run(args: CollectArgs) -> CommandResult {
+    let terrains: Vec<&str> = args
+        .terrains
+        .split(',')
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .collect();
+    let gaits = args
+        .gaits
+        .split(',')
+        .map(gait_tag)
+        .collect::<Result<Vec<GaitTag>, _>>()?;
+    for terrain in &terrains {
+        sim::Course::parse(terrain)?;
+    }
+    if args.sets == 0 || args.periods == 0 {
+        return Err("--sets and --periods must be at least 1".into());
+    }
+    std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
+    let mut index = 0u64;
+    let mut failures = 0u32;
+    for terrain in &terrains {
+        for gait in &gaits {
+            for set in 0..args.sets {
+                let seed = args.seed + index;
+                index += 1;
+                let name = format!(
+                    "{}_{}gait_set{set:02}.mcap",
+                    terrain.replace(':', ""),
+                    gait_name(*gait)
+                );
+                let path = args.out.join(name);
+                let summary = collect_one(terrain, *gait, seed, args.periods, &path)?;
+                let status = if summary.fell { "FELL" } else { "ok" };
+                if summary.fell {
+                    failures += 1;
+                }
+                println!(
+                    "{status} {} ({} gait, seed {seed}): {:.1} s, {:.2} m",
+                    path.display(),
+                    gait_name(*gait),
+                    summary.duration_s,
+                    summary.distance_m
+                );
+            }
+        }
+    }
+    println!(
+        "{index} data sets in {}; {failures} ended in a fall",
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn gait_name(tag: GaitTag) -> &'static str {
+    match tag {
+        GaitTag::Uphill => "uphill",
+        GaitTag::Downhill => "downhill",
+        GaitTag::Flat => "flat",
+        GaitTag::None | GaitTag::Custom => "custom",
+    }
+}
+
+fn collect_one(
+    terrain: &str,
+    gait: GaitTag,
+    seed: u64,
+    periods: u32,
+    path: &std::path::Path,
+) -> Result<crate::lockstep::walk::WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
+    let mut station = station_config(&WalkChoice::Gait)?;
+    station.gaits = paper_timing(&station.gaits);
+    let period = station.gaits.flat.period_seconds();
+    let sim = sim::SimConfig {
+        course: sim::Course::parse(terrain)?,
+        seed,
+        ..sim::SimConfig::default()
+    };
+    let config = LockstepConfig {
+        sim,
+        executor: Default::default(),
+        station,
+    };
+    let mut session = logs::SessionInfo::new("lockstep-collect", "sim").with_seed(seed);
+    session.extra.insert("terrain".into(), terrain.into());
+    session.extra.insert("gait".into(), gait_name(gait).into());
+    let recorder = LockstepRecorder::create(path, &session)?;
+    let plan = WalkPlan {
+        duration: Duration::from_secs_f64(
+            crate::lockstep::walk::WALK_AFTER.as_secs_f64() + period * (f64::from(periods) + 1.0),
+        ),
+        periods: Some(u64::from(periods)),
+        setup: vec![OperatorEvent::ForceGait(gait)],
+    };
+    run_walk(config, &plan, Some(recorder), &mut NoCorrection)
 }

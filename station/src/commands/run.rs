@@ -7,7 +7,7 @@ use std::time::{Duration, SystemTime};
 use clap::Args;
 
 use super::{CommandResult, not_available};
-use crate::lockstep::walk::{NoCorrection, run_walk};
+use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::setup::{WalkChoice, station_config};
 
@@ -76,7 +76,7 @@ pub fn run(args: RunArgs) -> CommandResult {
     };
     let summary = run_walk(
         config,
-        Duration::from_secs_f64(args.duration),
+        &WalkPlan::for_duration(Duration::from_secs_f64(args.duration)),
         recorder,
         &mut NoCorrection,
     )?;

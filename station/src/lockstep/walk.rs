@@ -49,13 +49,38 @@ impl Corrector for NoCorrection {
     }
 }
 
-/// Run a scripted walk for `duration` of simulated time.
+/// How a scripted walk is run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkPlan {
+    /// Simulated time limit.
+    pub duration: Duration,
+    /// Stop once the walk has completed this many periods (data collection).
+    pub periods: Option<u64>,
+    /// Sent with the arm command, before walking (e.g. forcing a gait).
+    pub setup: Vec<OperatorEvent>,
+}
+
+impl WalkPlan {
+    /// Walk for `duration`, letting the station choose the gait.
+    pub fn for_duration(duration: Duration) -> Self {
+        WalkPlan {
+            duration,
+            periods: None,
+            setup: Vec::new(),
+        }
+    }
+}
+
+/// Run a scripted walk.
 pub fn run_walk(
     config: LockstepConfig,
-    duration: Duration,
+    plan: &WalkPlan,
     mut recorder: Option<LockstepRecorder>,
     corrector: &mut dyn Corrector,
 ) -> Result<WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
+    let duration = plan.duration;
+    let mut first_events = vec![OperatorEvent::Arm];
+    first_events.extend(plan.setup.iter().copied());
     let seed = config.sim.seed;
     let mut lockstep = Lockstep::new(config)?;
     let mut start_distance = None;
@@ -66,7 +91,7 @@ pub fn run_walk(
     while lockstep.now() < duration {
         let now = lockstep.now();
         let events: &[OperatorEvent] = if now.is_zero() {
-            &[OperatorEvent::Arm]
+            &first_events
         } else if now >= WALK_AFTER && !walk_requested {
             walk_requested = true;
             &[OperatorEvent::Walk]
@@ -84,12 +109,15 @@ pub fn run_walk(
         if let Some(recorder) = recorder.as_mut() {
             recorder.record(&report, events, demonstration);
         }
-        let fell = report.truth.fallen;
-        demonstration = corrector.correction(report.frame);
-        if fell {
+        if report.truth.fallen {
             fall_time = Some(now.as_secs_f64());
             break;
         }
+        let periods_done = report.frame.phase.map(|phase| phase.cycle);
+        if plan.periods.is_some_and(|periods| periods_done >= Some(periods)) {
+            break;
+        }
+        demonstration = corrector.correction(report.frame);
     }
     let log = recorder.map(LockstepRecorder::finish).transpose()?;
     Ok(WalkSummary {
