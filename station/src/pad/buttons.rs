@@ -1,0 +1,91 @@
+//! The pad's controls by name: the four correction axes and the configurable buttons.
+
+use serde::{Deserialize, Serialize};
+
+/// A stick axis that carries a correction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum StickAxis {
+    /// Left stick sideways: left hip roll.
+    LeftRoll,
+    /// Left stick forward/back: left hip pitch.
+    LeftPitch,
+    /// Right stick sideways: right hip roll.
+    RightRoll,
+    /// Right stick forward/back: right hip pitch.
+    RightPitch,
+}
+
+impl StickAxis {
+    /// The axis for a gilrs axis, if it carries a correction.
+    pub fn from_gilrs(axis: gilrs::Axis) -> Option<Self> {
+        match axis {
+            gilrs::Axis::LeftStickX => Some(StickAxis::LeftRoll),
+            gilrs::Axis::LeftStickY => Some(StickAxis::LeftPitch),
+            gilrs::Axis::RightStickX => Some(StickAxis::RightRoll),
+            gilrs::Axis::RightStickY => Some(StickAxis::RightPitch),
+            _ => None,
+        }
+    }
+}
+
+/// A pad button, in gilrs' layout-neutral names (South is A/Cross, LeftTrigger is L1/LB).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[allow(missing_docs)]
+pub enum PadButton {
+    South,
+    East,
+    North,
+    West,
+    LeftTrigger,
+    LeftTrigger2,
+    RightTrigger,
+    RightTrigger2,
+    Select,
+    Start,
+    Mode,
+    LeftThumb,
+    RightThumb,
+}
+
+impl PadButton {
+    /// The button for a gilrs button, if it is one a role can be given to.
+    pub fn from_gilrs(button: gilrs::Button) -> Option<Self> {
+        use gilrs::Button as G;
+        Some(match button {
+            G::South => PadButton::South,
+            G::East => PadButton::East,
+            G::North => PadButton::North,
+            G::West => PadButton::West,
+            G::LeftTrigger => PadButton::LeftTrigger,
+            G::LeftTrigger2 => PadButton::LeftTrigger2,
+            G::RightTrigger => PadButton::RightTrigger,
+            G::RightTrigger2 => PadButton::RightTrigger2,
+            G::Select => PadButton::Select,
+            G::Start => PadButton::Start,
+            G::Mode => PadButton::Mode,
+            G::LeftThumb => PadButton::LeftThumb,
+            G::RightThumb => PadButton::RightThumb,
+            _ => return None,
+        })
+    }
+}
+
+/// Which buttons play which role.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PadButtons {
+    /// Must be held for any correction to pass. Default: the left shoulder button (L1/LB).
+    pub deadman: PadButton,
+    /// Latching emergency stop. Default: East (B/Circle), far from the deadman so one hand cannot press
+    /// both by accident.
+    pub emergency_stop: PadButton,
+}
+
+impl Default for PadButtons {
+    fn default() -> Self {
+        PadButtons {
+            deadman: PadButton::LeftTrigger,
+            emergency_stop: PadButton::East,
+        }
+    }
+}
