@@ -43,6 +43,9 @@ pub struct ClientSettings {
     pub command_timeout: Duration,
     /// Reconnection delays.
     pub backoff: Backoff,
+    /// Watch only: send no `Hello`, so the agent treats this connection as unauthorised for control and
+    /// its heartbeats do not feed the watchdog. For monitors and failsafe tests.
+    pub observe_only: bool,
 }
 
 impl ClientSettings {
@@ -56,6 +59,7 @@ impl ClientSettings {
             heartbeat_interval: Duration::from_millis(100),
             command_timeout: Duration::from_secs(1),
             backoff: Backoff::default(),
+            observe_only: false,
         }
     }
 }
@@ -329,23 +333,10 @@ async fn session(
         .map_err(|e| LinkError::Connection(format!("opening the command stream: {e}")))?;
     let mut writer = MessageWriter::<StationMessage>::new(send);
     let mut reader = MessageReader::<AgentMessage>::new(receive, Arc::clone(&shared.counters));
-    writer
-        .send(&StationMessage::Hello(settings.hello.clone()))
-        .await?;
-    let agent_hello = tokio::time::timeout(Duration::from_secs(2), async {
-        loop {
-            match reader.next().await? {
-                Some(AgentMessage::Hello(hello)) => return Ok(hello),
-                Some(_) => continue,
-                None => return Err(LinkError::Handshake("the agent closed the stream".into())),
-            }
-        }
-    })
-    .await
-    .map_err(|_| LinkError::Handshake("no Hello from the agent within 2 s".into()))??;
-    let control = match compare(&settings.hello, &agent_hello) {
-        None => ControlState::Allowed,
-        Some(reason) => ControlState::TelemetryOnly(reason),
+    let control = if settings.observe_only {
+        ControlState::TelemetryOnly("observer: no handshake sent".into())
+    } else {
+        handshake(&mut writer, &mut reader, &settings.hello).await?
     };
     if let Ok(mut health) = shared.health.lock() {
         health.reconnected();
@@ -378,6 +369,29 @@ async fn session(
         task.abort();
     }
     Err(LinkError::Connection(reason.to_string()))
+}
+
+async fn handshake(
+    writer: &mut MessageWriter<StationMessage>,
+    reader: &mut MessageReader<AgentMessage>,
+    hello: &Hello,
+) -> Result<ControlState, LinkError> {
+    writer.send(&StationMessage::Hello(hello.clone())).await?;
+    let agent_hello = tokio::time::timeout(Duration::from_secs(2), async {
+        loop {
+            match reader.next().await? {
+                Some(AgentMessage::Hello(hello)) => return Ok(hello),
+                Some(_) => continue,
+                None => return Err(LinkError::Handshake("the agent closed the stream".into())),
+            }
+        }
+    })
+    .await
+    .map_err(|_| LinkError::Handshake("no Hello from the agent within 2 s".into()))??;
+    Ok(match compare(hello, &agent_hello) {
+        None => ControlState::Allowed,
+        Some(reason) => ControlState::TelemetryOnly(reason),
+    })
 }
 
 fn compare(ours: &Hello, theirs: &Hello) -> Option<String> {

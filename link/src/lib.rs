@@ -12,6 +12,7 @@
 //! - Agent: [`AgentListener::bind`] accepts pinned stations; the agent crate runs the session.
 
 pub mod backoff;
+pub mod blocking;
 pub mod channel;
 pub mod client;
 pub mod counters;
@@ -26,6 +27,7 @@ pub mod trust;
 pub mod verifier;
 
 pub use backoff::Backoff;
+pub use blocking::BlockingStationLink;
 pub use client::{ClientSettings, ControlState, LinkStatistics, StationLink};
 pub use counters::{DropCounters, DropCounts};
 pub use error::LinkError;
