@@ -3,7 +3,6 @@
 //! when something changed. It is generic over the ratatui backend and takes the time as an argument, so the
 //! frame cap is tested with `TestBackend` and made-up instants.
 
-use std::io;
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 
@@ -136,10 +135,11 @@ impl UiDriver {
     }
 
     /// Draw if something changed and the frame interval has passed. Returns whether it drew.
-    pub fn draw_if_due<B: Backend>(&mut self, terminal: &mut Terminal<B>, now: Instant) -> io::Result<bool>
-    where
-        io::Error: From<B::Error>,
-    {
+    pub fn draw_if_due<B: Backend>(
+        &mut self,
+        terminal: &mut Terminal<B>,
+        now: Instant,
+    ) -> Result<bool, B::Error> {
         let due = self
             .last_draw
             .is_none_or(|last| now.saturating_duration_since(last) >= FRAME_INTERVAL);

@@ -46,12 +46,12 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
         Span::raw(" "),
         Span::styled(link_word, link_style),
         Span::raw(format!(
-            " last frame {} · RTT {}/{} (p50/p99) · loss {loss}",
+            " frame {} ago · RTT {}/{} p50/p99 · loss {loss}",
             optional_duration(link.since_last_frame),
             optional_duration(link.round_trip_median),
             optional_duration(link.round_trip_p99),
         )),
-        Span::styled("  watchdog ", DIM_STYLE),
+        Span::styled(" · watchdog ", DIM_STYLE),
         Span::styled(watchdog_word(watchdog), watchdog_style),
     ]);
 
@@ -71,7 +71,7 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
     let mut second = vec![
         Span::styled(format!(" {kind} "), Style::new().add_modifier(Modifier::BOLD)),
         Span::raw(format!(
-            "{} · battery {battery} · hottest {hottest}  ",
+            "{} · battery {battery} · hot {hottest}  ",
             if robot.body_id.is_empty() {
                 "(no body ID)"
             } else {
@@ -88,7 +88,8 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
                 " ● REC ",
                 Style::new().fg(Color::White).bg(Color::Red),
             ));
-            second.push(Span::raw(format!(" {name} {}", bytes(recording.bytes))));
+            // Size before name: at 80 columns the long file name is what gets cut, not the growing size.
+            second.push(Span::raw(format!(" {} {name}", bytes(recording.bytes))));
             if recording.dropped_messages > 0 {
                 second.push(Span::styled(
                     format!(" ({} dropped)", recording.dropped_messages),
@@ -124,7 +125,7 @@ pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
     } else if snapshot.link.state == LinkState::Lost {
         (
             format!(
-                " LINK LOST for {}: the robot stands, then sits, on its own; re-arm once the link is back",
+                " LINK LOST {}: the robot stands, then sits, by itself; re-arm once it is back",
                 optional_duration(snapshot.link.since_last_frame)
             ),
             EMERGENCY_STYLE,

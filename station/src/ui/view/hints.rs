@@ -55,9 +55,9 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
                 "prev/next event",
             ),
             (format!("{} {}", keys.slower, keys.faster), "speed"),
-            (key(keys.next_signal), "IMU signal"),
             (key(keys.help), "help"),
             (key(keys.quit), "quit"),
+            (key(keys.next_signal), "IMU signal"),
         ];
     }
     let arm = snapshot.agent.arm;
@@ -68,22 +68,22 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
         hints.extend([
             (key(keys.walk), "walk"),
             (key(keys.stand), "stand"),
-            (key(keys.force_gait), "force gait"),
-            (key(keys.automatic_gait), "auto gait"),
             (key(keys.disarm), "disarm"),
+            (key(keys.force_gait), "gait"),
+            (key(keys.automatic_gait), "auto"),
         ]);
     } else {
         hints.push((key(keys.arm), "arm"));
     }
+    // Help and quit before the extras, so a narrow terminal drops the extras, never the way out.
+    hints.extend([(key(keys.help), "help"), (key(keys.quit), "quit")]);
     hints.push((key(keys.toggle_recording), "record"));
     if snapshot.robot.kind == RobotKind::Simulator {
         hints.extend([(key(keys.change_terrain), "terrain"), (key(keys.push), "push")]);
     }
     hints.extend([
-        (key(keys.calibration_wizard), "calibrate pad"),
+        (key(keys.calibration_wizard), "pad calibration"),
         (key(keys.next_signal), "IMU signal"),
-        (key(keys.help), "help"),
-        (key(keys.quit), "quit"),
     ]);
     hints
 }

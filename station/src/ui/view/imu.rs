@@ -21,7 +21,8 @@ fn bounds(values: impl Iterator<Item = f32>) -> [f64; 2] {
     if !low.is_finite() || !high.is_finite() {
         return [-1.0, 1.0];
     }
-    let margin = ((high - low) * 0.1).max(0.05);
+    // A small floor keeps a constant signal from collapsing the axis without flattening a small one.
+    let margin = ((high - low) * 0.1).max(1e-3);
     [low - margin, high + margin]
 }
 
@@ -85,5 +86,10 @@ mod tests {
         assert!(low < 0.5 && high > 0.5);
         let [low, high] = bounds([-1.0f32, 1.0].into_iter());
         assert!((low + 1.2).abs() < 1e-9 && (high - 1.2).abs() < 1e-9);
+        let [low, high] = bounds([-0.12f32, -0.08].into_iter());
+        assert!(
+            low > -0.13 && high < -0.07,
+            "a small signal fills the chart: {low}..{high}"
+        );
     }
 }

@@ -17,8 +17,9 @@ const LEFT_COLOUR: Color = Color::Cyan;
 const RIGHT_COLOUR: Color = Color::Magenta;
 const TORSO_COLOUR: Color = Color::White;
 const GROUND_COLOUR: Color = Color::DarkGray;
-const HORIZONTAL: [f64; 2] = [-0.22, 0.22];
 const VERTICAL: [f64; 2] = [-0.27, 0.23];
+/// The narrowest horizontal half-range, so a tall thin canvas still shows the hips and feet.
+const MINIMUM_HALF_WIDTH: f64 = 0.15;
 
 #[derive(Clone, Copy)]
 enum View {
@@ -46,15 +47,15 @@ fn leg(context: &mut Context, view: View, leg: &LegFigure, colour: Color) {
     segment(context, view, leg.heel, leg.toe, colour);
 }
 
-fn draw(context: &mut Context, view: View, figure: &StickFigure) {
+fn draw(context: &mut Context, view: View, figure: &StickFigure, horizontal: [f64; 2]) {
     let pelvis = Point::default();
     segment(context, view, pelvis, figure.neck, TORSO_COLOUR);
     segment(context, view, figure.left.hip, figure.right.hip, TORSO_COLOUR);
     let lowest = figure.left.sole.z.min(figure.right.sole.z).max(VERTICAL[0]);
     context.draw(&CanvasLine::new(
-        HORIZONTAL[0],
+        horizontal[0],
         lowest,
-        HORIZONTAL[1],
+        horizontal[1],
         lowest,
         GROUND_COLOUR,
     ));
@@ -65,7 +66,7 @@ fn draw(context: &mut Context, view: View, figure: &StickFigure) {
         View::Side => "side",
         View::Front => "front",
     };
-    context.print(HORIZONTAL[0], VERTICAL[1], Span::styled(label, DIM_STYLE));
+    context.print(horizontal[0], VERTICAL[1], Span::styled(label, DIM_STYLE));
 }
 
 /// Draw the panel.
@@ -83,11 +84,21 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
     let [side, front] =
         Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(inner);
     for (view, view_area) in [(View::Side, side), (View::Front, front)] {
+        let horizontal = horizontal_bounds(view_area);
         let canvas = Canvas::default()
             .marker(Marker::Braille)
-            .x_bounds(HORIZONTAL)
+            .x_bounds(horizontal)
             .y_bounds(VERTICAL)
-            .paint(move |context| draw(context, view, &figure));
+            .paint(move |context| draw(context, view, &figure, horizontal));
         frame.render_widget(canvas, view_area);
     }
+}
+
+/// Horizontal bounds with the same metres per braille dot as the vertical ones (a dot is half a cell wide
+/// and a quarter of a cell high, and a cell is about twice as high as wide), so the figure is not stretched.
+fn horizontal_bounds(area: Rect) -> [f64; 2] {
+    let dots_high = f64::from(area.height.max(1)) * 4.0;
+    let dots_wide = f64::from(area.width.max(1)) * 2.0;
+    let half = ((VERTICAL[1] - VERTICAL[0]) / dots_high * dots_wide / 2.0).max(MINIMUM_HALF_WIDTH);
+    [-half, half]
 }

@@ -1,0 +1,217 @@
+//! Snapshot tests of the whole screen (ratatui `TestBackend` + insta) for the states the operator must
+//! read at a glance, with cell styles asserted wherever colour carries meaning.
+
+use protocol::ArmState;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::style::Color;
+use station::ui::fixtures::{link_lost_snapshot, review_snapshot, walking_snapshot};
+use station::ui::keys::Key;
+use station::ui::pad_status::PadAxes;
+use station::ui::{KeyBindings, KeyPress, Observation, UiInput, UiSnapshot, UiState, update, view};
+
+fn observed(snapshot: &UiSnapshot) -> UiState {
+    let mut state = UiState::new(KeyBindings::default());
+    update(&mut state, UiInput::Observe(Observation::from_snapshot(snapshot)));
+    state
+}
+
+fn draw(state: &UiState, snapshot: &UiSnapshot, width: u16, height: u16) -> Terminal<TestBackend> {
+    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
+    terminal.draw(|frame| view(state, snapshot, frame)).unwrap();
+    terminal
+}
+
+fn row(buffer: &Buffer, y: u16) -> String {
+    (0..buffer.area.width).map(|x| buffer[(x, y)].symbol()).collect()
+}
+
+/// The cell where `text` starts, searching row by row.
+fn find(buffer: &Buffer, text: &str) -> Option<(u16, u16)> {
+    (0..buffer.area.height).find_map(|y| {
+        let line = row(buffer, y);
+        line.find(text)
+            .map(|byte| (line[..byte].chars().count() as u16, y))
+    })
+}
+
+fn background_at(buffer: &Buffer, text: &str) -> Color {
+    let found = find(buffer, text);
+    assert!(found.is_some(), "`{text}` not on screen");
+    let (x, y) = found.unwrap_or_default();
+    buffer[(x, y)].bg
+}
+
+#[test]
+fn normal_walking_120x40() {
+    let snapshot = walking_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert_eq!(background_at(buffer, "ARMED"), Color::Yellow);
+    assert_eq!(background_at(buffer, "LINK OK"), Color::Green);
+    assert_eq!(background_at(buffer, "REC"), Color::Red);
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn normal_walking_80x24() {
+    let snapshot = walking_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    for text in [
+        "ARMED", "LINK OK", "IMU AngY", "Terrain", "Gait", "Pad", "Pose", "Events", "STOP",
+    ] {
+        assert!(
+            find(terminal.backend().buffer(), text).is_some(),
+            "`{text}` missing at 80×24"
+        );
+    }
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn disarmed_is_green_and_in_words() {
+    let mut snapshot = walking_snapshot();
+    snapshot.agent.arm = ArmState::Disarmed;
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert_eq!(background_at(buffer, "DISARMED"), Color::Green);
+    assert!(
+        find(buffer, " a ").is_some(),
+        "the arm key is hinted when disarmed"
+    );
+}
+
+#[test]
+fn link_lost() {
+    let snapshot = link_lost_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert_eq!(background_at(buffer, "LINK LOST "), Color::Red);
+    let banner = row(buffer, 2);
+    assert!(
+        banner.contains("LINK LOST 4.2 s: the robot stands, then sits"),
+        "{banner}"
+    );
+    assert_eq!(buffer[(79, 2)].bg, Color::Red, "the banner spans the width");
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn emergency_stop_banner_is_red_from_the_key_press_on() {
+    let snapshot = walking_snapshot();
+    let mut state = observed(&snapshot);
+    update(&mut state, UiInput::Key(KeyPress::char(' ')));
+    // Before the agent confirms: already red, and says it is waiting.
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert!(row(buffer, 2).contains("EMERGENCY STOP sent, waiting for the robot"));
+    assert_eq!(buffer[(0, 2)].bg, Color::Red);
+    assert_eq!(buffer[(0, 2)].fg, Color::White);
+
+    let mut confirmed = snapshot.clone();
+    confirmed.agent.arm = ArmState::EmergencyStopped;
+    let terminal = draw(&state, &confirmed, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert!(row(buffer, 2).contains("latched on the robot: press d to disarm"));
+    assert_eq!(background_at(buffer, "EMERGENCY STOP"), Color::Red);
+    assert!(
+        find(buffer, "disarm (clears stop)").is_some(),
+        "the hint bar offers the way out"
+    );
+    assert!(find(buffer, " w ").is_none(), "walk is not hinted while stopped");
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn calibration_wizard() {
+    let snapshot = walking_snapshot();
+    let mut state = observed(&snapshot);
+    update(&mut state, UiInput::Key(KeyPress::char('c')));
+    let raw = |value: f32| {
+        UiInput::Observe(Observation {
+            pad_raw: PadAxes {
+                left_x: value,
+                left_y: value,
+                right_x: value,
+                right_y: value,
+            },
+            ..Observation::from_snapshot(&snapshot)
+        })
+    };
+    update(&mut state, raw(0.02));
+    update(&mut state, raw(0.0));
+    update(&mut state, UiInput::Key(KeyPress::plain(Key::Enter)));
+    update(&mut state, raw(-0.95));
+    update(&mut state, raw(0.1));
+    update(&mut state, UiInput::Key(KeyPress::plain(Key::Enter)));
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert!(find(buffer, "Gamepad calibration").is_some());
+    assert!(find(buffer, "move the stick fully to both ends first").is_some());
+    assert_eq!(
+        background_at(buffer, " range "),
+        Color::Cyan,
+        "the current step is highlighted"
+    );
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn too_small() {
+    let snapshot = walking_snapshot();
+    let state = observed(&snapshot);
+    for (width, height) in [(79, 24), (80, 23), (20, 5)] {
+        let terminal = draw(&state, &snapshot, width, height);
+        assert!(
+            find(terminal.backend().buffer(), "terminal too small").is_some(),
+            "{width}×{height}"
+        );
+    }
+    let terminal = draw(&state, &snapshot, 60, 20);
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn review_mode() {
+    let snapshot = review_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert!(find(buffer, "‖ paused 2×").is_some());
+    assert!(find(buffer, "play/pause").is_some());
+    assert!(find(buffer, "STOP").is_none(), "no robot to stop in review");
+    let (x, y) = find(buffer, "F").filter(|(_, y)| *y > 3).unwrap_or_default();
+    assert!(y > 0 && buffer[(x, y)].fg == Color::Red, "the fall mark is red");
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn review_mode_fits_80x24() {
+    let snapshot = review_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    assert!(find(terminal.backend().buffer(), "Review").is_some());
+    assert!(find(terminal.backend().buffer(), "Events").is_some());
+}
+
+#[test]
+fn help_and_quit_confirmation() {
+    let snapshot = walking_snapshot();
+    let mut state = observed(&snapshot);
+    update(&mut state, UiInput::Key(KeyPress::char('?')));
+    let terminal = draw(&state, &snapshot, 120, 40);
+    assert!(find(terminal.backend().buffer(), "EMERGENCY STOP: latches").is_some());
+    update(&mut state, UiInput::Key(KeyPress::char('?')));
+    update(&mut state, UiInput::Key(KeyPress::char('q')));
+    let terminal = draw(&state, &snapshot, 80, 24);
+    assert!(find(terminal.backend().buffer(), "The robot is not disarmed").is_some());
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn an_empty_snapshot_draws_without_data() {
+    let snapshot = UiSnapshot::default();
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert!(find(buffer, "CONNECTING").is_some());
+    assert!(find(buffer, "no IMU data yet").is_some());
+}
