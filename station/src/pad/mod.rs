@@ -19,6 +19,8 @@ mod sample;
 mod scripted;
 mod source;
 mod state;
+#[cfg(test)]
+mod tests;
 
 pub use buttons::{PadButton, PadButtons, StickAxis};
 pub use corrector::{PadCorrector, PadMapping, PadOutput};

@@ -18,6 +18,8 @@ mod axes;
 mod evtest;
 #[cfg(target_os = "linux")]
 mod live;
+#[cfg(test)]
+mod tests;
 mod tracker;
 
 pub use axes::{AxisSource, MotionAxes, MotionDevice};
