@@ -13,7 +13,9 @@
 //! flips the sign.
 
 mod axis;
+mod measure;
 mod store;
 
 pub use axis::{AxisCalibration, AxisValueError, DEFAULT_DEADBAND, DEFAULT_EXPO};
+pub use measure::{AxisMeasurement, MINIMUM_SWEEP, MeasureError};
 pub use store::{PadAxes, PadCalibration, PadCalibrations};
