@@ -2,6 +2,8 @@
 //! bytes, crash and recovery. Unit tests live next to their code; this package only holds what needs more
 //! than one crate or a real process.
 
+pub mod fault_proxy;
+
 use std::path::PathBuf;
 
 /// The path of a workspace binary (`station`, `agent`, `sim`) built into the same target directory as the
@@ -18,6 +20,9 @@ pub fn binary(name: &str) -> Result<PathBuf, String> {
     if path.exists() {
         Ok(path)
     } else {
-        Err(format!("{} not found: run `cargo build --workspace --bins` first", path.display()))
+        Err(format!(
+            "{} not found: run `cargo build --workspace --bins` first",
+            path.display()
+        ))
     }
 }
