@@ -80,7 +80,7 @@ pub struct GaitSwitchRecord {
     /// The new gait.
     pub gait: GaitTag,
     /// Why.
-    pub reason: String,
+    pub reason: control::station::SwitchCause,
 }
 
 /// The station's topics.

@@ -51,7 +51,16 @@ pub struct Telemetry {
     /// Whether the gait follows terrain recognition or is forced.
     pub automatic: bool,
     /// A gait switch decided this step, with the reason.
-    pub gait_switch: Option<(GaitTag, &'static str)>,
+    pub gait_switch: Option<(GaitTag, SwitchCause)>,
+}
+
+/// Why the station switched gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub enum SwitchCause {
+    /// The operator forced the gait.
+    Operator,
+    /// Terrain recognition decided.
+    TerrainRecognised,
 }
 
 /// The outputs of one step. The caller owns it and passes it to every step, so its buffers are reused.

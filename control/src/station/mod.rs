@@ -9,7 +9,7 @@
 mod io;
 mod step;
 
-pub use io::{OperatorEvent, StepOutput, Telemetry, Tick};
+pub use io::{OperatorEvent, StepOutput, SwitchCause, Telemetry, Tick};
 pub use step::{GaitChoices, GaitMode, Station, StationConfig, WalkSource};
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use protocol::{
     StationDatagram, WalkCycle, WalkProgram, WatchdogState,
 };
 
-use super::io::{OperatorEvent, StepOutput, Tick};
+use super::io::{OperatorEvent, StepOutput, SwitchCause, Tick};
 
 /// The gait database entries the station chooses between.
 #[derive(Debug, Clone, PartialEq)]
@@ -150,7 +150,7 @@ impl Station {
     /// Ask for a gait chosen by terrain recognition; ignored while the operator forces one.
     pub fn recognised_gait(&mut self, tag: GaitTag, out: &mut StepOutput) {
         if self.mode == GaitMode::Automatic {
-            self.switch_gait(tag, "terrain recognised", out);
+            self.switch_gait(tag, SwitchCause::TerrainRecognised, out);
         }
     }
 
@@ -189,7 +189,7 @@ impl Station {
             }
             OperatorEvent::ForceGait(tag) => {
                 self.mode = GaitMode::Forced(tag);
-                self.switch_gait(tag, "forced by the operator", out);
+                self.switch_gait(tag, SwitchCause::Operator, out);
             }
             OperatorEvent::AutomaticGait => self.mode = GaitMode::Automatic,
         }
@@ -217,7 +217,7 @@ impl Station {
         }
     }
 
-    fn switch_gait(&mut self, tag: GaitTag, reason: &'static str, out: &mut StepOutput) {
+    fn switch_gait(&mut self, tag: GaitTag, reason: SwitchCause, out: &mut StepOutput) {
         let Some(parameters) = self.config.gaits.get(tag) else {
             return;
         };

@@ -144,6 +144,6 @@ fn forced_gait_wins_over_recognition_until_automatic() {
     station.recognised_gait(GaitTag::Downhill, &mut out);
     assert_eq!(
         out.telemetry.gait_switch,
-        Some((GaitTag::Downhill, "terrain recognised"))
+        Some((GaitTag::Downhill, SwitchCause::TerrainRecognised))
     );
 }

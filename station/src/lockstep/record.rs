@@ -110,10 +110,7 @@ impl LockstepRecorder {
             gait_switch: output
                 .telemetry
                 .gait_switch
-                .map(|(gait, reason)| GaitSwitchRecord {
-                    gait,
-                    reason: reason.to_owned(),
-                }),
+                .map(|(gait, reason)| GaitSwitchRecord { gait, reason }),
         };
         outcomes[3] = self
             .recorder

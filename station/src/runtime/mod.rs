@@ -1,9 +1,93 @@
 //! Live sessions: the link, the gamepad and the terminal around the pure core.
+//!
+//! The terminal UI runs on the main thread and only renders snapshots; the control loop runs on its own
+//! thread at the LoLA cycle and publishes them. Without `--robot`, an agent on the simulator body is
+//! started in this process and reached over QUIC on 127.0.0.1, the same path as a real robot.
+
+pub mod connect;
+pub mod live;
+pub mod record;
+pub mod snapshot_update;
+
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use control::station::Station;
 
 use crate::cli::Cli;
 use crate::commands::{CommandResult, not_available};
+use crate::setup::{WalkChoice, station_config};
+use crate::ui::{SharedSnapshot, UiSnapshot};
 
 /// Open the operator UI for a live (or loopback) session, or review mode with `--replay`.
-pub fn operator_session(_cli: &Cli) -> CommandResult {
-    not_available("operator UI")
+pub fn operator_session(cli: &Cli) -> CommandResult {
+    if cli.replay.is_some() {
+        return not_available("--replay");
+    }
+    recover_earlier_logs();
+    let connection = match &cli.robot {
+        Some(robot) => connect::connect_robot(robot)?,
+        None => connect::connect_loopback(loopback_body(cli)?)?,
+    };
+    let link = Arc::new(connection.link);
+    let mut initial = UiSnapshot::default();
+    initial.robot.kind = connection.kind;
+    let snapshot = SharedSnapshot::new(initial);
+    let recorder = match record::LiveRecorder::start(cli.record.as_deref()) {
+        Ok(recorder) => Some(recorder),
+        Err(error) => {
+            snapshot.update(|s| s.recording.alert = Some(format!("recording could not start: {error}")));
+            None
+        }
+    };
+    let (actions, received) = std::sync::mpsc::channel();
+    let stop = Arc::new(AtomicBool::new(false));
+    let control_loop = live::LiveLoop {
+        link: Arc::clone(&link),
+        station: Station::new(station_config(&WalkChoice::Gait)?),
+        snapshot: snapshot.clone(),
+        actions: received,
+        stop: Arc::clone(&stop),
+        recorder,
+    };
+    let control_thread = std::thread::Builder::new()
+        .name("station-control".into())
+        .spawn(move || control_loop.run())?;
+    let bindings = crate::ui::load_bindings_or_default(crate::ui::default_config_path().as_deref());
+    let ui_result = crate::ui::run(snapshot, actions, bindings);
+    stop.store(true, Ordering::Relaxed);
+    let loop_result = control_thread.join().map_err(|_| "the control loop panicked")?;
+    drop(connection.loopback_agent);
+    ui_result?;
+    loop_result?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The body of the in-process loopback agent.
+fn loopback_body(cli: &Cli) -> Result<Box<dyn agent::body::Body>, Box<dyn std::error::Error + Send + Sync>> {
+    let _course = sim::Course::parse(&cli.terrain)?;
+    let _seed = cli.seed;
+    Ok(Box::new(agent::body::stand_in::StandInBody::new()))
+}
+
+/// Unfinished logs of earlier sessions (a crash, a kill) are recovered before a new session starts.
+fn recover_earlier_logs() {
+    let Ok(directory) = logs::default_log_dir() else {
+        return;
+    };
+    match logs::reader::recover_unfinished_in(&directory) {
+        Ok(report) => {
+            for recovered in &report.recovered {
+                eprintln!("station: recovered an unfinished log of an earlier session: {recovered:?}");
+            }
+            for failed in &report.failed {
+                eprintln!("station: an unfinished log could not be recovered: {failed:?}");
+            }
+        }
+        Err(error) => eprintln!(
+            "station: could not check {} for unfinished logs: {error}",
+            directory.display()
+        ),
+    }
 }

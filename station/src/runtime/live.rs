@@ -1,0 +1,239 @@
+//! The live control loop: every 12 ms it takes the newest sensor frame from the link and the operator's
+//! actions from the UI, steps the pure core, sends its commands and datagrams, records, and publishes a
+//! snapshot for the UI. It never waits on the network: commands go to a sender thread, frames are read from
+//! the link's latest-value slot.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender};
+use std::time::{Duration, Instant};
+
+use control::station::{OperatorEvent, Station, StepOutput, Tick};
+use link::BlockingStationLink;
+use link::ControlState;
+use protocol::{Command, Reply, SensorFrame, StationDatagram};
+
+use super::snapshot_update::{apply_link, apply_step, push_event};
+use crate::ui::OperatorAction;
+use crate::ui::events::Severity;
+use crate::ui::terminal::SharedSnapshot;
+
+/// The control loop's period: one LoLA cycle.
+pub const LOOP_PERIOD: Duration = Duration::from_millis(12);
+
+/// A command and what became of it, for the event log and the recorder.
+pub type CommandOutcome = (Command, Result<Reply, String>);
+
+/// Send commands in order on their own thread, so a slow reply never stalls the control loop.
+pub fn spawn_command_sender(
+    link: Arc<BlockingStationLink>,
+    outcomes: Sender<CommandOutcome>,
+) -> std::io::Result<(Sender<Command>, std::thread::JoinHandle<()>)> {
+    let (commands, queue) = std::sync::mpsc::channel::<Command>();
+    let handle = std::thread::Builder::new()
+        .name("station-commands".into())
+        .spawn(move || {
+            for command in queue {
+                let outcome = link.command(command.clone()).map_err(|error| error.to_string());
+                if outcomes.send((command, outcome)).is_err() {
+                    break;
+                }
+            }
+        })?;
+    Ok((commands, handle))
+}
+
+/// The operator's action as an input of the core, when it is one.
+pub fn operator_event(action: &OperatorAction) -> Option<OperatorEvent> {
+    Some(match action {
+        OperatorAction::EmergencyStop => OperatorEvent::EmergencyStop,
+        OperatorAction::Arm => OperatorEvent::Arm,
+        OperatorAction::Disarm => OperatorEvent::Disarm,
+        OperatorAction::Walk => OperatorEvent::Walk,
+        OperatorAction::Stand => OperatorEvent::Stand,
+        OperatorAction::ForceGait(tag) => OperatorEvent::ForceGait(*tag),
+        OperatorAction::AutomaticGait => OperatorEvent::AutomaticGait,
+        _ => return None,
+    })
+}
+
+/// Everything the control loop runs on.
+pub struct LiveLoop {
+    /// The link.
+    pub link: Arc<BlockingStationLink>,
+    /// The core.
+    pub station: Station,
+    /// The UI's snapshot.
+    pub snapshot: SharedSnapshot,
+    /// Operator actions from the UI.
+    pub actions: Receiver<OperatorAction>,
+    /// Set when the UI has quit.
+    pub stop: Arc<AtomicBool>,
+    /// Live session recorder, if recording.
+    pub recorder: Option<super::record::LiveRecorder>,
+}
+
+impl LiveLoop {
+    /// Run until `stop` is set.
+    pub fn run(mut self) -> std::io::Result<()> {
+        let (outcome_sender, outcomes) = std::sync::mpsc::channel();
+        let (commands, sender_thread) = spawn_command_sender(Arc::clone(&self.link), outcome_sender)?;
+        let started = Instant::now();
+        let mut output = StepOutput::default();
+        let mut last_sequence = None;
+        let mut events = Vec::new();
+        let mut next = Instant::now();
+        while !self.stop.load(Ordering::Relaxed) {
+            let now = started.elapsed();
+            let frame = self
+                .link
+                .latest_frame()
+                .filter(|frame| Some(frame.sequence) != last_sequence);
+            if let Some(frame) = &frame {
+                last_sequence = Some(frame.sequence);
+            }
+            events.clear();
+            let actions: Vec<OperatorAction> = self.actions.try_iter().collect();
+            for action in actions {
+                match operator_event(&action) {
+                    Some(event) => events.push(event),
+                    None => self.runtime_action(&action, now),
+                }
+            }
+            let tick = Tick {
+                time: now,
+                sensors: frame.as_ref(),
+                demonstration: None,
+                events: &events,
+            };
+            self.station.step(&tick, &mut output);
+            self.send(&output, &commands, now);
+            for (command, outcome) in outcomes.try_iter() {
+                self.report_outcome(&command, &outcome, now);
+            }
+            self.publish(frame.as_ref(), &output, now);
+            if let Some(recorder) = self.recorder.as_mut() {
+                recorder.record_step(frame.as_ref(), &tick, &output);
+            }
+            next += LOOP_PERIOD;
+            let pause = next.saturating_duration_since(Instant::now());
+            if pause.is_zero() {
+                next = Instant::now();
+            }
+            std::thread::sleep(pause);
+        }
+        drop(commands);
+        let _ = sender_thread.join();
+        if let Some(recorder) = self.recorder.take() {
+            recorder.finish();
+        }
+        Ok(())
+    }
+
+    fn send(&mut self, output: &StepOutput, commands: &Sender<Command>, now: Duration) {
+        let allowed = self.link.control() == ControlState::Allowed;
+        for command in &output.commands {
+            if !allowed {
+                let text = format!(
+                    "{command:?} not sent: the agent is not under control ({:?})",
+                    self.link.control()
+                );
+                self.snapshot
+                    .update(|snapshot| push_event(snapshot, now, Severity::Warning, text));
+                continue;
+            }
+            if commands.send(command.clone()).is_err() {
+                break;
+            }
+        }
+        for datagram in &output.datagrams {
+            // The link sends its own heartbeats, with the timing its round-trip statistics need.
+            if matches!(datagram, StationDatagram::Correction { .. }) && allowed {
+                let _ = self.link.send_datagram(datagram);
+            }
+        }
+    }
+
+    fn report_outcome(&mut self, command: &Command, outcome: &Result<Reply, String>, now: Duration) {
+        let (severity, text) = match outcome {
+            Ok(Reply::Ack { .. }) => (Severity::Info, format!("{} acknowledged", command_name(command))),
+            Ok(Reply::Nack { reason, .. }) => (
+                Severity::Warning,
+                format!("{} refused: {reason:?}", command_name(command)),
+            ),
+            Err(error) => (
+                Severity::Critical,
+                format!("{} failed: {error}", command_name(command)),
+            ),
+        };
+        self.snapshot
+            .update(|snapshot| push_event(snapshot, now, severity, text));
+        if let (Some(recorder), Ok(reply)) = (self.recorder.as_mut(), outcome) {
+            recorder.record_reply(reply);
+        }
+    }
+
+    fn runtime_action(&mut self, action: &OperatorAction, now: Duration) {
+        let text = match action {
+            OperatorAction::ToggleRecording => match self.recorder.take() {
+                Some(recorder) => {
+                    let path = recorder.finish();
+                    format!(
+                        "recording stopped: {}",
+                        path.map_or("failed".into(), |p| p.display().to_string())
+                    )
+                }
+                None => match super::record::LiveRecorder::start(None) {
+                    Ok(recorder) => {
+                        let text = format!("recording to {}", recorder.path().display());
+                        self.recorder = Some(recorder);
+                        text
+                    }
+                    Err(error) => format!("recording could not start: {error}"),
+                },
+            },
+            OperatorAction::ChangeTerrain(_) | OperatorAction::Push => {
+                "terrain changes and pushes are not available in live loopback sessions yet".to_owned()
+            }
+            other => format!("{other:?} is not available in live sessions yet"),
+        };
+        self.snapshot
+            .update(|snapshot| push_event(snapshot, now, Severity::Info, text));
+    }
+
+    fn publish(&self, frame: Option<&SensorFrame>, output: &StepOutput, now: Duration) {
+        let statistics = self.link.statistics();
+        let recording = self.recorder.as_ref().map(super::record::LiveRecorder::status);
+        self.snapshot.update(|snapshot| {
+            snapshot.session_time = now;
+            apply_link(snapshot, &statistics);
+            if let Some(frame) = frame {
+                if snapshot.apply_frame(frame).is_err() {
+                    push_event(
+                        snapshot,
+                        now,
+                        Severity::Warning,
+                        "a sensor frame with a non-finite IMU value was ignored",
+                    );
+                }
+            }
+            apply_step(snapshot, output, now);
+            snapshot.recording = recording.unwrap_or_default();
+        });
+    }
+}
+
+/// A short name for a command, for the event log.
+pub fn command_name(command: &Command) -> &'static str {
+    match command {
+        Command::Arm => "arm",
+        Command::Disarm => "disarm",
+        Command::EmergencyStop => "emergency stop",
+        Command::Relax => "relax",
+        Command::SetWalkProgram(protocol::WalkProgram::Stand) => "stand",
+        Command::SetWalkProgram(protocol::WalkProgram::Sit) => "sit",
+        Command::SetWalkProgram(_) => "walk",
+        Command::SwitchGait { .. } => "gait switch",
+        Command::UploadPolicy(_) => "policy upload",
+    }
+}

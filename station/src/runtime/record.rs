@@ -1,0 +1,103 @@
+//! Recording a live session: a recorder thread behind a bounded queue that never blocks the control loop
+//! (a full queue drops and counts), stamped with the station's monotonic clock anchored to Unix time.
+
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use control::station::{StepOutput, Tick};
+use logs::recorder::{MessageTime, RecorderOptions};
+use logs::{LogsError, MonotonicClock, PublishTimeMapper, Recorder, SessionInfo};
+use protocol::{Reply, SensorFrame};
+
+use crate::topics::{GaitSwitchRecord, StepInputRecord, StepOutputRecord, Topics};
+use crate::ui::snapshot::RecordingStatus;
+
+/// The live recorder.
+pub struct LiveRecorder {
+    recorder: Recorder,
+    topics: Topics,
+    publish_times: PublishTimeMapper,
+}
+
+impl LiveRecorder {
+    /// Start recording to `path`, or to a new file in the default log directory.
+    pub fn start(path: Option<&Path>) -> Result<LiveRecorder, LogsError> {
+        let session = SessionInfo::new("live", "loopback");
+        let path = match path {
+            Some(path) => path.to_owned(),
+            None => logs::default_log_path(&session, SystemTime::now())?,
+        };
+        let recorder = Recorder::create(&path, &session, RecorderOptions::default(), MonotonicClock::new())?;
+        Ok(LiveRecorder {
+            recorder,
+            topics: Topics::default(),
+            publish_times: PublishTimeMapper::new(),
+        })
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        self.recorder.path()
+    }
+
+    /// What the header shows.
+    pub fn status(&self) -> RecordingStatus {
+        let stats = self.recorder.stats();
+        RecordingStatus {
+            file: Some(self.recorder.path().to_owned()),
+            bytes: std::fs::metadata(self.recorder.path())
+                .map(|m| m.len())
+                .unwrap_or(0),
+            dropped_messages: stats.dropped_queue_full + stats.dropped_stopped,
+            alert: self.recorder.alert().map(|alert| format!("{alert:?}")),
+        }
+    }
+
+    /// Record one control-loop step. Never blocks.
+    pub fn record_step(&mut self, frame: Option<&SensorFrame>, tick: &Tick<'_>, output: &StepOutput) {
+        let now = self.recorder.now_unix_ns();
+        if let Some(frame) = frame {
+            let time = MessageTime {
+                log_time_unix_ns: now,
+                publish_time_unix_ns: self.publish_times.map(frame.robot_time_ns, now),
+                sequence: (frame.sequence & u64::from(u32::MAX)) as u32,
+            };
+            self.recorder.try_record_at(&self.topics.sensors, frame, time);
+        }
+        let time_ns = u64::try_from(tick.time.as_nanos()).unwrap_or(u64::MAX);
+        if frame.is_some() || !tick.events.is_empty() || tick.demonstration.is_some() {
+            let input = StepInputRecord {
+                time_ns,
+                sensor_sequence: frame.map(|frame| frame.sequence),
+                demonstration: tick.demonstration,
+                events: tick.events.to_vec(),
+            };
+            self.recorder.try_record(&self.topics.inputs, &input);
+        }
+        let telemetry = &output.telemetry;
+        if !output.commands.is_empty() || !output.datagrams.is_empty() || telemetry.gait_switch.is_some() {
+            let record = StepOutputRecord {
+                time_ns,
+                commands: output.commands.clone(),
+                datagrams: output.datagrams.clone(),
+                walking: telemetry.walking,
+                gait: telemetry.gait,
+                gait_switch: telemetry
+                    .gait_switch
+                    .map(|(gait, reason)| GaitSwitchRecord { gait, reason }),
+            };
+            self.recorder.try_record(&self.topics.outputs, &record);
+        }
+    }
+
+    /// Record an ack or nack.
+    pub fn record_reply(&mut self, reply: &Reply) {
+        self.recorder.try_record(&self.topics.replies, reply);
+    }
+
+    /// Finish the file; returns its path, or `None` when finishing failed (the alert says why).
+    pub fn finish(self) -> Option<PathBuf> {
+        let path = self.recorder.path().to_owned();
+        self.recorder.finish().ok().map(|_| path)
+    }
+}

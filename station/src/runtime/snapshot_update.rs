@@ -1,0 +1,71 @@
+//! Filling the UI snapshot from the link's statistics and the core's step output.
+
+use std::time::Duration;
+
+use control::station::{StepOutput, SwitchCause};
+use link::{ControlState, LinkStatistics};
+
+use crate::ui::UiSnapshot;
+use crate::ui::events::Severity;
+use crate::ui::snapshot::LinkState;
+use crate::ui::telemetry::{GaitSelection, GaitSwitch, SwitchReason};
+
+/// Append to the snapshot's event log.
+pub fn push_event(snapshot: &mut UiSnapshot, at: Duration, severity: Severity, text: impl Into<String>) {
+    snapshot.events.push(at, severity, text);
+}
+
+/// Link health as the header shows it. A lost link is logged once, when it is first seen.
+pub fn apply_link(snapshot: &mut UiSnapshot, statistics: &LinkStatistics) {
+    let health = &statistics.health;
+    let state = match (&statistics.control, health.state) {
+        (_, link::health::LinkState::Lost) => LinkState::Lost,
+        (_, link::health::LinkState::Waiting) => LinkState::Connecting,
+        (ControlState::TelemetryOnly(_), link::health::LinkState::Up) => LinkState::TelemetryOnly,
+        (_, link::health::LinkState::Up) => LinkState::Connected,
+    };
+    if state == LinkState::Lost && snapshot.link.state != LinkState::Lost {
+        let at = snapshot.session_time;
+        push_event(snapshot, at, Severity::Critical, "link lost");
+    }
+    if let ControlState::TelemetryOnly(reason) = &statistics.control {
+        if snapshot.link.state != LinkState::TelemetryOnly && state == LinkState::TelemetryOnly {
+            let at = snapshot.session_time;
+            push_event(
+                snapshot,
+                at,
+                Severity::Critical,
+                format!("telemetry only: {reason}"),
+            );
+        }
+    }
+    snapshot.link.state = state;
+    snapshot.link.since_last_frame = health.since_last_frame;
+    snapshot.link.round_trip_median = health.round_trip.map(|trip| trip.median);
+    snapshot.link.round_trip_p99 = health.round_trip.map(|trip| trip.p99);
+    snapshot.link.loss_fraction = (health.frame_loss_percent / 100.0).clamp(0.0, 1.0) as f32;
+}
+
+/// The core's gait decisions.
+pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration) {
+    let telemetry = &output.telemetry;
+    let from = snapshot.gait.entry;
+    snapshot.gait.selection = if telemetry.automatic {
+        GaitSelection::Automatic
+    } else {
+        GaitSelection::Forced(telemetry.gait)
+    };
+    if let Some((to, reason)) = telemetry.gait_switch {
+        let reason = match reason {
+            SwitchCause::Operator => SwitchReason::Operator,
+            SwitchCause::TerrainRecognised => SwitchReason::Automatic,
+        };
+        snapshot.gait.switches.push(GaitSwitch {
+            at: now,
+            from,
+            to,
+            reason,
+        });
+    }
+    snapshot.gait.entry = telemetry.gait;
+}
