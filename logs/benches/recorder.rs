@@ -1,0 +1,288 @@
+//! Recorder speed: sustained messages per second with zstd (target ≥ 200k/s), side by side with Python's
+//! `mcap` writer on the same messages, and the size of a one-hour live session estimated from a minute of
+//! realistic traffic (target ≤ 150 MB).
+//!
+//! `cargo bench -p logs --bench recorder`
+
+mod fixtures;
+
+use std::hint::black_box;
+use std::io::Write;
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use logs::{
+    LogLevel, MessageTime, PublishTimeMapper, Recorder, RecorderOptions, SessionInfo, Topic, VirtualClock,
+};
+use protocol::{Joints, SensorFrame};
+use schemars::JsonSchema;
+use serde::Serialize;
+
+use fixtures::{BenchMessage, Noise, TempDir, bench_messages};
+
+const MESSAGES: usize = 100_000;
+
+/// Record every message (waiting for queue space, so none is dropped) and finish; wall time.
+fn record_all(path: &Path, messages: &[BenchMessage]) -> Duration {
+    let clock = VirtualClock::new();
+    let start = Instant::now();
+    let recorder = Recorder::create(
+        path,
+        &SessionInfo::new("bench", "none"),
+        RecorderOptions::default(),
+        clock.clone(),
+    )
+    .expect("create");
+    let topic = Topic::<BenchMessage>::new("/bench");
+    for message in messages {
+        clock.advance(Duration::from_micros(1));
+        let now = recorder.now_unix_ns();
+        recorder.record_waiting(&topic, message, MessageTime::sample(now, now, message.sequence));
+    }
+    let report = recorder.finish().expect("finish");
+    assert_eq!(report.messages_written, messages.len() as u64);
+    start.elapsed()
+}
+
+fn throughput(criterion: &mut Criterion) {
+    let directory = TempDir::new("recorder");
+    let messages = bench_messages(MESSAGES);
+    let mut group = criterion.benchmark_group("recorder");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(10));
+    group.throughput(Throughput::Elements(MESSAGES as u64));
+    let mut run = 0_u32;
+    group.bench_function("record_100k_zstd", |bencher| {
+        bencher.iter_custom(|iterations| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iterations {
+                run += 1;
+                let path = directory.0.join(format!("run{run}.mcap"));
+                total += record_all(&path, &messages);
+                let _ = std::fs::remove_file(&path);
+            }
+            total
+        });
+    });
+    group.finish();
+
+    // The caller's side alone: serialize into a pooled buffer and try_send, with the queue drained.
+    let path = directory.0.join("caller.mcap");
+    let recorder = Recorder::create(
+        &path,
+        &SessionInfo::new("bench", "none"),
+        RecorderOptions::default(),
+        VirtualClock::new(),
+    )
+    .expect("create");
+    let topic = Topic::<BenchMessage>::new("/bench");
+    let message = messages[1].clone();
+    criterion.bench_function("recorder/try_record_call", |bencher| {
+        bencher.iter(|| black_box(recorder.try_record(&topic, black_box(&message))));
+    });
+    let stats = recorder.stats();
+    eprintln!(
+        "try_record_call: {} queued, {} dropped (queue full while the thread caught up)",
+        stats.queued, stats.dropped_queue_full
+    );
+    drop(recorder);
+
+    compare_with_python(&directory, &messages);
+}
+
+/// Same messages through Python's writer; prints both rates and the ratio.
+fn compare_with_python(directory: &TempDir, messages: &[BenchMessage]) {
+    let input = directory.0.join("messages.jsonl");
+    let mut file = std::io::BufWriter::new(std::fs::File::create(&input).expect("create input"));
+    let header = serde_json::json!({
+        "topic": "/bench",
+        "schema_name": "BenchMessage",
+        "schema": schemars::schema_for!(BenchMessage),
+    });
+    writeln!(file, "{header}").expect("write");
+    for message in messages {
+        writeln!(file, "{}", serde_json::to_string(message).expect("json")).expect("write");
+    }
+    drop(file);
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/python_writer.py");
+    let python_output = directory.0.join("python.mcap");
+    let ours_path = directory.0.join("ours.mcap");
+    let ours = record_all(&ours_path, messages);
+    let ours_rate = messages.len() as f64 / ours.as_secs_f64();
+    let ours_bytes = std::fs::metadata(&ours_path).map(|m| m.len()).unwrap_or(0);
+    match Command::new("python3")
+        .arg(&script)
+        .arg(&input)
+        .arg(&python_output)
+        .output()
+    {
+        Ok(output) if output.status.success() => {
+            let text = String::from_utf8_lossy(&output.stdout);
+            let result: serde_json::Value = serde_json::from_str(text.trim()).unwrap_or_default();
+            let python_rate = result["messages_per_second"].as_f64().unwrap_or(f64::NAN);
+            eprintln!(
+                "side by side, {} messages of ~{} B JSON, zstd: ours {:.0} msg/s ({} B), python mcap {:.0} msg/s ({} B): ratio {:.1}x",
+                messages.len(),
+                serde_json::to_vec(&messages[0]).map(|v| v.len()).unwrap_or(0),
+                ours_rate,
+                ours_bytes,
+                python_rate,
+                result["bytes"],
+                ours_rate / python_rate
+            );
+        }
+        Ok(output) => eprintln!(
+            "python mcap writer failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        ),
+        Err(error) => eprintln!("python3 not available ({error}); ours alone: {ours_rate:.0} msg/s"),
+    }
+}
+
+/// A gamepad sample as the station would log it: raw and calibrated axes.
+#[derive(Serialize, JsonSchema)]
+struct PadSample {
+    raw: [f32; 4],
+    calibrated: [f32; 4],
+    deadman_held: bool,
+}
+
+/// A per-phase terrain estimate.
+#[derive(Serialize, JsonSchema)]
+struct TerrainEstimate {
+    cycle: u64,
+    phase: u16,
+    probabilities: [f32; 3],
+}
+
+/// Link counters, once a second.
+#[derive(Serialize, JsonSchema)]
+struct LinkStatistics {
+    sent: u64,
+    received: u64,
+    lost: u64,
+    rtt_p50_ms: f32,
+    rtt_p99_ms: f32,
+}
+
+/// The correction sent each cycle.
+#[derive(Serialize, JsonSchema)]
+struct CorrectionSent {
+    sequence: u64,
+    hip_roll: f32,
+    hip_pitch: f32,
+}
+
+fn noisy_joints(noise: &mut Noise, base: f32, spread: f32) -> Joints<f32> {
+    Joints::splat(0.0_f32).map(|_| base + noise.sample() * spread)
+}
+
+/// `seconds` of live-like traffic: 83 Hz sensor frames (noisy like a real robot) and corrections, 100 Hz
+/// pad samples, 32 terrain estimates per second, link statistics at 1 Hz, a few events.
+fn record_session(path: &Path, seconds: u64) -> u64 {
+    let clock = VirtualClock::new();
+    let recorder = Recorder::create(
+        path,
+        &SessionInfo::new("live", "nao"),
+        RecorderOptions::default(),
+        clock.clone(),
+    )
+    .expect("create");
+    let sensors = Topic::<SensorFrame>::new("/robot/sensors");
+    let pad = Topic::<PadSample>::new("/operator/pad");
+    let terrain = Topic::<TerrainEstimate>::new("/station/terrain");
+    let link = Topic::<LinkStatistics>::new("/link/statistics");
+    let corrections = Topic::<CorrectionSent>::new("/station/corrections");
+    let mut noise = Noise::new(11);
+    let mut mapper = PublishTimeMapper::new();
+    let ticks = seconds * 1_000; // 1 ms ticks
+    for tick in 0..ticks {
+        clock.advance(Duration::from_millis(1));
+        let now = recorder.now_unix_ns();
+        if tick % 12 == 0 {
+            let sequence = tick / 12;
+            let mut frame = SensorFrame {
+                sequence,
+                robot_time_ns: sequence * 12_000_000,
+                position: noisy_joints(&mut noise, 0.1, 0.5),
+                stiffness: noisy_joints(&mut noise, 0.8, 0.0),
+                current: noisy_joints(&mut noise, 0.2, 0.2),
+                temperature: noisy_joints(&mut noise, 40.0, 0.0),
+                ..SensorFrame::default()
+            };
+            frame.imu.accelerometer.x = noise.sample() * 0.5;
+            frame.imu.accelerometer.y = noise.sample() * 0.5;
+            frame.imu.accelerometer.z = -9.81 + noise.sample() * 0.1;
+            frame.imu.gyroscope.x = noise.sample() * 0.05;
+            frame.imu.angles.pitch = noise.sample() * 0.05;
+            frame.fsr.left.front_left = 1.0 + noise.sample();
+            frame.fsr.right.rear_right = 1.0 + noise.sample();
+            let published = mapper.map(frame.robot_time_ns, now);
+            recorder.record_waiting(&sensors, &frame, MessageTime::sample(now, published, sequence));
+            let correction = CorrectionSent {
+                sequence,
+                hip_roll: noise.sample() * 0.05,
+                hip_pitch: noise.sample() * 0.05,
+            };
+            recorder.record_waiting(&corrections, &correction, MessageTime::at(now));
+        }
+        if tick % 10 == 0 {
+            let axes = [noise.sample(), noise.sample(), noise.sample(), noise.sample()];
+            let sample = PadSample {
+                raw: axes,
+                calibrated: axes.map(|axis| axis * 0.9),
+                deadman_held: true,
+            };
+            recorder.record_waiting(&pad, &sample, MessageTime::at(now));
+        }
+        if tick % 31 == 0 {
+            let estimate = TerrainEstimate {
+                cycle: tick / 1_000,
+                phase: (tick % 1_000 / 31) as u16,
+                probabilities: [0.9, 0.05, 0.05],
+            };
+            recorder.record_waiting(&terrain, &estimate, MessageTime::at(now));
+        }
+        if tick % 1_000 == 0 {
+            let statistics = LinkStatistics {
+                sent: tick / 12,
+                received: tick / 12,
+                lost: tick / 5_000,
+                rtt_p50_ms: 2.5,
+                rtt_p99_ms: 9.0,
+            };
+            recorder.record_waiting(&link, &statistics, MessageTime::at(now));
+        }
+        if tick % 20_000 == 0 {
+            recorder.try_log(LogLevel::Info, "operator", "gait switched to slope");
+        }
+    }
+    recorder.finish().expect("finish").bytes
+}
+
+fn session_size(criterion: &mut Criterion) {
+    let directory = TempDir::new("session");
+    let minute = directory.0.join("minute.mcap");
+    let bytes = record_session(&minute, 60);
+    eprintln!(
+        "one minute of live-like traffic: {bytes} bytes; one hour estimated at {:.1} MB (target <= 150 MB)",
+        bytes as f64 * 60.0 / 1e6
+    );
+    let mut group = criterion.benchmark_group("session");
+    group.sample_size(10);
+    let mut run = 0_u32;
+    group.bench_function("record_one_minute_live_traffic", |bencher| {
+        bencher.iter(|| {
+            run += 1;
+            let path = directory.0.join(format!("m{run}.mcap"));
+            black_box(record_session(&path, 60));
+            let _ = std::fs::remove_file(&path);
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, throughput, session_size);
+criterion_main!(benches);
