@@ -98,6 +98,8 @@ pub struct Topics {
     pub replies: Topic<Reply>,
     /// Agent events.
     pub agent_events: Topic<AgentEvent>,
+    /// The station core's configuration, once at the start.
+    pub config: Topic<control::station::StationConfig>,
 }
 
 impl Default for Topics {
@@ -109,6 +111,7 @@ impl Default for Topics {
             outputs: Topic::new("/station/outputs"),
             replies: Topic::new("/agent/replies"),
             agent_events: Topic::new("/agent/events"),
+            config: Topic::new("/station/config"),
         }
     }
 }

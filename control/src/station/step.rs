@@ -8,10 +8,13 @@ use protocol::{
     StationDatagram, WalkCycle, WalkProgram, WatchdogState,
 };
 
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
 use super::io::{OperatorEvent, StepOutput, SwitchCause, Tick};
 
 /// The gait database entries the station chooses between.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct GaitChoices {
     /// Flat ground.
     pub flat: GaitParameters,
@@ -43,7 +46,7 @@ pub enum GaitMode {
 }
 
 /// How the robot walks when the operator says "walk".
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub enum WalkSource {
     /// The analytical gait from the database.
     Gait,
@@ -51,8 +54,9 @@ pub enum WalkSource {
     Playback(WalkCycle),
 }
 
-/// Timing and the walk setup of a station.
-#[derive(Debug, Clone, PartialEq)]
+/// Timing and the walk setup of a station. It is recorded at the start of every log, so replay rebuilds
+/// exactly the station that made the decisions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct StationConfig {
     /// Heartbeat period (10 Hz).
     pub heartbeat_period: Duration,
@@ -115,6 +119,11 @@ impl Station {
             correction_sequence: 0,
             next_correction: Duration::ZERO,
         }
+    }
+
+    /// The configuration it was built from.
+    pub fn config(&self) -> &StationConfig {
+        &self.config
     }
 
     /// Whether the station believes the robot is walking.

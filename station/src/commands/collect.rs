@@ -127,7 +127,7 @@ fn collect_one(
     let mut session = logs::SessionInfo::new("lockstep-collect", "sim").with_seed(seed);
     session.extra.insert("terrain".into(), terrain.into());
     session.extra.insert("gait".into(), gait_name(gait).into());
-    let recorder = LockstepRecorder::create(path, &session)?;
+    let recorder = LockstepRecorder::create(path, &session, &config.station)?;
     let plan = WalkPlan {
         duration: Duration::from_secs_f64(
             crate::lockstep::walk::WALK_AFTER.as_secs_f64() + period * (f64::from(periods) + 1.0),

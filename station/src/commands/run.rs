@@ -72,7 +72,7 @@ pub fn run(args: RunArgs) -> CommandResult {
             Some(path) => path,
             None => logs::default_log_path(&session, SystemTime::now())?,
         };
-        Some(LockstepRecorder::create(&path, &session)?)
+        Some(LockstepRecorder::create(&path, &session, &config.station)?)
     };
     let summary = run_walk(
         config,

@@ -49,16 +49,25 @@ pub struct LockstepRecorder {
 }
 
 impl LockstepRecorder {
-    /// Create the file at `path` (which must not exist).
-    pub fn create(path: &Path, session: &SessionInfo) -> Result<LockstepRecorder, LogsError> {
+    /// Create the file at `path` (which must not exist) and record the station's configuration first, so
+    /// replay can rebuild the same core.
+    pub fn create(
+        path: &Path,
+        session: &SessionInfo,
+        config: &control::station::StationConfig,
+    ) -> Result<LockstepRecorder, LogsError> {
         let clock = VirtualClock::starting_at(FIXED_EPOCH_UNIX_NS);
         let recorder = Recorder::create(path, session, RecorderOptions::default(), clock.clone())?;
-        Ok(LockstepRecorder {
+        let topics = Topics::default();
+        let outcome = recorder.record_waiting(&topics.config, config, MessageTime::at(FIXED_EPOCH_UNIX_NS));
+        let mut this = LockstepRecorder {
             recorder,
             clock,
-            topics: Topics::default(),
+            topics,
             rejected: 0,
-        })
+        };
+        this.count(outcome);
+        Ok(this)
     }
 
     /// Messages that could not be recorded (serialisation failures or a stopped recorder).

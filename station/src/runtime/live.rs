@@ -183,7 +183,7 @@ impl LiveLoop {
                         path.map_or("failed".into(), |p| p.display().to_string())
                     )
                 }
-                None => match super::record::LiveRecorder::start(None) {
+                None => match super::record::LiveRecorder::start(None, self.station.config()) {
                     Ok(recorder) => {
                         let text = format!("recording to {}", recorder.path().display());
                         self.recorder = Some(recorder);

@@ -34,7 +34,8 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     let mut initial = UiSnapshot::default();
     initial.robot.kind = connection.kind;
     let snapshot = SharedSnapshot::new(initial);
-    let recorder = match record::LiveRecorder::start(cli.record.as_deref()) {
+    let station = Station::new(station_config(&WalkChoice::Gait)?);
+    let recorder = match record::LiveRecorder::start(cli.record.as_deref(), station.config()) {
         Ok(recorder) => Some(recorder),
         Err(error) => {
             snapshot.update(|s| s.recording.alert = Some(format!("recording could not start: {error}")));
@@ -45,7 +46,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     let stop = Arc::new(AtomicBool::new(false));
     let control_loop = live::LiveLoop {
         link: Arc::clone(&link),
-        station: Station::new(station_config(&WalkChoice::Gait)?),
+        station,
         snapshot: snapshot.clone(),
         actions: received,
         stop: Arc::clone(&stop),

@@ -20,17 +20,23 @@ pub struct LiveRecorder {
 }
 
 impl LiveRecorder {
-    /// Start recording to `path`, or to a new file in the default log directory.
-    pub fn start(path: Option<&Path>) -> Result<LiveRecorder, LogsError> {
+    /// Start recording to `path`, or to a new file in the default log directory, beginning with the
+    /// station's configuration so replay can rebuild the same core.
+    pub fn start(
+        path: Option<&Path>,
+        config: &control::station::StationConfig,
+    ) -> Result<LiveRecorder, LogsError> {
         let session = SessionInfo::new("live", "loopback");
         let path = match path {
             Some(path) => path.to_owned(),
             None => logs::default_log_path(&session, SystemTime::now())?,
         };
         let recorder = Recorder::create(&path, &session, RecorderOptions::default(), MonotonicClock::new())?;
+        let topics = Topics::default();
+        recorder.try_record(&topics.config, config);
         Ok(LiveRecorder {
             recorder,
-            topics: Topics::default(),
+            topics,
             publish_times: PublishTimeMapper::new(),
         })
     }
@@ -65,7 +71,9 @@ impl LiveRecorder {
             self.recorder.try_record_at(&self.topics.sensors, frame, time);
         }
         let time_ns = u64::try_from(tick.time.as_nanos()).unwrap_or(u64::MAX);
-        if frame.is_some() || !tick.events.is_empty() || tick.demonstration.is_some() {
+        // Every tick, even an empty one: the core schedules heartbeats and keep-alives from tick times, so
+        // replay needs them all to recompute the same outputs.
+        {
             let input = StepInputRecord {
                 time_ns,
                 sensor_sequence: frame.map(|frame| frame.sequence),
@@ -75,7 +83,7 @@ impl LiveRecorder {
             self.recorder.try_record(&self.topics.inputs, &input);
         }
         let telemetry = &output.telemetry;
-        if !output.commands.is_empty() || !output.datagrams.is_empty() || telemetry.gait_switch.is_some() {
+        {
             let record = StepOutputRecord {
                 time_ns,
                 commands: output.commands.clone(),
