@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Subcommand};
 
-use super::{CommandResult, not_available};
+use super::CommandResult;
 
 /// Arguments of `station logs`.
 #[derive(Debug, Args)]
@@ -157,8 +157,24 @@ pub fn run(args: LogsArgs) -> CommandResult {
             );
             Ok(ExitCode::SUCCESS)
         }
-        // Replay needs the station core driving control::Station; the integrator wires it to
-        // logs::LogIndex::replay().
-        LogsAction::Replay { .. } => not_available("logs replay"),
+        LogsAction::Replay { file, verify, speed } => replay(&file, verify, speed),
     }
+}
+
+/// `logs replay`: recompute the core's decisions from the recorded inputs. Batch replay runs as fast as it
+/// can; `--speed` only matters for the review UI, which paces playback.
+fn replay(file: &std::path::Path, verify: bool, speed: f64) -> CommandResult {
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(format!("--speed {speed} must be a positive number").into());
+    }
+    let report = crate::replay::verify(file)?;
+    println!("{}: {} steps recomputed", file.display(), report.steps);
+    if !verify {
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("{} divergences, {} unmatched records", report.divergences, report.unmatched);
+    if let Some(first) = &report.first_divergence {
+        println!("first divergence: {first}");
+    }
+    Ok(if report.divergences == 0 && report.unmatched == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
