@@ -317,6 +317,8 @@ fn levenberg_marquardt(
     let mut data_error = mean_squared_error(network, problem);
     let mut current = data_error * residual_scale + penalty(&parameters);
     let mut jacobian = DMatrix::<f64>::zeros(residual_count, parameter_count);
+    let mut normal = DMatrix::<f64>::zeros(parameter_count, parameter_count);
+    let mut gradient = DVector::<f64>::zeros(parameter_count);
     let mut residuals = DVector::<f64>::zeros(residual_count);
     let mut row = vec![0.0; parameter_count];
     let mut iterations = 0;
@@ -335,13 +337,14 @@ fn levenberg_marquardt(
                     class,
                     &mut row,
                 );
-                for (column, value) in row.iter().enumerate() {
-                    jacobian[(index, column)] = *value;
+                for (entry, value) in jacobian.row_mut(index).iter_mut().zip(&row) {
+                    *entry = *value;
                 }
             }
         }
-        let normal = jacobian.tr_mul(&jacobian);
-        let mut gradient = jacobian.tr_mul(&residuals);
+        // Jᵀ·J and Jᵀ·r into buffers reused across iterations.
+        normal.gemm_tr(1.0, &jacobian, &jacobian, 0.0);
+        gradient.gemv_tr(1.0, &jacobian, &residuals, 0.0);
         for (entry, parameter) in gradient.iter_mut().zip(&parameters) {
             *entry += decay * parameter;
         }
