@@ -1,5 +1,7 @@
 //! Building a session's configuration from the command line and the calibration files.
 
+use calibration::gait_database::GaitDatabase;
+use calibration::walk_cycle::WalkCycleFile;
 use control::station::{GaitChoices, StationConfig, WalkSource};
 
 /// Errors while setting a session up, naming the argument or file.
@@ -25,14 +27,42 @@ impl WalkChoice {
     }
 }
 
-/// The gait database the station chooses from.
-pub fn gait_choices() -> Result<GaitChoices, SetupError> {
-    let flat = control::gait::parameters::default_parameters();
+/// The shipped gait database (`calibration/data/gaits.json`).
+pub fn gait_database() -> Result<GaitDatabase, SetupError> {
+    Ok(GaitDatabase::load(&calibration::gait_database::shipped_path())?)
+}
+
+fn choose(database: &GaitDatabase, names: [&str; 3]) -> Result<GaitChoices, SetupError> {
+    let entry = |name: &str| {
+        database
+            .by_name(name)
+            .map(|entry| entry.parameters)
+            .ok_or_else(|| {
+                format!(
+                    "{}: no gait named {name:?}",
+                    calibration::gait_database::shipped_path().display()
+                )
+            })
+    };
     Ok(GaitChoices {
-        flat,
-        uphill: flat,
-        downhill: flat,
+        flat: entry(names[0])?,
+        uphill: entry(names[1])?,
+        downhill: entry(names[2])?,
     })
+}
+
+/// The gaits the station chooses from for ordinary walking.
+pub fn gait_choices() -> Result<GaitChoices, SetupError> {
+    choose(&gait_database()?, ["flat", "uphill", "downhill"])
+}
+
+/// The gaits at the TDSM paper's timing (T = 64 samples of 0.1 s, a 12.8 s period in 32 phases), which
+/// the terrain data sets and the shipped classifier use.
+pub fn paper_gait_choices() -> Result<GaitChoices, SetupError> {
+    choose(
+        &gait_database()?,
+        ["flat-paper", "uphill-paper", "downhill-paper"],
+    )
 }
 
 /// The station core's configuration for a walk choice.
@@ -40,9 +70,7 @@ pub fn station_config(walk: &WalkChoice) -> Result<StationConfig, SetupError> {
     let mut config = StationConfig::new(gait_choices()?);
     config.walk = match walk {
         WalkChoice::Gait => WalkSource::Gait,
-        WalkChoice::Playback(path) => {
-            return Err(format!("{}: walk-cycle playback is not available yet", path.display()).into());
-        }
+        WalkChoice::Playback(path) => WalkSource::Playback(WalkCycleFile::load(path)?.cycle),
     };
     Ok(config)
 }
@@ -54,22 +82,5 @@ pub fn gait_tag(text: &str) -> Result<protocol::GaitTag, SetupError> {
         "uphill" => Ok(protocol::GaitTag::Uphill),
         "downhill" => Ok(protocol::GaitTag::Downhill),
         other => Err(format!("gait {other:?}: expected flat, uphill or downhill").into()),
-    }
-}
-
-/// The same gaits at the TDSM paper's timing (T = 64 samples of 0.1 s, a 12.8 s period, 32 phases),
-/// which the terrain data sets and the shipped classifier use.
-pub fn paper_timing(gaits: &GaitChoices) -> GaitChoices {
-    let paper = control::gait::parameters::paper_parameters();
-    let retime = |mut parameters: protocol::GaitParameters| {
-        parameters.half_period_samples = paper.half_period_samples;
-        parameters.sample_time = paper.sample_time;
-        parameters.phase_count = paper.phase_count;
-        parameters
-    };
-    GaitChoices {
-        flat: retime(gaits.flat),
-        uphill: retime(gaits.uphill),
-        downhill: retime(gaits.downhill),
     }
 }

@@ -14,7 +14,7 @@ use protocol::GaitTag;
 use super::CommandResult;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
-use crate::setup::{WalkChoice, gait_tag, paper_timing, station_config};
+use crate::setup::{WalkChoice, gait_tag, paper_gait_choices, station_config};
 use control::station::OperatorEvent;
 
 /// Arguments of `station collect`.
@@ -112,7 +112,7 @@ fn collect_one(
     path: &std::path::Path,
 ) -> Result<crate::lockstep::walk::WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
     let mut station = station_config(&WalkChoice::Gait)?;
-    station.gaits = paper_timing(&station.gaits);
+    station.gaits = paper_gait_choices()?;
     let period = station.gaits.flat.period_seconds();
     let sim = sim::SimConfig {
         course: sim::Course::parse(terrain)?,
