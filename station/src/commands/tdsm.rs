@@ -1,8 +1,26 @@
-//! `station tdsm`: train and evaluate terrain recognition models.
+//! `station tdsm`: train and evaluate terrain recognition models from MCAP logs.
+//!
+//! One log is one data set: sensor frames from `/robot/sensors`, labelled by the simulator's ground truth
+//! on `/sim/ground_truth` (joined by frame sequence) or, for logs recorded on a real robot, by `--label`.
+//! `train` fits the TDSM model and the conventional (N = 1) network on the same windows, tests both on the
+//! held-out split and writes one versioned model file; `eval` prints the confusion matrices in the paper's
+//! layout, or one JSON object with `--json`. The algorithms are `control::tdsm`; this file only reads,
+//! threads and prints.
 
-use clap::{Args, Subcommand};
+mod recordings;
 
-use super::{CommandResult, not_available};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use calibration::tdsm_model::{self, OfflineMetrics, TdsmModelFile, TrainingData};
+use clap::{Args, Subcommand, ValueEnum};
+use control::tdsm::{
+    Dataset, Evaluation, FeatureSpec, LabelledWindow, Optimizer, Signal, Split, TdsmModel, Terrain,
+    TrainingConfig, TrainingReport, evaluate, train_phase,
+};
+use protocol::GaitTag;
+
+use super::CommandResult;
 
 /// Arguments of `station tdsm`.
 #[derive(Debug, Args)]
@@ -12,36 +30,412 @@ pub struct TdsmArgs {
     pub action: TdsmAction,
 }
 
+/// A terrain given on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[allow(missing_docs)]
+pub enum TerrainArgument {
+    Uphill,
+    Flat,
+    Downhill,
+}
+
+/// The optimiser, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OptimizerArgument {
+    /// Levenberg–Marquardt.
+    Lm,
+    /// Adam.
+    Adam,
+}
+
 /// `station tdsm` actions.
 #[derive(Debug, Subcommand)]
 pub enum TdsmAction {
     /// Train a model from collected logs.
-    Train {
-        /// Directory of MCAP logs.
-        #[arg(long)]
-        logs: std::path::PathBuf,
-        /// Number of delayed samples per input.
-        #[arg(long, default_value_t = 3)]
-        delays: usize,
-        /// Output model file.
-        #[arg(long)]
-        out: std::path::PathBuf,
-    },
+    Train(TrainArgs),
     /// Evaluate a model on collected logs.
-    Eval {
-        /// Model file.
-        #[arg(long)]
-        model: std::path::PathBuf,
-        /// Directory of MCAP logs.
-        #[arg(long)]
-        logs: std::path::PathBuf,
-        /// Print one JSON object.
-        #[arg(long)]
-        json: bool,
-    },
+    Eval(EvalArgs),
+}
+
+/// Arguments of `station tdsm train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Directory of MCAP logs.
+    #[arg(long)]
+    pub logs: PathBuf,
+    /// Number of delayed samples per input.
+    #[arg(long, default_value_t = 3)]
+    pub delays: usize,
+    /// Output model file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Signals, comma separated: `paper` (the paper's 7), `active_gait` (uphill and downhill gait
+    /// indicators), `ankles` (measured ankle pitches), or single names such as `angle_y`.
+    #[arg(long, default_value = "paper,active_gait")]
+    pub signals: String,
+    /// Hidden units per network.
+    #[arg(long, default_value_t = 10)]
+    pub hidden: usize,
+    /// Optimiser.
+    #[arg(long, value_enum, default_value_t = OptimizerArgument::Lm)]
+    pub optimizer: OptimizerArgument,
+    /// Most optimiser steps per phase (default 60 for LM, 2000 for Adam).
+    #[arg(long)]
+    pub iterations: Option<u32>,
+    /// Stop a phase once its training MSE is at or below this.
+    #[arg(long, default_value_t = 1e-10)]
+    pub target_mse: f64,
+    /// L2 penalty on the weights.
+    #[arg(long, default_value_t = 1e-2)]
+    pub weight_decay: f64,
+    /// Seed of the weight initialisation.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Split: `periods:5` (first 5 periods of each log train) or `sets:2` (last 2 logs per terrain test).
+    #[arg(long, default_value = "periods:5")]
+    pub split: String,
+    /// Label every frame with this terrain instead of reading ground truth (real-robot logs).
+    #[arg(long, value_enum)]
+    pub label: Option<TerrainArgument>,
+}
+
+/// Arguments of `station tdsm eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Model file.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Directory of MCAP logs.
+    #[arg(long)]
+    pub logs: PathBuf,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Windows to test: `model` (the test part of the model's own split), `all`, `periods:N` or `sets:N`.
+    #[arg(long, default_value = "model")]
+    pub split: String,
+    /// Label every frame with this terrain instead of reading ground truth.
+    #[arg(long, value_enum)]
+    pub label: Option<TerrainArgument>,
 }
 
 /// Run `station tdsm`.
-pub fn run(_args: TdsmArgs) -> CommandResult {
-    not_available("tdsm")
+pub fn run(args: TdsmArgs) -> CommandResult {
+    match args.action {
+        TdsmAction::Train(train) => {
+            let optimizer = match train.optimizer {
+                OptimizerArgument::Lm => Optimizer::LevenbergMarquardt {
+                    initial_damping: 1e-2,
+                },
+                OptimizerArgument::Adam => Optimizer::Adam { learning_rate: 1e-2 },
+            };
+            let default_iterations = match optimizer {
+                Optimizer::LevenbergMarquardt { .. } => TrainingConfig::default().max_iterations,
+                Optimizer::Adam { .. } => 2000,
+            };
+            let config = TrainingConfig {
+                hidden_count: train.hidden,
+                optimizer,
+                target_mse: train.target_mse,
+                max_iterations: train.iterations.unwrap_or(default_iterations),
+                seed: train.seed,
+                weight_decay: train.weight_decay,
+            };
+            let spec = FeatureSpec {
+                signals: parse_signals(&train.signals)?,
+                delays: train.delays,
+                ..FeatureSpec::default()
+            };
+            let split = parse_split(&train.split)?.ok_or("--split all is only for eval")?;
+            train_command(&train.logs, spec, &config, split, train.label, &train.out)
+        }
+        TdsmAction::Eval(eval) => eval_command(&eval.model, &eval.logs, eval.json, &eval.split, eval.label),
+    }
+}
+
+fn train_command(
+    logs: &Path,
+    spec: FeatureSpec,
+    config: &TrainingConfig,
+    split: Split,
+    label: Option<TerrainArgument>,
+    out: &Path,
+) -> CommandResult {
+    let (dataset, sources) = recordings::load_dataset(logs, &spec, label)?;
+    let (train_set, test_set) = dataset.split(split);
+    if train_set.windows.is_empty() || test_set.windows.is_empty() {
+        return Err(format!(
+            "{}: the split leaves {} training and {} test windows; both must be non-empty",
+            logs.display(),
+            train_set.windows.len(),
+            test_set.windows.len()
+        )
+        .into());
+    }
+    let started = std::time::Instant::now();
+    let (model, training) = train_parallel(&train_set, config)?;
+    let tdsm_seconds = started.elapsed().as_secs_f64();
+    let conventional_train = train_set
+        .with_delays(1)
+        .ok_or("no conventional view of the windows")?;
+    let (conventional, conventional_training) = train_parallel(&conventional_train, config)?;
+    let tdsm_result = evaluate(&model, &test_set)?;
+    let conventional_test = test_set
+        .with_delays(1)
+        .ok_or("no conventional view of the windows")?;
+    let conventional_result = evaluate(&conventional, &conventional_test)?;
+    let file = TdsmModelFile {
+        model,
+        conventional: Some(conventional),
+        training_data: TrainingData {
+            hash: tdsm_model::hash_dataset(&train_set),
+            windows: train_set.windows.len() as u64,
+            sources,
+            split,
+        },
+        training,
+        conventional_training: Some(conventional_training),
+        offline: Some(OfflineMetrics {
+            tdsm: tdsm_result.clone(),
+            conventional: Some(conventional_result.clone()),
+        }),
+    };
+    tdsm_model::save(out, &file)?;
+    println!(
+        "trained {} phases on {} windows in {tdsm_seconds:.1} s (worst training MSE {:.2e}); wrote {}",
+        file.model.phases.len(),
+        train_set.windows.len(),
+        file.training.worst_mse(),
+        out.display()
+    );
+    println!(
+        "held-out accuracy: TDSM (N = {}) {:.2} %, conventional (N = 1) {:.2} %",
+        file.model.spec.delays,
+        100.0 * tdsm_result.accuracy,
+        100.0 * conventional_result.accuracy
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn eval_command(
+    model_path: &Path,
+    logs: &Path,
+    json: bool,
+    split: &str,
+    label: Option<TerrainArgument>,
+) -> CommandResult {
+    let file = tdsm_model::load(model_path)?;
+    let (dataset, _) = recordings::load_dataset(logs, &file.model.spec, label)?;
+    let skipped = dataset.skipped;
+    let test_set = match split {
+        "model" => dataset.split(file.training_data.split).1,
+        other => match parse_split(other)? {
+            None => dataset,
+            Some(split) => dataset.split(split).1,
+        },
+    };
+    if test_set.windows.is_empty() {
+        return Err(format!("{}: no test windows under split {split:?}", logs.display()).into());
+    }
+    let tdsm_result = evaluate(&file.model, &test_set)?;
+    let conventional_result = match &file.conventional {
+        Some(conventional) => {
+            let view = test_set
+                .with_delays(conventional.spec.delays)
+                .ok_or("the conventional network reads more delays than the TDSM model")?;
+            Some(evaluate(conventional, &view)?)
+        }
+        None => None,
+    };
+    if json {
+        let mut object = evaluation_json(&tdsm_result);
+        object["delays"] = file.model.spec.delays.into();
+        object["skipped"] = serde_json::to_value(skipped)?;
+        if let Some(conventional) = &conventional_result {
+            object["conventional"] = evaluation_json(conventional);
+        }
+        println!("{}", serde_json::to_string(&object)?);
+    } else {
+        print_table(&format!("TDSM (N = {})", file.model.spec.delays), &tdsm_result);
+        if let Some(conventional) = &conventional_result {
+            print_table("Conventional ANN (N = 1)", conventional);
+        }
+    }
+    eprintln!("per-phase PNG (Fig. 10) not written: the station's plotting module does not exist yet");
+    Ok(ExitCode::SUCCESS)
+}
+
+fn evaluation_json(evaluation: &Evaluation) -> serde_json::Value {
+    serde_json::json!({
+        "accuracy": evaluation.accuracy,
+        "per_class": evaluation.per_class,
+        "confusion": evaluation.confusion.counts,
+        "per_phase": evaluation.per_phase,
+        "samples": evaluation.samples,
+    })
+}
+
+fn print_table(title: &str, evaluation: &Evaluation) {
+    println!("{title}: {} test windows", evaluation.samples);
+    println!(
+        "{:<18}{:>10}{:>10}{:>10}{:>10}",
+        "actual \\ estimate", "uphill", "flat", "downhill", "rate"
+    );
+    for actual in Terrain::ALL {
+        let row = evaluation.confusion.counts.get(actual);
+        println!(
+            "{:<18}{:>10}{:>10}{:>10}{:>9.2}%",
+            actual.name(),
+            row.uphill,
+            row.flat,
+            row.downhill,
+            100.0 * evaluation.per_class.get(actual)
+        );
+    }
+    println!("{:<48}{:>9.2}%", "average", 100.0 * evaluation.accuracy);
+    let phases: Vec<String> = evaluation
+        .per_phase
+        .iter()
+        .map(|phase| format!("{}:{:.0}", phase.phase + 1, 100.0 * phase.rate))
+        .collect();
+    println!("per phase (%): {}\n", phases.join(" "));
+}
+
+/// Train every phase, spreading the phases over the machine's cores; the result does not depend on the
+/// number of threads because each phase is seeded on its own.
+fn train_parallel(
+    dataset: &Dataset,
+    config: &TrainingConfig,
+) -> Result<(TdsmModel, TrainingReport), Box<dyn std::error::Error + Send + Sync>> {
+    let phase_count = dataset.spec.phase_count;
+    let inputs = dataset.spec.input_count();
+    let threads = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .min(usize::from(phase_count));
+    let per_phase: Vec<Vec<&LabelledWindow>> = (0..phase_count)
+        .map(|phase| {
+            dataset
+                .windows
+                .iter()
+                .filter(|window| window.phase == phase)
+                .collect()
+        })
+        .collect();
+    let results = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|thread| {
+                let per_phase = &per_phase;
+                scope.spawn(move || {
+                    (0..phase_count)
+                        .filter(|phase| usize::from(*phase) % threads == thread)
+                        .map(|phase| {
+                            (
+                                phase,
+                                train_phase(phase, inputs, &per_phase[usize::from(phase)], config),
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        let mut all = Vec::new();
+        for handle in handles {
+            all.extend(handle.join().map_err(|_| "a training thread panicked")?);
+        }
+        Ok::<_, &str>(all)
+    })?;
+    let mut results = results;
+    results.sort_by_key(|(phase, _)| *phase);
+    let mut phases = Vec::new();
+    let mut reports = Vec::new();
+    for (_, result) in results {
+        let (classifier, report) = result?;
+        phases.push(classifier);
+        reports.push(report);
+    }
+    Ok((
+        TdsmModel {
+            spec: dataset.spec.clone(),
+            phases,
+        },
+        TrainingReport {
+            config: *config,
+            phases: reports,
+        },
+    ))
+}
+
+/// `periods:N`, `sets:N`, or `all` (→ `None`).
+fn parse_split(text: &str) -> Result<Option<Split>, String> {
+    let bad = || format!("--split {text:?}: expected `periods:N`, `sets:N` or `all`");
+    if text == "all" {
+        return Ok(None);
+    }
+    let (kind, count) = text.split_once(':').ok_or_else(bad)?;
+    let count: u64 = count.parse().map_err(|_| bad())?;
+    match kind {
+        "periods" => Ok(Some(Split::FirstPeriods { train_periods: count })),
+        "sets" => Ok(Some(Split::HoldOutSets {
+            test_sets: usize::try_from(count).map_err(|_| bad())?,
+        })),
+        _ => Err(bad()),
+    }
+}
+
+/// Comma-separated signal names and groups.
+fn parse_signals(text: &str) -> Result<Vec<Signal>, String> {
+    use control::tdsm::LegJoint;
+    use protocol::Side;
+    let mut signals = Vec::new();
+    for name in text.split(',').map(str::trim).filter(|name| !name.is_empty()) {
+        let group: Vec<Signal> = match name {
+            "paper" => Signal::PAPER.to_vec(),
+            "active_gait" => [GaitTag::Uphill, GaitTag::Downhill].map(Signal::ActiveGait).to_vec(),
+            "ankles" => [Side::Left, Side::Right]
+                .map(|side| Signal::MeasuredLegJoint { side, joint: LegJoint::AnklePitch })
+                .to_vec(),
+            // Single signals go by their serialised names: angle_x, gyroscope_y, accelerometer_z, …
+            single => vec![serde_json::from_value(serde_json::Value::String(single.into())).map_err(|_| {
+                format!(
+                    "--signals: unknown signal {single:?}; known: paper, active_gait, ankles, angle_x, angle_y, \
+                     gyroscope_x, gyroscope_y, gyroscope_z, accelerometer_x, accelerometer_y, accelerometer_z"
+                )
+            })?],
+        };
+        for signal in group {
+            if !signals.contains(&signal) {
+                signals.push(signal);
+            }
+        }
+    }
+    if signals.is_empty() {
+        return Err("--signals is empty".into());
+    }
+    Ok(signals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splits_and_signals_parse_and_bad_ones_are_named() {
+        assert_eq!(
+            parse_split("periods:5"),
+            Ok(Some(Split::FirstPeriods { train_periods: 5 }))
+        );
+        assert_eq!(
+            parse_split("sets:2"),
+            Ok(Some(Split::HoldOutSets { test_sets: 2 }))
+        );
+        assert_eq!(parse_split("all"), Ok(None));
+        assert!(parse_split("weeks:2").unwrap_err().contains("weeks:2"));
+        assert_eq!(parse_signals("paper").unwrap().len(), 7);
+        assert_eq!(parse_signals("paper,active_gait,angle_y").unwrap().len(), 9);
+        assert!(
+            parse_signals("paper,magnetometer")
+                .unwrap_err()
+                .contains("magnetometer")
+        );
+    }
 }
