@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Fuzzing in CI: install cargo-fuzz if missing, replay every seed corpus, then run each target briefly.
+# Bounded: FUZZ_SECONDS per target (default 20) over six targets, under 3 minutes of fuzzing in total
+# (plus the first build of the sanitised targets). Runs on the stable toolchain: RUSTC_BOOTSTRAP=1 lets it
+# accept the -Z sanitizer flags cargo-fuzz passes. A crash fails the script and leaves its input in
+# fuzz/artifacts/<target>/; turn it into a test in tests/tests/fuzz_regressions.rs (docs/reliability.md).
+set -euo pipefail
+cd "$(dirname "$0")/../fuzz"
+
+seconds="${FUZZ_SECONDS:-20}"
+targets=(lola_sensor lola_actuator wire_decode wire_stream calibration_file mcap_read)
+export RUSTC_BOOTSTRAP=1
+
+if ! cargo fuzz --version >/dev/null 2>&1; then
+  echo "fuzz.sh: installing cargo-fuzz" >&2
+  cargo install cargo-fuzz --locked
+fi
+
+cargo fuzz build -O
+
+for target in "${targets[@]}"; do
+  mkdir -p "work/$target" "corpus/$target"
+  echo "==> fuzz: replay corpus/$target"
+  # -runs=0 executes every corpus input once and stops.
+  cargo fuzz run -O "$target" "corpus/$target" -- -runs=0
+  echo "==> fuzz: $target for ${seconds} s"
+  # New inputs go to work/ (git-ignored), the first corpus directory; the seeds stay as committed.
+  cargo fuzz run -O "$target" "work/$target" "corpus/$target" -- \
+    -max_total_time="$seconds" -max_len=8192 -timeout=10 -print_final_stats=1
+done
+echo "fuzz.sh: all targets ran clean"
