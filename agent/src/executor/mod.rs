@@ -6,8 +6,8 @@
 //! in the station's lockstep loop on a virtual clock. Every cycle returns an actuation, whatever happened:
 //! missing or bad data degrades to holding a safe pose.
 //!
-//! Not done yet: the walk programs `Gait` and `Playback` hold the stand pose (plus corrections) until
-//! `control::walk::WalkEngine` lands, so frames carry no walk phase.
+//! The walk programs `Gait` and `Playback` run `control::walk::WalkEngine`, whose phase goes into every
+//! frame; gait switches take effect at its next cycle boundary.
 
 pub mod correction;
 pub mod poses;
@@ -22,6 +22,8 @@ use protocol::{
     CommandEnvelope, CorrectionPolicy, GaitTag, Hello, HipCorrection, Joints, NackReason, ProgramKind, Reply,
     SensorFrame, StationDatagram, StationMessage, WalkProgram, WatchdogState,
 };
+
+use control::walk::{WalkEngine, WalkOutput};
 
 use crate::watchdog::{Activity, Watchdog, WatchdogConfig};
 use correction::{CorrectionIssue, LiveCorrection};
@@ -102,6 +104,9 @@ pub struct Executor {
     last_clamp_report: Duration,
     total_clamps: u32,
     counters: ExecutorCounters,
+    walk: WalkEngine,
+    walk_output: Option<WalkOutput>,
+    last_cycle: Option<Duration>,
 }
 
 impl Executor {
@@ -128,6 +133,9 @@ impl Executor {
             last_clamp_report: Duration::ZERO,
             total_clamps: 0,
             counters: ExecutorCounters::default(),
+            walk: WalkEngine::new(),
+            walk_output: None,
+            last_cycle: None,
         }
     }
 
@@ -246,6 +254,9 @@ impl Executor {
                 if self.program != ProgramKind::Gait {
                     return Err(NackReason::Invalid("SwitchGait needs a running gait".to_owned()));
                 }
+                self.walk
+                    .request_gait_switch(tag, parameters)
+                    .map_err(|error| NackReason::Invalid(error.to_string()))?;
                 self.walk_program = Some(WalkProgram::Gait { tag, parameters });
                 self.pending_gait = Some(tag);
                 Ok(())
@@ -272,6 +283,9 @@ impl Executor {
             WalkProgram::Sit => self.begin_pose(now, ProgramKind::Sit),
             WalkProgram::Gait { tag, .. } => {
                 self.require_motion()?;
+                self.walk
+                    .set_program(program.clone())
+                    .map_err(|error| NackReason::Invalid(error.to_string()))?;
                 self.program = ProgramKind::Gait;
                 self.gait = *tag;
                 self.walk_program = Some(program);
@@ -280,6 +294,9 @@ impl Executor {
             }
             WalkProgram::Playback(_) => {
                 self.require_motion()?;
+                self.walk
+                    .set_program(program.clone())
+                    .map_err(|error| NackReason::Invalid(error.to_string()))?;
                 self.program = ProgramKind::Playback;
                 self.gait = GaitTag::None;
                 self.walk_program = Some(program);
@@ -339,8 +356,21 @@ impl Executor {
         let mut events = std::mem::take(&mut self.pending_events);
         self.run_watchdog(now, &mut events);
         self.detect_fall(now, sensors, &mut events);
-        if let Some(tag) = self.pending_gait.take() {
-            // Until the walk engine lands there is no cycle boundary to wait for.
+        // The walk engine advances by the real time between body cycles (12 ms on LoLA), bounded so a stall
+        // never makes the gait leap ahead.
+        let dt = self
+            .last_cycle
+            .map_or(Duration::ZERO, |last| now.saturating_sub(last))
+            .min(Duration::from_millis(50));
+        self.last_cycle = Some(now);
+        self.walk_output = if self.is_walking() {
+            Some(self.walk.step(dt))
+        } else {
+            None
+        };
+        if let Some(tag) = self.walk_output.as_ref().and_then(|output| output.switched_to) {
+            // A requested switch takes effect at the walk engine's next cycle boundary.
+            self.pending_gait = None;
             self.gait = tag;
             events.push(AgentEvent::GaitSwitched(tag));
         }
@@ -399,6 +429,9 @@ impl Executor {
     }
 
     fn begin_pose(&mut self, now: Duration, program: ProgramKind) {
+        // The next walk starts from the stand again, as the engine's blend expects.
+        self.walk = WalkEngine::new();
+        self.walk_output = None;
         let to = if program == ProgramKind::Sit {
             sit_pose()
         } else {
@@ -478,9 +511,11 @@ impl Executor {
                 }
             }
             ProgramKind::Gait | ProgramKind::Playback => {
-                let mut position = self
-                    .transition
-                    .map_or_else(stand_pose, |transition| transition.at(now));
+                let mut position = stand_pose();
+                if let Some(output) = &self.walk_output {
+                    position.legs = output.legs.map(|value| value as f32);
+                    position.hip_yaw_pitch = output.hip_yaw_pitch as f32;
+                }
                 let correction = add(self.correction.at(now), self.policy_correction(sensors));
                 let offsets = correction.to_leg_offsets();
                 position.legs = position.legs.zip_with(offsets, |value, delta| value + delta);
@@ -503,7 +538,7 @@ impl Executor {
         SensorFrame {
             sequence: self.sequence,
             robot_time_ns: duration_ns(now),
-            phase: None,
+            phase: self.walk_output.as_ref().and_then(|output| output.phase),
             imu: sensors.imu,
             position: sensors.position,
             stiffness: actuation.stiffness,

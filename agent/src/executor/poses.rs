@@ -2,8 +2,8 @@
 //! poses used for standing up and sitting down.
 //!
 //! The stand pose is a slightly crouched stance with arms down; the sit pose is the NAO's crouched rest
-//! position. Both lie inside the joint limits (tested). Until `control::walk` provides its own poses, these
-//! are also what the walk programs hold.
+//! position. Both lie inside the joint limits (tested). The stand pose is the walk engine's own, so walking
+//! starts and ends without a jump.
 
 use std::time::Duration;
 
@@ -41,7 +41,7 @@ fn symmetric_legs(hip_pitch: f32, knee_pitch: f32, ankle_pitch: f32) -> LegJoint
     }
 }
 
-/// The stand pose: knees bent 0.9 rad, torso upright, arms hanging.
+/// The stand pose: the walk engine's crouched stance (the default gait's posture), arms hanging.
 pub fn stand_pose() -> Joints<f32> {
     let (left_arm, right_arm) = arms(1.5, 0.15, -1.2, -0.1);
     Joints {
@@ -50,7 +50,8 @@ pub fn stand_pose() -> Joints<f32> {
         left_arm,
         right_arm,
         hip_yaw_pitch: 0.0,
-        legs: symmetric_legs(-0.45, 0.9, -0.45),
+        // The walk engine's stand, so walking starts without a jump.
+        legs: control::walk::WalkEngine::stand_pose().map(|value| value as f32),
     }
 }
 
@@ -139,6 +140,7 @@ mod tests {
         assert_eq!(transition.at(Duration::ZERO), stand_pose());
         assert_eq!(transition.at(Duration::from_secs(3)), sit_pose());
         let middle = transition.at(Duration::from_millis(1500)).legs.left.knee_pitch;
-        assert!((middle - 1.5).abs() < 1e-5, "{middle}");
+        let halfway = (stand_pose().legs.left.knee_pitch + sit_pose().legs.left.knee_pitch) / 2.0;
+        assert!((middle - halfway).abs() < 1e-5, "{middle} vs {halfway}");
     }
 }

@@ -255,43 +255,62 @@ fn emergency_stop_latches_into_a_stand_until_disarm() {
 
 #[test]
 fn corrections_move_hips_and_the_opposite_ankles_and_expire() {
-    let mut rig = Rig::new();
-    rig.command(Command::Arm);
-    rig.run(Duration::from_secs(2), true, true);
-    rig.command(Command::SetWalkProgram(gait()));
-    rig.run(Duration::from_millis(200), true, true);
-    let base = rig.last.as_ref().expect("ran").actuation.position.legs.left;
+    // Two identical executors walk the same gait; only one is corrected, so the difference between their
+    // outputs is the correction alone, whatever the gait does meanwhile.
+    let mut corrected_rig = Rig::new();
+    let mut plain_rig = Rig::new();
+    for rig in [&mut corrected_rig, &mut plain_rig] {
+        rig.command(Command::Arm);
+        rig.run(Duration::from_secs(2), true, true);
+        rig.command(Command::SetWalkProgram(gait()));
+        rig.run(Duration::from_millis(200), true, true);
+    }
     let tilt = HipCorrection {
         left_roll: 0.1,
         ..HipCorrection::default()
     };
     let mut sequence = 1_000_000;
-    let end = rig.now + Duration::from_millis(300);
-    while rig.now < end {
+    let end = corrected_rig.now + Duration::from_millis(300);
+    while corrected_rig.now < end {
         sequence += 1;
-        rig.executor.handle_datagram(
-            rig.now,
-            StationDatagram::Correction {
-                sequence,
-                correction: tilt,
-                valid_for_ms: 100,
-            },
-        );
-        rig.run(CYCLE, true, false);
+        for (rig, correction) in [
+            (&mut corrected_rig, tilt),
+            (&mut plain_rig, HipCorrection::default()),
+        ] {
+            rig.executor.handle_datagram(
+                rig.now,
+                StationDatagram::Correction {
+                    sequence,
+                    correction,
+                    valid_for_ms: 100,
+                },
+            );
+            rig.run(CYCLE, true, false);
+        }
     }
-    let corrected = rig.last.as_ref().expect("ran").actuation.position.legs.left;
+    let left = |rig: &Rig| rig.last.as_ref().expect("ran").actuation.position.legs.left;
+    let (corrected, plain) = (left(&corrected_rig), left(&plain_rig));
     assert!(
-        (corrected.hip_roll - base.hip_roll - 0.1).abs() < 1e-4,
-        "{corrected:?}"
+        (corrected.hip_roll - plain.hip_roll - 0.1).abs() < 1e-4,
+        "{corrected:?} vs {plain:?}"
     );
     assert!(
-        (corrected.ankle_roll - base.ankle_roll + 0.1).abs() < 1e-4,
-        "{corrected:?}"
+        (corrected.ankle_roll - plain.ankle_roll + 0.1).abs() < 1e-4,
+        "{corrected:?} vs {plain:?}"
+    );
+    assert!(
+        (corrected.knee_pitch - plain.knee_pitch).abs() < 1e-6,
+        "knees are never corrected"
     );
     // Only heartbeats now: the correction expires, decays, and the walk stops for lack of setpoints.
-    rig.run(Duration::from_millis(400), true, false);
-    let after = rig.last.as_ref().expect("ran").actuation.position.legs.left;
-    assert!((after.hip_roll - base.hip_roll).abs() < 1e-4, "{after:?}");
+    for rig in [&mut corrected_rig, &mut plain_rig] {
+        rig.run(Duration::from_millis(400), true, false);
+    }
+    let (corrected, plain) = (left(&corrected_rig), left(&plain_rig));
+    assert!(
+        (corrected.hip_roll - plain.hip_roll).abs() < 1e-4,
+        "{corrected:?} vs {plain:?}"
+    );
 }
 
 #[test]
