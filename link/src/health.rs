@@ -9,7 +9,8 @@ use std::time::Duration;
 /// second sees "link lost" within 1 s of the last datagram.
 pub const LOST_AFTER: Duration = Duration::from_millis(700);
 
-const RTT_SAMPLES: usize = 2048;
+// A minute of round trips at the body rate (83 Hz), so the loopback bench sees every sample.
+const RTT_SAMPLES: usize = 8192;
 const SEQUENCE_SAMPLES: usize = 512;
 const CLOCK_SAMPLES: usize = 64;
 const RATE_WINDOW: Duration = Duration::from_secs(1);
