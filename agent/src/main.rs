@@ -5,7 +5,6 @@ use std::process::ExitCode;
 
 use agent::body::Body;
 use agent::body::lola::LolaBody;
-use agent::body::stand_in::StandInBody;
 use agent::cli::{AgentCli, BodyKind};
 use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
@@ -44,11 +43,13 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
     let body: Box<dyn Body> = match cli.body {
         BodyKind::Lola => Box::new(LolaBody::new(&cli.lola_socket)),
         BodyKind::Sim => {
-            eprintln!(
-                "agent: --body sim runs the stand-in body (no physics yet); terrain {:?} and seed {} are not used",
-                cli.terrain, cli.seed
-            );
-            Box::new(StandInBody::new())
+            let course = sim::Course::parse(&cli.terrain).map_err(|error| error.to_string())?;
+            let config = sim::SimConfig {
+                course,
+                seed: cli.seed,
+                ..sim::SimConfig::default()
+            };
+            Box::new(agent::body::sim::SimBody::new(config).map_err(|error| error.to_string())?)
         }
     };
     let settings = AgentSettings {

@@ -14,9 +14,19 @@ use link::ControlState;
 use protocol::{Command, Reply, SensorFrame, StationDatagram};
 
 use super::snapshot_update::{apply_link, apply_step, push_event};
+use agent::body::sim::{SimHandle, SimRequest};
+use sim::Course;
+
 use crate::ui::OperatorAction;
 use crate::ui::events::Severity;
+use crate::ui::telemetry::TerrainClass;
 use crate::ui::terminal::SharedSnapshot;
+
+/// The slope the `t` key puts under the simulated robot, degrees.
+pub const LIVE_SLOPE_DEGREES: f64 = 4.0;
+
+/// The push the `p` key gives the simulated robot, N·s (sideways, below the fall threshold of a stand).
+pub const LIVE_PUSH_NEWTON_SECONDS: [f64; 3] = [0.0, 1.0, 0.0];
 
 /// The control loop's period: one LoLA cycle.
 pub const LOOP_PERIOD: Duration = Duration::from_millis(12);
@@ -71,6 +81,8 @@ pub struct LiveLoop {
     pub stop: Arc<AtomicBool>,
     /// Live session recorder, if recording.
     pub recorder: Option<super::record::LiveRecorder>,
+    /// The loopback simulator, for pushes, terrain changes and the ground truth display.
+    pub simulator: Option<SimHandle>,
 }
 
 impl LiveLoop {
@@ -192,9 +204,28 @@ impl LiveLoop {
                     Err(error) => format!("recording could not start: {error}"),
                 },
             },
-            OperatorAction::ChangeTerrain(_) | OperatorAction::Push => {
-                "terrain changes and pushes are not available in live loopback sessions yet".to_owned()
-            }
+            OperatorAction::ChangeTerrain(terrain) => match &self.simulator {
+                Some(simulator) => {
+                    let course = match terrain {
+                        TerrainClass::Flat => Course::flat(),
+                        TerrainClass::Uphill => Course::slope(LIVE_SLOPE_DEGREES),
+                        TerrainClass::Downhill => Course::slope(-LIVE_SLOPE_DEGREES),
+                    };
+                    simulator.request(SimRequest::SetCourse(course));
+                    format!("simulator terrain set to {terrain:?}")
+                }
+                None => "terrain changes need the simulator".to_owned(),
+            },
+            OperatorAction::Push => match &self.simulator {
+                Some(simulator) => {
+                    simulator.request(SimRequest::Push(LIVE_PUSH_NEWTON_SECONDS));
+                    format!(
+                        "pushed the simulated robot ({} N·s sideways)",
+                        LIVE_PUSH_NEWTON_SECONDS[1]
+                    )
+                }
+                None => "pushes need the simulator".to_owned(),
+            },
             other => format!("{other:?} is not available in live sessions yet"),
         };
         self.snapshot
@@ -204,6 +235,7 @@ impl LiveLoop {
     fn publish(&self, frame: Option<&SensorFrame>, output: &StepOutput, now: Duration) {
         let statistics = self.link.statistics();
         let recording = self.recorder.as_ref().map(super::record::LiveRecorder::status);
+        let truth = self.simulator.as_ref().and_then(SimHandle::ground_truth);
         self.snapshot.update(|snapshot| {
             snapshot.session_time = now;
             apply_link(snapshot, &statistics);
@@ -218,6 +250,13 @@ impl LiveLoop {
                 }
             }
             apply_step(snapshot, output, now);
+            if let Some(truth) = truth {
+                snapshot.terrain.ground_truth = Some(match truth.segment_kind {
+                    sim::SegmentKind::Flat => TerrainClass::Flat,
+                    sim::SegmentKind::Uphill => TerrainClass::Uphill,
+                    sim::SegmentKind::Downhill => TerrainClass::Downhill,
+                });
+            }
             snapshot.recording = recording.unwrap_or_default();
         });
     }

@@ -13,6 +13,7 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use agent::body::sim::SimBody;
 use control::station::Station;
 
 use crate::cli::Cli;
@@ -26,9 +27,18 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
         return not_available("--replay");
     }
     recover_earlier_logs();
-    let connection = match &cli.robot {
-        Some(robot) => connect::connect_robot(robot)?,
-        None => connect::connect_loopback(loopback_body(cli)?)?,
+    let (connection, simulator) = match &cli.robot {
+        Some(robot) => (connect::connect_robot(robot)?, None),
+        None => {
+            let course = sim::Course::parse(&cli.terrain)?;
+            let body = SimBody::new(sim::SimConfig {
+                course,
+                seed: cli.seed,
+                ..sim::SimConfig::default()
+            })?;
+            let handle = body.handle();
+            (connect::connect_loopback(Box::new(body))?, Some(handle))
+        }
     };
     let link = Arc::new(connection.link);
     let mut initial = UiSnapshot::default();
@@ -51,6 +61,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
         actions: received,
         stop: Arc::clone(&stop),
         recorder,
+        simulator,
     };
     let control_thread = std::thread::Builder::new()
         .name("station-control".into())
@@ -63,13 +74,6 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     ui_result?;
     loop_result?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// The body of the in-process loopback agent.
-fn loopback_body(cli: &Cli) -> Result<Box<dyn agent::body::Body>, Box<dyn std::error::Error + Send + Sync>> {
-    let _course = sim::Course::parse(&cli.terrain)?;
-    let _seed = cli.seed;
-    Ok(Box::new(agent::body::stand_in::StandInBody::new()))
 }
 
 /// Unfinished logs of earlier sessions (a crash, a kill) are recovered before a new session starts.
