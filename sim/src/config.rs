@@ -1,9 +1,10 @@
 //! The simulator's configuration: course, seed, sensor noise, disturbances, friction, servo gains,
 //! timestep and fall thresholds, with the documented defaults and their validation.
 //!
-//! Noise defaults sit inside REFERENCE.md §2's assumed ranges. Disturbance defaults follow §6 (a 1.5 N·s,
-//! 50 ms push about every 3 s made an open-loop walk fall in about a quarter of 60 s runs), so an
-//! uncorrected walk falls now and then. Servo gains are §6's force-based motor that walked.
+//! Noise defaults sit inside REFERENCE.md §2's assumed ranges. Disturbances follow §6's protocol (a 50 ms
+//! push about every 3 s); the impulse is tuned on this model so that the default open-loop walk falls now
+//! and then (0.8 N·s; 1.5 N·s, §6's value for its prototype, topples this one in nearly every 60 s run).
+//! Servo gains are §6's force-based motor that walked.
 
 use std::time::Duration;
 
@@ -101,7 +102,7 @@ impl Default for DisturbanceConfig {
     fn default() -> Self {
         DisturbanceConfig {
             push_rate: 1.0 / 3.0,
-            push_impulse: 1.5,
+            push_impulse: 0.8,
             push_duration: Duration::from_millis(50),
             actuation_noise: 0.002,
             backlash: 0.2_f64.to_radians(),
