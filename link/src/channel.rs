@@ -28,6 +28,14 @@ impl<M: WireMessage> MessageWriter<M> {
         }
     }
 
+    /// Write bytes as they are, unframed: for tests that need to send what no encoder produces.
+    pub async fn send_raw(&mut self, bytes: &[u8]) -> Result<(), LinkError> {
+        self.stream
+            .write_all(bytes)
+            .await
+            .map_err(|error| LinkError::Connection(format!("writing the command stream: {error}")))
+    }
+
     /// Send one message.
     pub async fn send(&mut self, message: &M) -> Result<(), LinkError> {
         self.buffer.clear();

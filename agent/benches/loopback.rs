@@ -1,0 +1,120 @@
+//! Loopback bench: an agent on the stand-in body in this process, a station link to it over QUIC on
+//! 127.0.0.1 with heartbeats at the body rate (83 Hz), armed and walking with live corrections. Reports
+//! the heartbeat round trip (min, p50, p99), frame rate and loss, and the agent's missed body cycles.
+//!
+//! `cargo bench -p agent --bench loopback` runs 5 s; `cargo bench -p agent --bench loopback -- --seconds 60`
+//! is the documented figure; `--seconds 600` is the 10-minute missed-cycle run.
+
+use std::time::{Duration, Instant};
+
+use agent::body::stand_in::StandInBody;
+use agent::executor::ExecutorConfig;
+use agent::server::{AgentSettings, RunningAgent};
+use link::{BlockingStationLink, ClientSettings, Identity, Role, TrustStore};
+use protocol::{
+    Command, GaitParameters, GaitTag, Hello, HipCorrection, PROTOCOL_VERSION, StationDatagram, WalkProgram,
+    schema_hash,
+};
+
+fn seconds_argument() -> u64 {
+    let arguments: Vec<String> = std::env::args().collect();
+    arguments
+        .windows(2)
+        .find(|pair| pair[0] == "--seconds")
+        .and_then(|pair| pair[1].parse().ok())
+        .unwrap_or(5)
+}
+
+fn gait() -> WalkProgram {
+    WalkProgram::Gait {
+        tag: GaitTag::Flat,
+        parameters: GaitParameters {
+            step_half_length: 0.04,
+            step_height: 0.04,
+            foot_lateral_offset: 0.05,
+            waist_advance: 0.02,
+            waist_sway: 0.065,
+            half_period_samples: 64,
+            sample_time: 0.1,
+            hip_height: 0.18,
+            torso_pitch: 0.0,
+            ankle_pitch_offset: 0.0,
+            phase_count: 32,
+        },
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().any(|argument| argument == "--list") {
+        // `cargo bench -- --list` and `cargo test --benches` probe bench binaries this way.
+        println!("loopback: bench");
+        return Ok(());
+    }
+    let seconds = seconds_argument();
+    let agent_identity = Identity::generate(Role::Agent)?;
+    let station_identity = Identity::generate(Role::Station)?;
+    let agent = RunningAgent::start(
+        Box::new(StandInBody::new()),
+        AgentSettings {
+            listen: "127.0.0.1:0".parse()?,
+            identity: agent_identity.clone(),
+            trust: TrustStore::with([station_identity.fingerprint()]),
+            executor: ExecutorConfig::default(),
+        },
+    )?;
+    let hello = Hello {
+        protocol_version: PROTOCOL_VERSION,
+        schema_hash: schema_hash(),
+        software: "bench".into(),
+    };
+    let mut settings = ClientSettings::new(
+        agent.local_addr(),
+        station_identity,
+        TrustStore::with([agent_identity.fingerprint()]),
+        hello,
+    );
+    settings.heartbeat_interval = Duration::from_millis(12);
+    let station = BlockingStationLink::start(settings)?;
+    station.wait_for_handshake(Duration::from_secs(5));
+    station.command(Command::Arm)?;
+    station.command(Command::SetWalkProgram(gait()))?;
+    let before = agent.statistics();
+    let started = Instant::now();
+    let mut sequence = 0;
+    while started.elapsed() < Duration::from_secs(seconds) {
+        sequence += 1;
+        let correction = StationDatagram::Correction {
+            sequence,
+            correction: HipCorrection::default(),
+            valid_for_ms: 150,
+        };
+        station.send_datagram(&correction)?;
+        std::thread::sleep(Duration::from_millis(12));
+    }
+    let statistics = station.statistics();
+    let after = agent.statistics();
+    let round_trip = statistics.health.round_trip.ok_or("no heartbeat echoes")?;
+    let micros = |duration: Duration| duration.as_secs_f64() * 1e6;
+    println!(
+        "loopback {seconds} s at 83 Hz: RTT min {:.0} us, p50 {:.0} us, p99 {:.0} us over {} echoes; \
+         frames {:.1} Hz, frame loss {:.2} %, heartbeat loss {:.2} %",
+        micros(round_trip.minimum),
+        micros(round_trip.median),
+        micros(round_trip.p99),
+        round_trip.samples,
+        statistics.health.frame_rate_hz,
+        statistics.health.frame_loss_percent,
+        statistics.health.heartbeat_loss_percent,
+    );
+    println!(
+        "agent: {} body cycles, {} missed, {} late, longest cycle {:.0} us, link drops {}",
+        after.cycles - before.cycles,
+        after.missed_cycles - before.missed_cycles,
+        after.late_cycles - before.late_cycles,
+        micros(after.longest_cycle),
+        statistics.drops.total(),
+    );
+    drop(station);
+    agent.stop();
+    Ok(())
+}
