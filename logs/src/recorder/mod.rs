@@ -99,6 +99,7 @@ impl Recorder {
         let write_options = WriteOptions::new()
             .compression(Some(Compression::Zstd))
             .compression_level(options.compression_level)
+            .compression_threads(options.compression_threads)
             .chunk_size(Some(options.chunk_size))
             .profile("")
             .library(format!("nao-station logs {}", env!("CARGO_PKG_VERSION")));

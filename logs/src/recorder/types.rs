@@ -17,6 +17,9 @@ pub struct RecorderOptions {
     pub chunk_size: u64,
     /// zstd level; 0 is zstd's default (3).
     pub compression_level: u32,
+    /// zstd worker threads; 0 compresses on the recorder thread itself, which is faster here than
+    /// handing small chunks to workers on a busy two-core machine.
+    pub compression_threads: u32,
 }
 
 impl Default for RecorderOptions {
@@ -27,6 +30,7 @@ impl Default for RecorderOptions {
             sync_interval: Duration::from_secs(3),
             chunk_size: 4 * 1024 * 1024,
             compression_level: 0,
+            compression_threads: 0,
         }
     }
 }
