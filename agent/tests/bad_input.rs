@@ -24,12 +24,12 @@ fn hello() -> Hello {
     }
 }
 
-async fn reply(reader: &mut MessageReader<AgentMessage>) -> Reply {
+async fn reply(reader: &mut MessageReader<AgentMessage>) -> Result<Reply, String> {
     loop {
         match tokio::time::timeout(Duration::from_secs(2), reader.next()).await {
-            Ok(Ok(Some(AgentMessage::Reply(reply)))) => return reply,
+            Ok(Ok(Some(AgentMessage::Reply(reply)))) => return Ok(reply),
             Ok(Ok(Some(_))) => continue,
-            other => panic!("no reply: {other:?}"),
+            other => return Err(format!("no reply: {other:?}")),
         }
     }
 }
@@ -79,7 +79,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             .await
             .expect("send");
         assert_eq!(
-            reply(&mut reader).await,
+            reply(&mut reader).await.expect("reply"),
             Reply::Nack {
                 id: 1,
                 reason: NackReason::HandshakeRequired
@@ -93,7 +93,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             }))
             .await
             .expect("send");
-        assert_eq!(reply(&mut reader).await, Reply::Ack { id: 2 });
+        assert_eq!(reply(&mut reader).await.expect("reply"), Reply::Ack { id: 2 });
 
         // Datagrams: garbage, empty, wrong version, truncated, oversized.
         let mut heartbeat = Vec::new();
@@ -128,7 +128,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             .await
             .expect("send");
         assert_eq!(
-            reply(&mut reader).await,
+            reply(&mut reader).await.expect("reply"),
             Reply::Nack {
                 id: 2,
                 reason: NackReason::StaleIdentifier { last: 2 }
@@ -141,7 +141,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             }))
             .await
             .expect("send");
-        assert_eq!(reply(&mut reader).await, Reply::Ack { id: 3 });
+        assert_eq!(reply(&mut reader).await.expect("reply"), Reply::Ack { id: 3 });
         tokio::time::sleep(Duration::from_millis(200)).await;
     });
     let statistics = agent.statistics();

@@ -21,21 +21,23 @@ pub struct StandInBody {
 impl StandInBody {
     /// A seated, relaxed stand-in with a LoLA-rate cycle.
     pub fn new() -> Self {
-        let mut sensors = BodySensors::default();
-        sensors.position = crate::executor::poses::sit_pose();
-        sensors.imu.accelerometer = Vector3::new(0.0, 0.0, -9.81);
         let foot = FootPressure {
             front_left: 0.66,
             front_right: 0.66,
             rear_left: 0.66,
             rear_right: 0.66,
         };
-        sensors.fsr = Fsr {
-            left: foot,
-            right: foot,
+        let mut sensors = BodySensors {
+            position: crate::executor::poses::sit_pose(),
+            fsr: Fsr {
+                left: foot,
+                right: foot,
+            },
+            temperature: Joints::splat(30.0),
+            ..BodySensors::default()
         };
+        sensors.imu.accelerometer = Vector3::new(0.0, 0.0, -9.81);
         sensors.battery.charge = 1.0;
-        sensors.temperature = Joints::splat(30.0);
         StandInBody {
             sensors,
             cycle: Duration::from_millis(12),

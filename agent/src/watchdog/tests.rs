@@ -49,7 +49,7 @@ fn fresh_setpoints_and_heartbeats_keep_it_nominal() {
     let mut watchdog = Watchdog::new(WatchdogConfig::default(), Duration::ZERO);
     let mut now = Duration::ZERO;
     while now < Duration::from_secs(10) {
-        if now.as_millis() % 96 == 0 {
+        if now.as_millis().is_multiple_of(96) {
             watchdog.heartbeat(now);
             watchdog.setpoint(now);
         }
