@@ -1,30 +1,90 @@
-//! `station demonstrate`: record demonstration logs in lockstep with the scripted demonstrator.
+//! `station demonstrate`: record demonstration sessions in lockstep. The scripted demonstrator watches
+//! the torso tilt and tilts a virtual pad, whose corrections take the real pad's path and are recorded in
+//! sync with the sensor frames (`/station/inputs`), marked as a demonstration session in the log metadata.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::Args;
+use control::demonstrator::DemonstratorConfig;
 
-use super::{CommandResult, not_available};
+use super::CommandResult;
+use crate::lockstep::demonstration::ScriptedDemonstration;
+use crate::lockstep::walk::{WalkPlan, run_walk};
+use crate::lockstep::{LockstepConfig, LockstepRecorder};
+use crate::setup::{WalkChoice, station_config};
 
 /// Arguments of `station demonstrate`.
 #[derive(Debug, Args)]
 pub struct DemonstrateArgs {
-    /// Use the scripted demonstrator (the only source available headless).
+    /// Use the scripted demonstrator (the only demonstrator available headless; a real operator
+    /// demonstrates from the UI with a pad).
     #[arg(long)]
     pub scripted: bool,
-    /// The walk, `playback:FILE`.
-    #[arg(long)]
+    /// The walk, `playback:FILE` (or `gait`).
+    #[arg(long, default_value = "playback:calibration/data/walk_cycles/flat.json")]
     pub walk: String,
-    /// Simulated seconds.
+    /// Simulated seconds per session.
     #[arg(long, default_value_t = 600.0)]
     pub duration: f64,
-    /// Seed.
+    /// Seed of the first session.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Sessions to record (each restarts after a fall, with the next seed).
+    #[arg(long, default_value_t = 1)]
+    pub sessions: u32,
     /// Output directory.
     #[arg(long)]
-    pub out: std::path::PathBuf,
+    pub out: PathBuf,
 }
 
 /// Run `station demonstrate`.
-pub fn run(_args: DemonstrateArgs) -> CommandResult {
-    not_available("demonstrate")
+pub fn run(args: DemonstrateArgs) -> CommandResult {
+    if !args.scripted {
+        return Err(
+            "headless demonstrations need --scripted; demonstrate with a pad from the operator UI".into(),
+        );
+    }
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(format!(
+            "--duration {} must be a positive number of seconds",
+            args.duration
+        )
+        .into());
+    }
+    let walk = WalkChoice::parse(&args.walk)?;
+    std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
+    for session_index in 0..args.sessions.max(1) {
+        let seed = args.seed + u64::from(session_index);
+        let station = station_config(&walk)?;
+        let sim = sim::SimConfig {
+            seed,
+            ..sim::SimConfig::default()
+        };
+        let config = LockstepConfig {
+            sim,
+            executor: Default::default(),
+            station,
+        };
+        let mut session = logs::SessionInfo::new("lockstep-demonstration", "sim").with_seed(seed);
+        session.extra.insert("demonstrator".into(), "scripted".into());
+        session.extra.insert("walk".into(), args.walk.clone());
+        let path = args.out.join(format!("demonstration_seed{seed:04}.mcap"));
+        let recorder = LockstepRecorder::create(&path, &session, &config.station)?;
+        let mut demonstrator = ScriptedDemonstration::new(DemonstratorConfig {
+            seed,
+            ..DemonstratorConfig::default()
+        })?;
+        let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.duration));
+        let summary = run_walk(config, &plan, Some(recorder), &mut demonstrator)?;
+        println!(
+            "{}: {:.1} s demonstrated, {:.2} m{}",
+            path.display(),
+            summary.duration_s,
+            summary.distance_m,
+            if summary.fell { ", ended in a fall" } else { "" }
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -6,6 +6,7 @@
 //! 12 ms cycle: the body is read, the executor runs, the station steps on the new frame, and its output is
 //! delivered before the next cycle.
 
+pub mod demonstration;
 mod record;
 pub mod walk;
 
