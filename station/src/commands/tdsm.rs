@@ -283,13 +283,18 @@ fn print_table(title: &str, evaluation: &Evaluation) {
     );
     for actual in Terrain::ALL {
         let row = evaluation.confusion.counts.get(actual);
+        // An absent class has no rate; the average is over the classes present, as in the paper.
+        let rate = evaluation
+            .confusion
+            .rate(actual)
+            .map_or_else(|| "-".to_string(), |rate| format!("{:.2}%", 100.0 * rate));
         println!(
-            "{:<18}{:>10}{:>10}{:>10}{:>9.2}%",
+            "{:<18}{:>10}{:>10}{:>10}{:>10}",
             actual.name(),
             row.uphill,
             row.flat,
             row.downhill,
-            100.0 * evaluation.per_class.get(actual)
+            rate
         );
     }
     println!("{:<48}{:>9.2}%", "average", 100.0 * evaluation.accuracy);
