@@ -239,15 +239,15 @@ impl LiveLoop {
         self.snapshot.update(|snapshot| {
             snapshot.session_time = now;
             apply_link(snapshot, &statistics);
-            if let Some(frame) = frame {
-                if snapshot.apply_frame(frame).is_err() {
-                    push_event(
-                        snapshot,
-                        now,
-                        Severity::Warning,
-                        "a sensor frame with a non-finite IMU value was ignored",
-                    );
-                }
+            if let Some(frame) = frame
+                && snapshot.apply_frame(frame).is_err()
+            {
+                push_event(
+                    snapshot,
+                    now,
+                    Severity::Warning,
+                    "a sensor frame with a non-finite IMU value was ignored",
+                );
             }
             apply_step(snapshot, output, now);
             if let Some(truth) = truth {

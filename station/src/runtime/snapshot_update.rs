@@ -28,16 +28,17 @@ pub fn apply_link(snapshot: &mut UiSnapshot, statistics: &LinkStatistics) {
         let at = snapshot.session_time;
         push_event(snapshot, at, Severity::Critical, "link lost");
     }
-    if let ControlState::TelemetryOnly(reason) = &statistics.control {
-        if snapshot.link.state != LinkState::TelemetryOnly && state == LinkState::TelemetryOnly {
-            let at = snapshot.session_time;
-            push_event(
-                snapshot,
-                at,
-                Severity::Critical,
-                format!("telemetry only: {reason}"),
-            );
-        }
+    if let ControlState::TelemetryOnly(reason) = &statistics.control
+        && snapshot.link.state != LinkState::TelemetryOnly
+        && state == LinkState::TelemetryOnly
+    {
+        let at = snapshot.session_time;
+        push_event(
+            snapshot,
+            at,
+            Severity::Critical,
+            format!("telemetry only: {reason}"),
+        );
     }
     snapshot.link.state = state;
     snapshot.link.since_last_frame = health.since_last_frame;
