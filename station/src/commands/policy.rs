@@ -1,8 +1,25 @@
 //! `station policy`: learn correction policies from demonstrations, and show them.
+//!
+//! `learn` reads every MCAP log in a directory, pairs each recorded demonstration correction
+//! (`/station/inputs`, `demonstration`) with the sensor frame it was given against (`/robot/sensors`, by
+//! sequence), smooths the IMU exactly as the agent does before a policy sees it (running mean of 5, in
+//! frame order), and fits the per-bin table with `control::policy::learn`. `show` prints a learned or
+//! hand-tuned policy; a learned one also gets its Fig. 7 statistics (count, mean, variance per bin).
 
-use clap::{Args, Subcommand};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
-use super::{CommandResult, not_available};
+use calibration::file;
+use calibration::policy::{HandTunedPolicy, LearnedPolicyFile, load_policy};
+use clap::{Args, Subcommand, ValueEnum};
+use control::policy::{
+    DemonstrationSample, JointFit, LearningConfig, SampleSelection, learn, paper_pairing, tilt_pairing,
+};
+use control::smoothing::ImuSmoother;
+use protocol::{CorrectionPolicy, HipCorrection, HipTerms, SensorFrame};
+
+use super::CommandResult;
 
 /// Arguments of `station policy`.
 #[derive(Debug, Args)]
@@ -10,6 +27,15 @@ pub struct PolicyArgs {
     /// What to do.
     #[command(subcommand)]
     pub action: PolicyAction,
+}
+
+/// Which sensor each joint's table is indexed by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Pairing {
+    /// The paper's Fig. 7: accelerometer X → hip rolls, Y → hip pitches.
+    Paper,
+    /// Physically matched: accelerometer Y (sideways) → hip rolls, X (forward) → hip pitches.
+    Tilt,
 }
 
 /// `station policy` actions.
@@ -23,6 +49,15 @@ pub enum PolicyAction {
         /// Output policy file.
         #[arg(long)]
         out: std::path::PathBuf,
+        /// Sensor-to-joint pairing.
+        #[arg(long, value_enum, default_value_t = Pairing::Paper)]
+        pairing: Pairing,
+        /// Correction interval m of the learned policy (Algorithm 1).
+        #[arg(long, default_value_t = 1)]
+        interval: u32,
+        /// Fit only steps where some joint was corrected, as the paper counted its data points.
+        #[arg(long)]
+        corrected_only: bool,
     },
     /// Print a policy and plot it.
     Show {
@@ -32,6 +67,244 @@ pub enum PolicyAction {
 }
 
 /// Run `station policy`.
-pub fn run(_args: PolicyArgs) -> CommandResult {
-    not_available("policy")
+pub fn run(args: PolicyArgs) -> CommandResult {
+    match args.action {
+        PolicyAction::Learn {
+            logs,
+            out,
+            pairing,
+            interval,
+            corrected_only,
+        } => {
+            let config = LearningConfig {
+                pairing: match pairing {
+                    Pairing::Paper => paper_pairing(),
+                    Pairing::Tilt => tilt_pairing(),
+                },
+                interval,
+                selection: if corrected_only {
+                    SampleSelection::CorrectedOnly
+                } else {
+                    SampleSelection::All
+                },
+                ..LearningConfig::default()
+            };
+            learn_command(&logs, &out, config)
+        }
+        PolicyAction::Show { policy } => show_command(&policy),
+    }
+}
+
+/// The fields of a `/station/inputs` record that learning needs; the rest of the record is ignored so the
+/// station may add fields without breaking old logs.
+#[derive(Debug, serde::Deserialize)]
+struct InputFields {
+    sensor_sequence: Option<u64>,
+    demonstration: Option<HipCorrection>,
+}
+
+const SENSORS_TOPIC: &str = "/robot/sensors";
+const INPUTS_TOPIC: &str = "/station/inputs";
+
+/// The demonstration samples in one log, in frame order.
+pub fn demonstrations_in_log(path: &Path) -> Result<Vec<DemonstrationSample>, logs::LogsError> {
+    let mut index = logs::LogIndex::open(path)?;
+    let mut frames: BTreeMap<u64, SensorFrame> = BTreeMap::new();
+    for message in index.topic_between(SENSORS_TOPIC, 0, u64::MAX)? {
+        let frame: SensorFrame = message.decode()?;
+        frames.insert(frame.sequence, frame);
+    }
+    let mut corrections: BTreeMap<u64, HipCorrection> = BTreeMap::new();
+    for message in index.topic_between(INPUTS_TOPIC, 0, u64::MAX)? {
+        let input: InputFields = message.decode()?;
+        if let (Some(sequence), Some(correction)) = (input.sensor_sequence, input.demonstration) {
+            corrections.insert(sequence, correction);
+        }
+    }
+    Ok(pair_and_smooth(&frames, &corrections))
+}
+
+/// Smooth every frame's IMU in sequence order (as the agent's executor does) and pair the smoothed reading
+/// with the correction given at that frame.
+pub fn pair_and_smooth(
+    frames: &BTreeMap<u64, SensorFrame>,
+    corrections: &BTreeMap<u64, HipCorrection>,
+) -> Vec<DemonstrationSample> {
+    let mut smoother = ImuSmoother::default();
+    let mut samples = Vec::new();
+    let mut previous: Option<u64> = None;
+    for (sequence, frame) in frames {
+        if previous.is_some_and(|last| sequence - last > 1) {
+            // Lost frames break the window; start afresh like an executor that restarted.
+            smoother.clear();
+        }
+        previous = Some(*sequence);
+        let imu = smoother.push(&frame.imu);
+        if let Some(correction) = corrections.get(sequence) {
+            samples.push(DemonstrationSample {
+                imu,
+                correction: *correction,
+            });
+        }
+    }
+    samples
+}
+
+fn mcap_files(directory: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries =
+        std::fs::read_dir(directory).map_err(|error| format!("{}: {error}", directory.display()))?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .map(|entry| entry.path())
+        .filter(|path| path.extension().is_some_and(|extension| extension == "mcap"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+fn learn_command(directory: &Path, out: &Path, config: LearningConfig) -> CommandResult {
+    let files = mcap_files(directory)?;
+    if files.is_empty() {
+        return Err(format!("{}: no .mcap logs in this directory", directory.display()).into());
+    }
+    let mut samples = Vec::new();
+    let mut used_files = Vec::new();
+    for path in &files {
+        match demonstrations_in_log(path) {
+            Ok(found) if found.is_empty() => {
+                eprintln!("{}: no demonstration samples, skipped", path.display())
+            }
+            Ok(found) => {
+                println!("{}: {} demonstration samples", path.display(), found.len());
+                samples.extend(found);
+                used_files.push(path.display().to_string());
+            }
+            // One unreadable log must not throw away a whole session's demonstrations.
+            Err(error) => eprintln!("{}: skipped: {error}", path.display()),
+        }
+    }
+    let learned = learn(&samples, &config)?;
+    println!(
+        "learned from {} samples ({} skipped, {} values rejected, {} corrections clamped)",
+        learned.samples_used, learned.samples_skipped, learned.values_rejected, learned.corrections_clamped
+    );
+    print_fits(&learned.fits);
+    let policy_file = LearnedPolicyFile {
+        source: format!("{}: {}", directory.display(), used_files.join(", ")),
+        config,
+        learned,
+    };
+    file::save(out, &policy_file)?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn named<T>(terms: &HipTerms<T>) -> [(&'static str, &T); 4] {
+    [
+        ("left_roll", &terms.left_roll),
+        ("left_pitch", &terms.left_pitch),
+        ("right_roll", &terms.right_roll),
+        ("right_pitch", &terms.right_pitch),
+    ]
+}
+
+fn print_fits(fits: &HipTerms<JointFit>) {
+    for (joint, fit) in named(fits) {
+        let samples: u32 = fit.bins.iter().map(|bin| bin.count).sum();
+        println!(
+            "  {joint:<11} from {:?}: {samples} samples in {} of {} bins, largest step between bins {:.5} rad",
+            fit.input,
+            fit.populated_bins,
+            fit.bins.len(),
+            fit.largest_step
+        );
+    }
+}
+
+fn show_command(path: &Path) -> CommandResult {
+    let bytes = std::fs::read(path).map_err(|error| format!("{}: {error}", path.display()))?;
+    if let Ok(learned) = file::parse::<LearnedPolicyFile>(path, &bytes) {
+        println!("learned policy from {}", learned.source);
+        println!(
+            "{} samples, {} corrections clamped; pairing {:?}",
+            learned.learned.samples_used, learned.learned.corrections_clamped, learned.config.pairing
+        );
+        print_fits(&learned.learned.fits);
+        print_binned(&learned.learned.policy, &learned.learned.fits);
+        println!(
+            "(PNG of sensor value against correction not written: the station's plot module is not there yet)"
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    if let Ok(hand_tuned) = file::parse::<HandTunedPolicy>(path, &bytes) {
+        println!(
+            "hand-tuned linear policy, every {} cycle(s): C = A·X + B",
+            hand_tuned.interval
+        );
+        for (joint, term) in named(&hand_tuned.terms) {
+            println!(
+                "  {joint:<11} = {:+.4} · {:?} {:+.4}",
+                term.gain, term.input, term.offset
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    // Neither kind parsed: report the reason the generic loader gives, which names the field.
+    let error = load_policy(path)
+        .err()
+        .map_or_else(|| "unknown policy file".to_owned(), |e| e.to_string());
+    Err(error.into())
+}
+
+/// Print every 8th bin of each table with its Fig. 7 statistics.
+fn print_binned(policy: &CorrectionPolicy, fits: &HipTerms<JointFit>) {
+    let CorrectionPolicy::Binned { terms, interval } = policy else {
+        return;
+    };
+    println!("binned policy, every {interval} cycle(s); every 8th bin shown");
+    for ((joint, term), (_, fit)) in named(terms).into_iter().zip(named(fits)) {
+        println!("  {joint} from {:?}", term.input);
+        println!(
+            "    {:>9} {:>6} {:>9} {:>10} {:>9}",
+            "sensor", "count", "mean", "variance", "table"
+        );
+        let bins = term.correction.len();
+        let width = (term.maximum - term.minimum) / bins as f32;
+        for index in (0..bins).step_by(8) {
+            let centre = term.minimum + (index as f32 + 0.5) * width;
+            let bin = fit.bins.get(index).copied().unwrap_or_default();
+            println!(
+                "    {centre:>9.3} {:>6} {:>+9.5} {:>10.2e} {:>+9.5}",
+                bin.count, bin.mean, bin.variance, term.correction[index]
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_corrections_with_the_smoothed_frame_of_the_same_sequence() {
+        let mut frames = BTreeMap::new();
+        for sequence in 0..10_u64 {
+            let mut frame = SensorFrame {
+                sequence,
+                ..SensorFrame::default()
+            };
+            frame.imu.accelerometer.x = sequence as f32;
+            frames.insert(sequence, frame);
+        }
+        let correction = HipCorrection {
+            left_roll: 0.02,
+            ..HipCorrection::default()
+        };
+        let corrections = BTreeMap::from([(6_u64, correction), (42, correction)]);
+        let samples = pair_and_smooth(&frames, &corrections);
+        assert_eq!(samples.len(), 1);
+        // Mean of 5 over x = 2..=6.
+        assert_eq!(samples[0].imu.accelerometer.x, 4.0);
+        assert_eq!(samples[0].correction, correction);
+    }
 }

@@ -13,6 +13,7 @@
 
 mod buttons;
 mod corrector;
+mod files;
 mod gilrs_thread;
 pub mod motion;
 mod sample;
@@ -24,6 +25,7 @@ mod tests;
 
 pub use buttons::{PadButton, PadButtons, StickAxis};
 pub use corrector::{PadCorrector, PadMapping, PadOutput};
+pub use files::{CALIBRATION_FILE, default_calibration_path, load_calibrations};
 pub use gilrs_thread::{GilrsPad, PadUnavailable};
 pub use sample::{PadProblems, PadSample};
 pub use scripted::ScriptedPad;
