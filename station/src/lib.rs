@@ -9,6 +9,7 @@ pub mod commands;
 pub mod link_client;
 pub mod lockstep;
 pub mod pad;
+pub mod plot;
 pub mod replay;
 pub mod runtime;
 pub mod setup;
