@@ -142,6 +142,12 @@ mod tests {
                 Some(GaitTag::Downhill)
             );
         }
+        let flat = database.for_tag(GaitTag::Flat).map(|entry| entry.parameters);
+        assert_eq!(
+            flat,
+            Some(control::gait::default_parameters()),
+            "the flat entry is the default gait"
+        );
         let paper = database.by_name("flat-paper").unwrap();
         assert!((paper.parameters.period_seconds() - 12.8).abs() < 1e-9);
         assert_eq!(paper.parameters.phase_count, 32);

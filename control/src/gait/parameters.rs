@@ -59,14 +59,16 @@ pub fn paper_parameters() -> GaitParameters {
     }
 }
 
-/// The default walk for ordinary use: the paper's stride at a 0.5 s half cycle (T = 50 samples of 10 ms),
-/// with lower steps and less sway to suit the faster cadence (REFERENCE.md §6).
+/// The default walk for ordinary use: the paper's stride at a 0.4 s half cycle (T = 40 samples of 10 ms),
+/// with lower steps, less sway to suit the faster cadence (REFERENCE.md §6) and a slight forward lean.
+/// Tuned in the lockstep simulator (docs/gait.md): it walked 60 s on flat ground and on ±4° and ±5°.
 pub fn default_parameters() -> GaitParameters {
     GaitParameters {
         step_height: 0.020,
-        waist_sway: 0.050,
-        half_period_samples: 50,
+        waist_sway: 0.045,
+        half_period_samples: 40,
         sample_time: 0.01,
+        torso_pitch: 0.05,
         ..paper_parameters()
     }
 }
@@ -221,7 +223,7 @@ mod tests {
         validate(&paper_parameters(), &NAO_LEG).unwrap();
         validate(&default_parameters(), &NAO_LEG).unwrap();
         assert!((paper_parameters().period_seconds() - 12.8).abs() < 1e-12);
-        assert!((default_parameters().period_seconds() - 1.0).abs() < 1e-12);
+        assert!((default_parameters().period_seconds() - 0.8).abs() < 1e-12);
     }
 
     #[test]

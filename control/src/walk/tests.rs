@@ -69,11 +69,12 @@ fn walking_starts_smoothly_and_follows_the_gait_with_phases() {
         (f64::from(phase.index) + f64::from(phase.fraction)) / 32.0 * default_parameters().period_seconds();
     let expected = joints_at(&default_parameters(), &NAO_LEG, time).unwrap();
     assert!(largest_change(&expected, &last.legs) < 1e-4);
-    // 417 cycles of 12 ms are 5.004 s: five whole 1 s periods. About 2.6 body cycles per phase.
-    assert_eq!(phase.cycle, 5);
+    // 417 cycles of 12 ms are 5.004 s: the period counter counts whole periods.
+    let period = default_parameters().period_seconds();
+    assert_eq!(phase.cycle, (5.004 / period).floor() as u64);
     let indices: Vec<u16> = outputs
         .iter()
-        .take(83)
+        .take((period / BODY_CYCLE.as_secs_f64()).floor() as usize)
         .map(|output| output.phase.unwrap().index)
         .collect();
     assert!(
@@ -210,7 +211,7 @@ fn extraction_recovers_the_gait_from_an_irregular_log_and_drops_partial_periods(
     assert!(extraction.cycles_dropped >= 2, "{extraction:?}");
     assert!(extraction.cycles_used >= 6);
     assert!(
-        (extraction.period.as_secs_f64() - 1.0).abs() < 0.01,
+        (extraction.period.as_secs_f64() - parameters.period_seconds()).abs() < 0.01,
         "{:?}",
         extraction.period
     );
@@ -233,13 +234,10 @@ fn extraction_recovers_the_gait_from_an_irregular_log_and_drops_partial_periods(
             .iter()
             .all(|output| output.program == ProgramKind::Playback)
     );
-    assert_eq!(
-        outputs
-            .last()
-            .and_then(|output| output.phase)
-            .map(|phase| phase.cycle),
-        Some(2)
-    );
+    // 3 s of a cycle as long as the gait's period: whole periods counted at the recorded timing.
+    let periods = (3.0 / parameters.period_seconds()).floor() as u64;
+    let last_phase = outputs.last().and_then(|output| output.phase);
+    assert_eq!(last_phase.map(|phase| phase.cycle), Some(periods));
 }
 
 #[test]
@@ -271,7 +269,8 @@ fn huge_and_zero_steps_do_not_break_the_engine() {
     engine.set_program(gait(default_parameters())).unwrap();
     let output = engine.step(Duration::from_secs(3600));
     assert!(within_limits(&output.legs));
-    assert_eq!(output.phase.map(|phase| phase.cycle), Some(3600));
+    let periods = (3600.0 / default_parameters().period_seconds()).round() as u64;
+    assert_eq!(output.phase.map(|phase| phase.cycle), Some(periods));
     let again = engine.step(Duration::ZERO);
     assert!(within_limits(&again.legs));
 }
