@@ -24,8 +24,10 @@ use fixtures::{BenchMessage, Noise, TempDir, bench_messages};
 
 const MESSAGES: usize = 100_000;
 
-/// Record every message (waiting for queue space, so none is dropped) and finish; wall time.
-fn record_all(path: &Path, messages: &[BenchMessage]) -> Duration {
+/// Record every message (waiting for queue space, so none is dropped). Returns the time until the
+/// recorder thread has written the last one (the sustained rate) and the time including `finish`, whose
+/// summary write and fsync depend mostly on the disk and on what else is writing to it.
+fn record_all(path: &Path, messages: &[BenchMessage]) -> (Duration, Duration) {
     let clock = VirtualClock::new();
     let start = Instant::now();
     let recorder = Recorder::create(
@@ -41,9 +43,13 @@ fn record_all(path: &Path, messages: &[BenchMessage]) -> Duration {
         let now = recorder.now_unix_ns();
         recorder.record_waiting(&topic, message, MessageTime::sample(now, now, message.sequence));
     }
+    while recorder.stats().written < messages.len() as u64 {
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    let sustained = start.elapsed();
     let report = recorder.finish().expect("finish");
     assert_eq!(report.messages_written, messages.len() as u64);
-    start.elapsed()
+    (sustained, start.elapsed())
 }
 
 fn throughput(criterion: &mut Criterion) {
@@ -60,7 +66,7 @@ fn throughput(criterion: &mut Criterion) {
             for _ in 0..iterations {
                 run += 1;
                 let path = directory.0.join(format!("run{run}.mcap"));
-                total += record_all(&path, &messages);
+                total += record_all(&path, &messages).0;
                 let _ = std::fs::remove_file(&path);
             }
             total
@@ -92,6 +98,21 @@ fn throughput(criterion: &mut Criterion) {
     compare_with_python(&directory, &messages);
 }
 
+/// User plus system CPU time of this process so far, from /proc (Linux; NaN elsewhere). Ticks are 1/100 s.
+fn process_cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let after_name = stat.rsplit_once(')').map(|(_, rest)| rest).unwrap_or("");
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    let ticks = |index: usize| fields.get(index).and_then(|field| field.parse::<f64>().ok());
+    match (ticks(11), ticks(12)) {
+        (Some(user), Some(system)) => (user + system) / 100.0,
+        _ => f64::NAN,
+    }
+}
+
 /// Same messages through Python's writer; prints both rates and the ratio.
 fn compare_with_python(directory: &TempDir, messages: &[BenchMessage]) {
     let input = directory.0.join("messages.jsonl");
@@ -109,8 +130,19 @@ fn compare_with_python(directory: &TempDir, messages: &[BenchMessage]) {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/python_writer.py");
     let python_output = directory.0.join("python.mcap");
     let ours_path = directory.0.join("ours.mcap");
-    let ours = record_all(&ours_path, messages);
-    let ours_rate = messages.len() as f64 / ours.as_secs_f64();
+    let cpu_before = process_cpu_seconds();
+    let (sustained, with_finish) = record_all(&ours_path, messages);
+    let cpu = process_cpu_seconds() - cpu_before;
+    eprintln!(
+        "ours: {:.0} messages per CPU-second of the whole process (both threads; independent of how busy the machine is)",
+        messages.len() as f64 / cpu
+    );
+    let ours_rate = messages.len() as f64 / with_finish.as_secs_f64();
+    eprintln!(
+        "ours: {:.0} msg/s until the last message was written, {:.0} msg/s including finish and fsync",
+        messages.len() as f64 / sustained.as_secs_f64(),
+        ours_rate
+    );
     let ours_bytes = std::fs::metadata(&ours_path).map(|m| m.len()).unwrap_or(0);
     match Command::new("python3")
         .arg(&script)
@@ -123,7 +155,7 @@ fn compare_with_python(directory: &TempDir, messages: &[BenchMessage]) {
             let result: serde_json::Value = serde_json::from_str(text.trim()).unwrap_or_default();
             let python_rate = result["messages_per_second"].as_f64().unwrap_or(f64::NAN);
             eprintln!(
-                "side by side, {} messages of ~{} B JSON, zstd: ours {:.0} msg/s ({} B), python mcap {:.0} msg/s ({} B): ratio {:.1}x",
+                "side by side, {} messages of ~{} B JSON, zstd, both including finish: ours {:.0} msg/s ({} B), python mcap {:.0} msg/s ({} B): ratio {:.1}x",
                 messages.len(),
                 serde_json::to_vec(&messages[0]).map(|v| v.len()).unwrap_or(0),
                 ours_rate,
