@@ -44,7 +44,10 @@ fn serve(stream: &mut UnixStream, cycles: usize) -> usize {
                 Err(error) if matches!(error.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
                     break None;
                 }
-                Err(error) => panic!("LoLA read: {error}"),
+                Err(error) => {
+                    eprintln!("LoLA read: {error}");
+                    break None;
+                }
             }
         };
         if let Some(reply) = reply {

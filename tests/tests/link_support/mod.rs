@@ -70,6 +70,14 @@ impl Drop for AgentProcess {
 
 /// Start `agent` with `arguments` plus `--listen 127.0.0.1:0 --config-dir DIR`, and wait for its address.
 pub fn spawn_agent(arguments: &[&str], config_directory: &std::path::Path) -> AgentProcess {
+    try_spawn_agent(arguments, config_directory).expect("the agent starts and reports its address")
+}
+
+/// [`spawn_agent`], returning the failure instead of failing the test.
+pub fn try_spawn_agent(
+    arguments: &[&str],
+    config_directory: &std::path::Path,
+) -> Result<AgentProcess, String> {
     let binary = tests::binary("agent").expect("agent binary");
     let mut child = Command::new(binary)
         .args(arguments)
@@ -101,11 +109,12 @@ pub fn spawn_agent(arguments: &[&str], config_directory: &std::path::Path) -> Ag
                 .expect("address")
                 .parse()
                 .expect("socket address");
-            return AgentProcess { child, address, log };
+            return Ok(AgentProcess { child, address, log });
         }
     }
     let _ = child.kill();
-    panic!("the agent did not report its address within 10 s");
+    let _ = child.wait();
+    Err("the agent did not report its address within 10 s".to_owned())
 }
 
 /// A station link to `address` with `station`'s identity, trusting `agent`.
