@@ -105,10 +105,9 @@ impl Client {
                 }
                 Ok(None) => break,
                 Err(_) => {
-                    // Not MessagePack at all: resynchronise by discarding what we have.
+                    // A byte that cannot start a MessagePack value: skip it and resynchronise on the next.
                     statistics.messages_malformed += 1;
-                    self.input.clear();
-                    break;
+                    self.input.drain(..1);
                 }
             }
         }
