@@ -107,3 +107,20 @@ impl LogsError {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_cross_threads_and_name_the_file() {
+        fn send_sync<T: Send + Sync + std::error::Error + 'static>() {}
+        send_sync::<LogsError>();
+        let error = LogsError::io(
+            "open log",
+            "/tmp/x.mcap",
+            std::io::Error::from(std::io::ErrorKind::NotFound),
+        );
+        assert!(error.to_string().starts_with("open log /tmp/x.mcap: "));
+    }
+}
