@@ -3,6 +3,8 @@
 //! datagrams, an impostor agent, and no key material in anything the agent or the station prints.
 
 mod fault_support;
+// Shared with the link tests; its helpers fail loudly outside `#[test]`, which clippy cannot tell apart.
+#[allow(clippy::panic, clippy::zombie_processes)]
 mod link_support;
 
 use std::net::UdpSocket;

@@ -178,6 +178,8 @@ fn thirty_percent_loss_with_corruption_accepts_nothing_unsafe() {
 }
 
 /// Commands that must be refused, interleaved with ones that must be accepted, and bad corrections.
+// A test helper outside `#[test]`, which clippy cannot tell from production code: failing loudly is its job.
+#[allow(clippy::panic)]
 fn run_script(rig: &Rig) {
     let command = |command: Command| {
         let label = name(&command);

@@ -54,6 +54,8 @@ fn outage_stops_the_walk_seats_the_robot_and_recovery_waits_for_arm() {
     });
 }
 
+// A test helper outside `#[test]`, which clippy cannot tell from production code: failing loudly is its job.
+#[allow(clippy::panic)]
 fn outage_and_recovery(rig: &Rig) {
     // Walking for a while first, with the link healthy.
     std::thread::sleep(Duration::from_millis(500));

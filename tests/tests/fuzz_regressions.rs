@@ -21,6 +21,9 @@ use protocol::{
     Reply, SensorFrame, StationDatagram, StationMessage, WalkProgram, WatchdogState,
 };
 
+/// Named seed files.
+type Seeds = Vec<(String, Vec<u8>)>;
+
 fn corpus_directory(target: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../fuzz/corpus")
@@ -74,7 +77,7 @@ fn agent_messages() -> Vec<AgentMessage> {
     ]
 }
 
-fn wire_decode_seeds() -> Vec<(String, Vec<u8>)> {
+fn wire_decode_seeds() -> Seeds {
     let mut seeds = Vec::new();
     for (index, message) in station_messages().iter().enumerate() {
         seeds.push((
@@ -112,7 +115,7 @@ fn wire_decode_seeds() -> Vec<(String, Vec<u8>)> {
     seeds
 }
 
-fn wire_stream_seeds() -> Vec<(String, Vec<u8>)> {
+fn wire_stream_seeds() -> Seeds {
     let mut station = Vec::new();
     for message in station_messages() {
         encode_frame(&message, &mut station).expect("frame");
@@ -127,7 +130,7 @@ fn wire_stream_seeds() -> Vec<(String, Vec<u8>)> {
     ]
 }
 
-fn calibration_seeds() -> Vec<(String, Vec<u8>)> {
+fn calibration_seeds() -> Seeds {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../calibration/data");
     let mut seeds = Vec::new();
     for (selector, name) in [(0u8, "gaits.json"), (2u8, "policy_hand_tuned.json")] {
@@ -150,7 +153,7 @@ fn calibration_seeds() -> Vec<(String, Vec<u8>)> {
     seeds
 }
 
-fn mcap_seeds() -> Vec<(String, Vec<u8>)> {
+fn mcap_seeds() -> Seeds {
     let directory = std::env::temp_dir().join(format!("nao-fuzz-seed-{}", std::process::id()));
     std::fs::create_dir_all(&directory).expect("scratch");
     let path = directory.join("seed.mcap");
@@ -175,7 +178,7 @@ fn mcap_seeds() -> Vec<(String, Vec<u8>)> {
     vec![("finished.mcap".into(), finished), ("torn.mcap".into(), torn)]
 }
 
-fn all_seeds() -> Vec<(&'static str, Vec<(String, Vec<u8>)>)> {
+fn all_seeds() -> Vec<(&'static str, Seeds)> {
     vec![
         ("wire_decode", wire_decode_seeds()),
         ("wire_stream", wire_stream_seeds()),
@@ -184,7 +187,7 @@ fn all_seeds() -> Vec<(&'static str, Vec<(String, Vec<u8>)>)> {
     ]
 }
 
-fn files_in(target: &str) -> Vec<(String, Vec<u8>)> {
+fn files_in(target: &str) -> Seeds {
     let mut files: Vec<_> = std::fs::read_dir(corpus_directory(target))
         .map(|entries| {
             entries
