@@ -1,5 +1,8 @@
 //! TDSM end to end on the synthetic walker: collect labelled sets, split 5/5, train the TDSM and the
-//! conventional network on the same windows, and check the paper's ordering and the evaluation layout.
+//! conventional network on the same windows, and check the evaluation layout and a floor on accuracy.
+
+// Helpers shared by the tests fail loudly, like the tests themselves.
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use control::tdsm::synthetic::{SyntheticSettings, SyntheticWalker};
 use control::tdsm::{Dataset, FeatureSpec, Split, Terrain, TrainingConfig, evaluate, train};

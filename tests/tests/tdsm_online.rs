@@ -5,6 +5,9 @@
 //! rapier3d prototype did, so an IMU-only model trained on flat-gait data must flap once the station has
 //! switched to the slope gait; the model that also reads the active gait must switch once and hold.
 
+// Helpers shared by the tests fail loudly, like the tests themselves.
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 use control::tdsm::synthetic::{SyntheticSettings, SyntheticWalker};
 use control::tdsm::{Dataset, FeatureSpec, Signal, TdsmModel, Terrain, TrainingConfig, train};
 use control::terrain::{
