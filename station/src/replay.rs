@@ -9,7 +9,7 @@ use control::station::{Station, StationConfig, StepOutput, Tick};
 use logs::{LogIndex, LogsError};
 use protocol::SensorFrame;
 
-use crate::topics::{GaitSwitchRecord, StepInputRecord, StepOutputRecord, Topics};
+use crate::topics::{StepInputRecord, StepOutputRecord, Topics};
 
 /// What a replay found.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
@@ -33,21 +33,6 @@ pub enum ReplayError {
     /// The log has no `/station/config` message, so the core cannot be rebuilt.
     #[error("{0}: no /station/config message: the log was not recorded by a replayable session")]
     NoConfig(String),
-}
-
-/// The output record the core would have logged for `output` at `time_ns`.
-pub fn output_record(time_ns: u64, output: &StepOutput) -> StepOutputRecord {
-    StepOutputRecord {
-        time_ns,
-        commands: output.commands.clone(),
-        datagrams: output.datagrams.clone(),
-        walking: output.telemetry.walking,
-        gait: output.telemetry.gait,
-        gait_switch: output
-            .telemetry
-            .gait_switch
-            .map(|(gait, reason)| GaitSwitchRecord { gait, reason }),
-    }
 }
 
 /// Replay `path` through the current core and compare.
@@ -89,7 +74,10 @@ pub fn verify_with(path: &Path, config: Option<StationConfig>) -> Result<ReplayR
                 events: &input.events,
             };
             station.step(&tick, &mut output);
-            if pending.replace(output_record(input.time_ns, &output)).is_some() {
+            if pending
+                .replace(StepOutputRecord::from_output(input.time_ns, &output))
+                .is_some()
+            {
                 report.unmatched += 1;
             }
             report.steps += 1;

@@ -72,6 +72,27 @@ pub struct StepOutputRecord {
     pub gait: GaitTag,
     /// A gait switch decided this step, and why.
     pub gait_switch: Option<GaitSwitchRecord>,
+    /// The phase terrain recognition classified this step.
+    pub terrain: Option<control::station::TerrainEstimate>,
+}
+
+impl StepOutputRecord {
+    /// The record of the core's `output` for the step at `time_ns`: what every mode logs and what replay
+    /// recomputes and compares.
+    pub fn from_output(time_ns: u64, output: &control::station::StepOutput) -> Self {
+        let telemetry = &output.telemetry;
+        StepOutputRecord {
+            time_ns,
+            commands: output.commands.clone(),
+            datagrams: output.datagrams.clone(),
+            walking: telemetry.walking,
+            gait: telemetry.gait,
+            gait_switch: telemetry
+                .gait_switch
+                .map(|(gait, reason)| GaitSwitchRecord { gait, reason }),
+            terrain: telemetry.terrain,
+        }
+    }
 }
 
 /// A gait switch and its reason.

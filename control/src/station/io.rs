@@ -52,6 +52,8 @@ pub struct Telemetry {
     pub automatic: bool,
     /// A gait switch decided this step, with the reason.
     pub gait_switch: Option<(GaitTag, SwitchCause)>,
+    /// The phase terrain recognition classified this step, if one ended.
+    pub terrain: Option<super::terrain::TerrainEstimate>,
 }
 
 /// Why the station switched gait.

@@ -8,9 +8,11 @@
 
 mod io;
 mod step;
+mod terrain;
 
 pub use io::{OperatorEvent, StepOutput, SwitchCause, Telemetry, Tick};
 pub use step::{GaitChoices, GaitMode, Station, StationConfig, WalkSource};
+pub use terrain::{Recognition, TerrainEstimate, TerrainSetup, gait_for};
 
 #[cfg(test)]
 mod tests;

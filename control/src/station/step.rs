@@ -12,6 +12,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::io::{OperatorEvent, StepOutput, SwitchCause, Tick};
+use super::terrain::{Recognition, TerrainSetup, gait_for};
 
 /// The gait database entries the station chooses between.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -73,6 +74,8 @@ pub struct StationConfig {
     pub policy: Option<CorrectionPolicy>,
     /// The gait used before terrain recognition has decided.
     pub initial_gait: GaitTag,
+    /// Terrain recognition; `None` walks with the operator's (or the initial) gait.
+    pub terrain: Option<TerrainSetup>,
 }
 
 impl StationConfig {
@@ -86,6 +89,7 @@ impl StationConfig {
             walk: WalkSource::Gait,
             policy: None,
             initial_gait: GaitTag::Flat,
+            terrain: None,
         }
     }
 }
@@ -102,13 +106,16 @@ pub struct Station {
     next_heartbeat: Duration,
     correction_sequence: u64,
     next_correction: Duration,
+    recognition: Recognition,
 }
 
 impl Station {
     /// A station that is not walking, with terrain recognition choosing the gait.
     pub fn new(config: StationConfig) -> Self {
         let gait = config.initial_gait;
+        let recognition = Recognition::new(config.terrain.as_ref());
         Station {
+            recognition,
             config,
             mode: GaitMode::Automatic,
             gait,
@@ -136,6 +143,11 @@ impl Station {
         self.gait
     }
 
+    /// Why terrain recognition is off although a model was given.
+    pub fn recognition_problem(&self) -> Option<&str> {
+        self.recognition.problem()
+    }
+
     /// Who picks the gait.
     pub fn mode(&self) -> GaitMode {
         self.mode
@@ -146,6 +158,12 @@ impl Station {
         out.clear();
         if let Some(frame) = tick.sensors {
             self.follow_agent(frame);
+            if let Some(estimate) = self.recognition.observe(frame) {
+                if estimate.switched {
+                    self.recognised_gait(gait_for(estimate.decision), out);
+                }
+                out.telemetry.terrain = Some(estimate);
+            }
         }
         for event in tick.events {
             self.handle_event(*event, out);

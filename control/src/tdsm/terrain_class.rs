@@ -3,7 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 /// A terrain class. The order (uphill, flat, downhill) is the paper's row and column order (Tables 3–6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Terrain {
     /// Walking up a slope.

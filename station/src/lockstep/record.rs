@@ -11,9 +11,7 @@ use sim::{GroundTruth, SegmentKind};
 use control::station::OperatorEvent;
 
 use super::CycleReport;
-use crate::topics::{
-    GaitSwitchRecord, GroundTruthRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics,
-};
+use crate::topics::{GroundTruthRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics};
 
 /// The terrain label of a course segment kind.
 pub fn terrain_label(kind: SegmentKind) -> TerrainLabel {
@@ -109,18 +107,7 @@ impl LockstepRecorder {
             events: events.to_vec(),
         };
         outcomes[2] = self.recorder.record_waiting(&topics.inputs, &input, plain);
-        let output = report.output;
-        let output_record = StepOutputRecord {
-            time_ns: step_time,
-            commands: output.commands.clone(),
-            datagrams: output.datagrams.clone(),
-            walking: output.telemetry.walking,
-            gait: output.telemetry.gait,
-            gait_switch: output
-                .telemetry
-                .gait_switch
-                .map(|(gait, reason)| GaitSwitchRecord { gait, reason }),
-        };
+        let output_record = StepOutputRecord::from_output(step_time, report.output);
         outcomes[3] = self
             .recorder
             .record_waiting(&topics.outputs, &output_record, plain);

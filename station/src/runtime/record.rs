@@ -9,7 +9,7 @@ use logs::recorder::{MessageTime, RecorderOptions};
 use logs::{LogsError, MonotonicClock, PublishTimeMapper, Recorder, SessionInfo};
 use protocol::{Reply, SensorFrame};
 
-use crate::topics::{GaitSwitchRecord, StepInputRecord, StepOutputRecord, Topics};
+use crate::topics::{StepInputRecord, StepOutputRecord, Topics};
 use crate::ui::snapshot::RecordingStatus;
 
 /// The live recorder.
@@ -82,18 +82,8 @@ impl LiveRecorder {
             };
             self.recorder.try_record(&self.topics.inputs, &input);
         }
-        let telemetry = &output.telemetry;
         {
-            let record = StepOutputRecord {
-                time_ns,
-                commands: output.commands.clone(),
-                datagrams: output.datagrams.clone(),
-                walking: telemetry.walking,
-                gait: telemetry.gait,
-                gait_switch: telemetry
-                    .gait_switch
-                    .map(|(gait, reason)| GaitSwitchRecord { gait, reason }),
-            };
+            let record = StepOutputRecord::from_output(time_ns, output);
             self.recorder.try_record(&self.topics.outputs, &record);
         }
     }
