@@ -3,8 +3,9 @@
 //!
 //! Noise defaults sit inside REFERENCE.md §2's assumed ranges. Disturbances follow §6's protocol (a 50 ms
 //! push about every 3 s); the impulse is tuned on this model so that the default open-loop walk falls now
-//! and then (0.8 N·s; 1.5 N·s, §6's value for its prototype, topples this one in nearly every 60 s run).
-//! Servo gains are §6's force-based motor that walked.
+//! and then: with `control::gait::default_parameters()` on flat ground, 1.0 N·s felled 0 of 8 60-s runs,
+//! 1.25 N·s 2 of 8 (the default, close to §6's 5 of 20) and 1.5 N·s 5 of 8. Servo gains are §6's
+//! force-based motor that walked.
 
 use std::time::Duration;
 
@@ -102,7 +103,7 @@ impl Default for DisturbanceConfig {
     fn default() -> Self {
         DisturbanceConfig {
             push_rate: 1.0 / 3.0,
-            push_impulse: 0.8,
+            push_impulse: 1.25,
             push_duration: Duration::from_millis(50),
             actuation_noise: 0.002,
             backlash: 0.2_f64.to_radians(),
