@@ -2,7 +2,8 @@
 
 use calibration::gait_database::GaitDatabase;
 use calibration::walk_cycle::WalkCycleFile;
-use control::station::{GaitChoices, StationConfig, WalkSource};
+use control::station::{GaitChoices, StationConfig, TerrainSetup, WalkSource};
+use control::terrain::DeciderConfig;
 
 /// Errors while setting a session up, naming the argument or file.
 pub type SetupError = Box<dyn std::error::Error + Send + Sync>;
@@ -65,9 +66,28 @@ pub fn paper_gait_choices() -> Result<GaitChoices, SetupError> {
     )
 }
 
+/// Where the shipped terrain model lives in the source tree.
+pub fn shipped_terrain_model_path() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../calibration/data/tdsm_model.json")
+}
+
+/// Terrain recognition with the model at `path`: `Ok(None)` when there is no such file (recognition off,
+/// the operator picks gaits), an error naming the file when it exists but cannot be used.
+pub fn terrain_setup(path: &std::path::Path) -> Result<Option<TerrainSetup>, SetupError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let file = calibration::tdsm_model::load(path)?;
+    Ok(Some(TerrainSetup {
+        model: file.model,
+        decider: DeciderConfig::default(),
+    }))
+}
+
 /// The station core's configuration for a walk choice.
 pub fn station_config(walk: &WalkChoice) -> Result<StationConfig, SetupError> {
     let mut config = StationConfig::new(gait_choices()?);
+    config.terrain = terrain_setup(&shipped_terrain_model_path())?;
     config.walk = match walk {
         WalkChoice::Gait => WalkSource::Gait,
         WalkChoice::Playback(path) => WalkSource::Playback(WalkCycleFile::load(path)?.cycle),

@@ -8,7 +8,9 @@ use link::{ControlState, LinkStatistics};
 use crate::ui::UiSnapshot;
 use crate::ui::events::Severity;
 use crate::ui::snapshot::LinkState;
-use crate::ui::telemetry::{GaitSelection, GaitSwitch, SwitchReason};
+use crate::ui::telemetry::{
+    GaitSelection, GaitSwitch, PhaseDecision, SwitchReason, TerrainClass, TerrainEstimate,
+};
 
 /// Append to the snapshot's event log.
 pub fn push_event(snapshot: &mut UiSnapshot, at: Duration, severity: Severity, text: impl Into<String>) {
@@ -69,4 +71,24 @@ pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration)
         });
     }
     snapshot.gait.entry = telemetry.gait;
+    if let Some(estimate) = &telemetry.terrain {
+        snapshot.terrain.estimate = Some(TerrainEstimate {
+            class: class_of(estimate.decision),
+            confidence: estimate.confidence as f32,
+        });
+        let ground_truth = snapshot.terrain.ground_truth;
+        snapshot.terrain.phases.push(PhaseDecision {
+            estimate: class_of(estimate.terrain),
+            ground_truth,
+        });
+    }
+}
+
+/// The UI's word for a terrain.
+pub fn class_of(terrain: control::tdsm::Terrain) -> TerrainClass {
+    match terrain {
+        control::tdsm::Terrain::Uphill => TerrainClass::Uphill,
+        control::tdsm::Terrain::Flat => TerrainClass::Flat,
+        control::tdsm::Terrain::Downhill => TerrainClass::Downhill,
+    }
 }
