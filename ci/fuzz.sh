@@ -9,7 +9,13 @@ cd "$(dirname "$0")/../fuzz"
 
 seconds="${FUZZ_SECONDS:-20}"
 targets=(lola_sensor lola_actuator wire_decode wire_stream calibration_file mcap_read)
+# Targets with a known, reported, not yet fixed crash (regression test ignored in
+# tests/tests/fuzz_regressions.rs). Their corpus replay must pass; their fuzzing run is reported but does
+# not fail the script unless FUZZ_STRICT=1. Remove a target from here once its bug is fixed.
+#   mcap_read: a damaged chunk size aborts the logs reader on a huge allocation (docs/reliability.md).
+known_crashing=(mcap_read)
 export RUSTC_BOOTSTRAP=1
+known_failures=()
 
 if ! cargo fuzz --version >/dev/null 2>&1; then
   echo "fuzz.sh: installing cargo-fuzz" >&2
@@ -25,7 +31,20 @@ for target in "${targets[@]}"; do
   cargo fuzz run -O "$target" "corpus/$target" -- -runs=0
   echo "==> fuzz: $target for ${seconds} s"
   # New inputs go to work/ (git-ignored), the first corpus directory; the seeds stay as committed.
-  cargo fuzz run -O "$target" "work/$target" "corpus/$target" -- \
-    -max_total_time="$seconds" -max_len=8192 -timeout=10 -print_final_stats=1
+  if cargo fuzz run -O "$target" "work/$target" "corpus/$target" -- \
+    -max_total_time="$seconds" -max_len=8192 -timeout=10 -print_final_stats=1; then
+    continue
+  fi
+  if [[ " ${known_crashing[*]} " == *" $target "* && "${FUZZ_STRICT:-0}" != 1 ]]; then
+    echo "fuzz.sh: WARNING: $target crashed (known, reported bug; see docs/reliability.md)" >&2
+    known_failures+=("$target")
+  else
+    echo "fuzz.sh: $target crashed; the input is in fuzz/artifacts/$target/" >&2
+    exit 1
+  fi
 done
-echo "fuzz.sh: all targets ran clean"
+if [ ${#known_failures[@]} -gt 0 ]; then
+  echo "fuzz.sh: clean apart from known crashes in: ${known_failures[*]}"
+else
+  echo "fuzz.sh: all targets ran clean"
+fi

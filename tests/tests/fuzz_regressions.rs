@@ -5,9 +5,9 @@
 //! `fuzz/corpus/` are accepted by the decoders. Regenerate them with
 //! `WRITE_FUZZ_CORPUS=1 cargo test -p tests --test fuzz_regressions`.
 //!
-//! Crash regressions: each input libFuzzer reported is replayed here through the same checks as its
-//! target. The longer runs documented in docs/reliability.md found none so far, so the list is empty of
-//! crashes; the replay of every committed corpus file runs instead, which is what a crash would join.
+//! Crash regressions: every input libFuzzer reported is kept in `fuzz/regressions/<target>/` and replayed
+//! here through the same calls as its target, in a child process, because some of these bugs abort the
+//! process (a failed allocation) instead of panicking. See docs/reliability.md for the runs that found them.
 
 use std::path::{Path, PathBuf};
 
@@ -311,4 +311,73 @@ fn damaged_mcap_seeds_are_read_without_panicking() {
         }
     }
     let _ = std::fs::remove_dir_all(&directory);
+}
+
+/// Set in the child process that replays one regression input.
+const CHILD_VARIABLE: &str = "FUZZ_REGRESSION_CHILD";
+
+fn regression_input(target: &str, name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/regressions")
+        .join(target)
+        .join(name)
+}
+
+/// The calls of the `mcap_read` fuzz target, on one file.
+fn read_damaged_mcap(input: &Path) {
+    let scratch = std::env::temp_dir().join(format!("nao-fuzz-regression-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).expect("scratch");
+    let copy = scratch.join("input.mcap");
+    std::fs::copy(input, &copy).expect("copy");
+    let _ = logs::info(&copy);
+    let _ = logs::check(&copy);
+    if let Ok(mut index) = logs::LogIndex::open(&copy) {
+        for message in index.replay().take(10_000) {
+            let _ = message;
+        }
+    }
+    let recovered = scratch.join("recovered.mcap");
+    if logs::recover(&copy, &recovered).is_ok() {
+        assert!(logs::info(&recovered).is_ok(), "recovered file unreadable");
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+}
+
+/// Replays one regression input in a child process and returns whether the child exited cleanly.
+fn replay_in_child(test_name: &str) -> std::process::Output {
+    let executable = std::env::current_exe().expect("test executable");
+    std::process::Command::new(executable)
+        .args([test_name, "--exact", "--ignored", "--nocapture"])
+        .env(CHILD_VARIABLE, "1")
+        .output()
+        .expect("child runs")
+}
+
+#[test]
+#[ignore = "run as a child process by the regression test below"]
+fn child_reads_huge_chunk_allocation() {
+    if std::env::var_os(CHILD_VARIABLE).is_none() {
+        return;
+    }
+    read_damaged_mcap(&regression_input("mcap_read", "huge_chunk_allocation"));
+}
+
+/// Found by `mcap_read` within seconds: a chunk header whose uncompressed size is about 2^62 bytes makes
+/// `logs::info` (through the scan in logs/src/reader/scan.rs and mcap 0.26's linear reader, which calls
+/// `reserve_exact` with that size) abort the whole process on a failed allocation. A station that opens a
+/// damaged log must get an error instead. Un-ignore once the logs reader bounds chunk sizes.
+#[test]
+#[ignore = "known bug in logs (mcap reader): a damaged chunk size aborts the process; see docs/reliability.md"]
+fn a_damaged_chunk_size_does_not_abort_the_reader() {
+    let output = replay_in_child("child_reads_huge_chunk_allocation");
+    assert!(
+        output.status.success(),
+        "reading fuzz/regressions/mcap_read/huge_chunk_allocation ended with {:?}: {}",
+        output.status,
+        String::from_utf8_lossy(&output.stderr)
+            .lines()
+            .take(5)
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
 }
