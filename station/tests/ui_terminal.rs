@@ -51,15 +51,11 @@ struct Tmux {
 
 impl Tmux {
     fn run(&self, arguments: &[&str]) -> Output {
-        let output = Command::new("tmux")
+        Command::new("tmux")
             .args(["-L", &self.socket])
             .args(arguments)
-            .output();
-        assert!(
-            output.is_ok(),
-            "tmux could not be started: is it installed? {output:?}"
-        );
-        output.unwrap()
+            .output()
+            .expect("tmux starts (is it installed?)")
     }
 
     fn screen(&self) -> String {

@@ -18,8 +18,8 @@ fn observed(snapshot: &UiSnapshot) -> UiState {
 }
 
 fn draw(state: &UiState, snapshot: &UiSnapshot, width: u16, height: u16) -> Terminal<TestBackend> {
-    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
-    terminal.draw(|frame| view(state, snapshot, frame)).unwrap();
+    let Ok(mut terminal) = Terminal::new(TestBackend::new(width, height));
+    let Ok(_) = terminal.draw(|frame| view(state, snapshot, frame));
     terminal
 }
 

@@ -16,15 +16,11 @@ struct Tmux {
 
 impl Tmux {
     fn run(&self, arguments: &[&str]) -> Output {
-        let output = Command::new("tmux")
+        Command::new("tmux")
             .args(["-L", &self.socket])
             .args(arguments)
-            .output();
-        assert!(
-            output.is_ok(),
-            "tmux could not be started: is it installed? {output:?}"
-        );
-        output.unwrap()
+            .output()
+            .expect("tmux starts (is it installed?)")
     }
 
     fn keys(&self, keys: &[&str]) {
@@ -66,8 +62,8 @@ impl Drop for Tmux {
 fn scratch_directory() -> PathBuf {
     let directory = std::env::temp_dir().join(format!("tui-tmux-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&directory);
-    std::fs::create_dir_all(directory.join("config")).unwrap();
-    std::fs::create_dir_all(directory.join("data")).unwrap();
+    std::fs::create_dir_all(directory.join("config")).expect("scratch config directory");
+    std::fs::create_dir_all(directory.join("data")).expect("scratch data directory");
     directory
 }
 
@@ -76,7 +72,6 @@ fn shell_quote(path: &Path) -> String {
 }
 
 #[test]
-#[ignore = "needs the runtime"]
 fn operator_arms_walks_stops_and_quits_in_a_real_terminal() {
     let station = tests::binary("station").unwrap();
     let scratch = scratch_directory();
@@ -122,13 +117,11 @@ fn operator_arms_walks_stops_and_quits_in_a_real_terminal() {
     assert!(armed, "arming did not show:\n{screen}");
 
     tmux.keys(&["w"]);
+    // The phase gauge replaces "not walking" once the agent reports a walk phase.
     let (walking, screen) = tmux.wait_for(Duration::from_secs(10), |screen| {
-        screen.contains("phase ") && screen.contains("program gait")
+        screen.contains("phase ") && screen.contains(" · period ") && !screen.contains("not walking")
     });
-    assert!(
-        walking,
-        "walking did not show (program and phase gauge):\n{screen}"
-    );
+    assert!(walking, "walking did not show (phase gauge):\n{screen}");
 
     tmux.keys(&["Space"]);
     let (stopped, screen) = tmux.wait_for(Duration::from_secs(5), |screen| {

@@ -112,7 +112,6 @@ pub fn walking_snapshot() -> UiSnapshot {
     snapshot.terrain = terrain;
 
     let mut gait = GaitStatus {
-        program: ProgramKind::Gait,
         entry: GaitTag::Uphill,
         entry_detail: "uphill v1 #3fa9c2".into(),
         selection: GaitSelection::Automatic,

@@ -124,11 +124,10 @@ pub struct GaitSwitch {
     pub reason: SwitchReason,
 }
 
-/// The gait as the screen shows it.
+/// The gait as the screen shows it. The program kind is not here: the view shows the agent's own report
+/// ([`protocol::AgentState::program`]), which is what the robot is really doing.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GaitStatus {
-    /// The kind of program the agent runs.
-    pub program: ProgramKind,
     /// The gait database entry in use.
     pub entry: GaitTag,
     /// The entry's name and content hash, as loaded from the gait database.

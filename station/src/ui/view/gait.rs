@@ -35,7 +35,7 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
     let lines = vec![
         Line::from(vec![
             Span::styled("program ", DIM_STYLE),
-            Span::raw(program_label(gait.program)),
+            Span::raw(program_label(snapshot.agent.program)),
             Span::styled(" entry ", DIM_STYLE),
             Span::styled(gait_label(gait.entry), Style::new().add_modifier(Modifier::BOLD)),
         ]),
