@@ -26,9 +26,10 @@ pub const LEG_JOINT_COUNT: usize = 6;
 /// Handles of one leg.
 #[derive(Debug, Clone, Copy)]
 pub struct LegHandles {
-    /// Pelvis, hip, thigh, tibia, ankle, foot.
+    /// Pelvis, hip, thigh, tibia, ankle, foot (the torso stands in for links that are not simulated, see
+    /// [`FIRST_SIMULATED_JOINT`]).
     pub bodies: [RigidBodyHandle; LEG_JOINT_COUNT],
-    /// Multibody link index of each joint's child (same order).
+    /// Multibody link index of each joint's child (same order; `usize::MAX` if not simulated).
     pub links: [usize; LEG_JOINT_COUNT],
     /// The foot's collision box.
     pub foot_collider: ColliderHandle,
@@ -106,6 +107,24 @@ pub fn build_ground(world: &mut PhysicsWorld, profile: &Profile, friction: f32) 
             _ => merged.push((x0, x1, z0, z1)),
         }
     }
+    let groups = InteractionGroups::new(GROUND_GROUP, ROBOT_GROUP, InteractionTestMode::And);
+    if let [(x0, x1, z0, z1)] = merged[..] {
+        // One plane: a tilted box has the same surface and rapier's box–box contacts are much cheaper
+        // than the general convex–box ones. Its tilted end faces are 100 m away from anything.
+        let slope = (z1 - z0).atan2(x1 - x0);
+        let half_length = 0.5 * (x1 - x0).hypot(z1 - z0);
+        let half_depth = 0.5 * GROUND_DEPTH;
+        let rotation = Rotation::from_rotation_y(-slope);
+        let surface_middle = Vector::new(0.5 * (x0 + x1), 0.0, 0.5 * (z0 + z1));
+        let centre = surface_middle - rotation * Vector::new(0.0, 0.0, half_depth);
+        let collider = ColliderBuilder::cuboid(half_length, GROUND_HALF_WIDTH, half_depth)
+            .position(Pose::from_parts(centre, rotation))
+            .friction(friction)
+            .restitution(0.0)
+            .collision_groups(groups);
+        world.insert_collider(collider, None);
+        return;
+    }
     for (x0, x1, z0, z1) in merged {
         let bottom = z0.min(z1) - GROUND_DEPTH;
         let mut points = Vec::with_capacity(8);
@@ -169,9 +188,29 @@ pub fn leg_limits(side: usize) -> [[f32; 2]; LEG_JOINT_COUNT] {
     ]
 }
 
+/// The first leg joint that is a multibody degree of freedom. HipYawPitch (index 0) is held rigidly at 0:
+/// the walk keeps it there, and two fewer links and degrees of freedom make the multibody's mass matrix,
+/// which dominates the step time, about a third cheaper. Its pelvis mass rides on the torso.
+pub const FIRST_SIMULATED_JOINT: usize = 1;
+
 fn torso_mass() -> MassProperties {
     let right_arm = nao::LEFT_ARM.mirrored();
-    [nao::TORSO, nao::NECK, nao::HEAD, nao::LEFT_ARM, right_arm]
+    let pelvis = |side_sign: f32| {
+        let link = if side_sign > 0.0 {
+            nao::LEFT_LEG[0]
+        } else {
+            nao::LEFT_LEG[0].mirrored()
+        };
+        LinkInertia {
+            centre_of_mass: link.centre_of_mass + leg_joint_anchor(0, side_sign),
+            ..link
+        }
+    };
+    let mut parts = vec![nao::TORSO, nao::NECK, nao::HEAD, nao::LEFT_ARM, right_arm];
+    if FIRST_SIMULATED_JOINT > 0 {
+        parts.extend([pelvis(1.0), pelvis(-1.0)]);
+    }
+    parts
         .iter()
         .map(mass_properties)
         .fold(MassProperties::default(), |sum, part| sum + part)
@@ -215,13 +254,19 @@ pub fn build_robot(
         let mut bodies = [torso; LEG_JOINT_COUNT];
         let mut joints = Vec::with_capacity(LEG_JOINT_COUNT);
         let mut foot_collider = None;
-        for index in 0..LEG_JOINT_COUNT {
+        for index in FIRST_SIMULATED_JOINT..LEG_JOINT_COUNT {
             let inertia = if side == 0 {
                 nao::LEFT_LEG[index]
             } else {
                 nao::LEFT_LEG[index].mirrored()
             };
-            let anchor = leg_joint_anchor(index, side_sign);
+            let anchor = if index == FIRST_SIMULATED_JOINT {
+                (0..=index)
+                    .map(|i| leg_joint_anchor(i, side_sign))
+                    .fold(Vector::ZERO, |sum, a| sum + a)
+            } else {
+                leg_joint_anchor(index, side_sign)
+            };
             offset += anchor;
             let body = world.insert_body(
                 RigidBodyBuilder::dynamic()
@@ -266,9 +311,10 @@ pub fn build_robot(
             bodies[index] = body;
             parent = body;
         }
-        let mut links = [0; LEG_JOINT_COUNT];
-        for (index, handle) in joints.iter().enumerate() {
-            links[index] = world.multibody_joints.get(*handle)?.1;
+        // Joints that are not degrees of freedom get a link index no multibody has.
+        let mut links = [usize::MAX; LEG_JOINT_COUNT];
+        for (offset, handle) in joints.iter().enumerate() {
+            links[FIRST_SIMULATED_JOINT + offset] = world.multibody_joints.get(*handle)?.1;
         }
         legs.push(LegHandles {
             bodies,

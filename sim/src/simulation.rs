@@ -335,8 +335,13 @@ impl Simulation {
     }
 
     fn robot_handles(&self) -> impl Iterator<Item = RigidBodyHandle> + '_ {
-        std::iter::once(self.robot.torso)
-            .chain(self.robot.legs.iter().flat_map(|leg| leg.bodies.iter().copied()))
+        let simulated = body::FIRST_SIMULATED_JOINT;
+        std::iter::once(self.robot.torso).chain(
+            self.robot
+                .legs
+                .iter()
+                .flat_map(move |leg| leg.bodies[simulated..].iter().copied()),
+        )
     }
 
     /// Total mass (kg), mass-weighted centre of mass (m) and linear momentum (kg·m/s) of the robot.
