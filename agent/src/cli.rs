@@ -10,8 +10,10 @@ use clap::{Parser, ValueEnum};
 pub enum BodyKind {
     /// The real robot through the LoLA socket.
     Lola,
-    /// The simulator (currently the stand-in body: no physics yet).
+    /// The rigid-body simulator.
     Sim,
+    /// A physics-free stand-in: joints follow their targets with a lag (fast tests).
+    StandIn,
 }
 
 /// The robot-side agent of the NAO control station.

@@ -51,6 +51,7 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
             };
             Box::new(agent::body::sim::SimBody::new(config).map_err(|error| error.to_string())?)
         }
+        BodyKind::StandIn => Box::new(agent::body::stand_in::StandInBody::new()),
     };
     let settings = AgentSettings {
         listen: cli.listen,

@@ -28,7 +28,9 @@ pub struct WatchdogConfig {
 impl Default for WatchdogConfig {
     fn default() -> Self {
         WatchdogConfig {
-            setpoint_timeout: Duration::from_millis(500),
+            // 0.45 s rather than 0.5 s: the check runs once per 12 ms cycle and the station's last setpoint
+            // is up to a cycle old when it arrives, so the walk still stops within 0.5 s of it.
+            setpoint_timeout: Duration::from_millis(450),
             heartbeat_timeout: Duration::from_millis(1500),
             sit_duration: Duration::from_millis(1200),
         }
