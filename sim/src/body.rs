@@ -1,9 +1,11 @@
-//! Building the rigid-body NAO in a rapier world and reading and driving its 12 leg joints.
+//! Building the rigid-body NAO in a rapier world and reading and driving its leg joints.
 //!
-//! The robot is one reduced-coordinate multibody rooted at the torso: 13 links (torso with the head and
-//! arms fixed to it, and six links per leg), so joint angles are exact coordinates that never drift apart
-//! and the start pose is written straight into them (no spawn above the ground, no landing jolt). Motors
-//! are rapier's force-based model; only the robot-to-ground pairs collide.
+//! The robot is one reduced-coordinate multibody rooted at the torso: 11 links (torso with the head, arms
+//! and pelvises fixed to it, and five links per leg; HipYawPitch is held rigidly, see
+//! [`FIRST_SIMULATED_JOINT`]), so joint angles are exact coordinates that never drift apart and the start
+//! pose is written straight into them (no spawn above the ground, no landing jolt). Motors are rapier's
+//! force-based model; only the robot-to-ground pairs collide. Arrays run over all six leg joints in chain
+//! order so that HipYawPitch can be simulated again by changing one constant.
 
 use protocol::limits::JOINT_LIMITS;
 use rapier3d::prelude::*;
@@ -382,7 +384,7 @@ pub fn sole_clearance(world: &PhysicsWorld, robot: &RobotHandles, profile: &Prof
     lowest
 }
 
-/// Read the 12 leg joints (chain order, left then right).
+/// Read the leg joints (chain order, left then right); joints that are not simulated read 0.
 pub fn read_joints(world: &PhysicsWorld, robot: &RobotHandles) -> [[JointState; LEG_JOINT_COUNT]; 2] {
     let mut states = [[JointState::default(); LEG_JOINT_COUNT]; 2];
     let Some((multibody, _)) = world.multibody_joints.get(robot.multibody_joint) else {
@@ -402,7 +404,7 @@ pub fn read_joints(world: &PhysicsWorld, robot: &RobotHandles) -> [[JointState; 
     states
 }
 
-/// Set the 12 leg motors for the next physics step.
+/// Set the leg motors for the next physics step.
 pub fn drive_joints(
     world: &mut PhysicsWorld,
     robot: &RobotHandles,
