@@ -13,6 +13,7 @@ mod evaluation;
 mod features;
 mod model;
 mod network;
+mod optimizers;
 mod random;
 pub mod synthetic;
 mod terrain_class;
