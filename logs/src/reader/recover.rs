@@ -3,14 +3,12 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::UNIX_EPOCH;
 
 use serde::Serialize;
 
 use super::file::is_finished;
 use super::rewrite::{Contents, write_finished};
 use super::scan::scan;
-use crate::clock::duration_ns;
 use crate::error::LogsError;
 use crate::recorder::is_being_recorded;
 
@@ -33,9 +31,6 @@ pub struct RecoveryReport {
     pub bytes_lost: u64,
     /// Why reading stopped.
     pub stopped_by: Option<String>,
-    /// Last write to the input (its modification time) minus the last recovered message: roughly how much
-    /// recording time was lost, for live clocks.
-    pub estimated_seconds_lost: Option<f64>,
     /// Size of the copy.
     pub output_bytes: u64,
 }
@@ -50,8 +45,12 @@ impl std::fmt::Display for RecoveryReport {
             self.output.display(),
             self.bytes_lost
         )?;
-        if let Some(seconds) = self.estimated_seconds_lost {
-            write!(formatter, ", about {seconds:.2} s of recording")?;
+        if !self.input_was_finished {
+            // The file's own bytes cannot say how long the open chunk was; the flush policy bounds it.
+            write!(
+                formatter,
+                ": the chunk that was open, at most one flush interval of recording"
+            )?;
         }
         write!(formatter, ")")?;
         if let Some(reason) = &self.stopped_by {
@@ -81,11 +80,6 @@ pub fn recover(input: &Path, output: &Path) -> Result<RecoveryReport, LogsError>
     }
     let input_was_finished = is_finished(input);
     let bytes = std::fs::read(input).map_err(|source| LogsError::io("read log", input, source))?;
-    let modified_unix_ns = std::fs::metadata(input)
-        .and_then(|metadata| metadata.modified())
-        .ok()
-        .and_then(|modified| modified.duration_since(UNIX_EPOCH).ok())
-        .map(duration_ns);
     let log = scan(&bytes);
     drop(bytes);
     let output_bytes = write_finished(
@@ -110,12 +104,6 @@ pub fn recover(input: &Path, output: &Path) -> Result<RecoveryReport, LogsError>
         .map(|message| message.header.log_time)
         .max()
         .unwrap_or(0);
-    let estimated_seconds_lost = match (input_was_finished, modified_unix_ns) {
-        (false, Some(modified)) if last_message_unix_ns > 0 && modified > last_message_unix_ns => {
-            Some((modified - last_message_unix_ns) as f64 / 1e9)
-        }
-        _ => None,
-    };
     Ok(RecoveryReport {
         input: input.to_path_buf(),
         output: output.to_path_buf(),
@@ -125,7 +113,6 @@ pub fn recover(input: &Path, output: &Path) -> Result<RecoveryReport, LogsError>
         last_message_unix_ns,
         bytes_lost: log.total_bytes - log.good_bytes,
         stopped_by: if input_was_finished { None } else { log.stopped_by },
-        estimated_seconds_lost,
         output_bytes,
     })
 }
