@@ -260,6 +260,21 @@ mod tests {
     }
 
     #[test]
+    fn the_uncontrolled_foot_yaw_stays_below_a_degree() {
+        for parameters in [paper_parameters(), default_parameters()] {
+            let period = parameters.period_seconds();
+            for step in 0..=200 {
+                let legs = joints_at(&parameters, &NAO_LEG, period * f64::from(step) / 200.0).unwrap();
+                for leg in [legs.left, legs.right] {
+                    let foot = super::super::kinematics::foot_orientation(&leg);
+                    let yaw = foot[(1, 0)].atan2(foot[(0, 0)]);
+                    assert!(yaw.abs() < 1f64.to_radians(), "{yaw} at step {step}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn every_instant_of_the_default_gaits_is_within_the_joint_limits() {
         for parameters in [paper_parameters(), default_parameters()] {
             let period = parameters.period_seconds();
