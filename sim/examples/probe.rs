@@ -1,4 +1,5 @@
-//! Scratch probe: stand on a few slopes and print the signature (development aid).
+//! Standing signature on flat and ±4°/±5° (perfect sensors, no disturbances, 10 s, means of the last 5 s):
+//! the table in docs/sim.md. `cargo run -p sim --release --example probe`.
 use sim::{Course, DisturbanceConfig, NoiseConfig, SimConfig, Simulation};
 use std::time::Instant;
 

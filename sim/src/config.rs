@@ -4,7 +4,7 @@
 //! Noise defaults sit inside REFERENCE.md §2's assumed ranges. Disturbances follow §6's protocol (a 50 ms
 //! push about every 3 s); the impulse is tuned on this model so that the default open-loop walk falls now
 //! and then: with `control::gait::default_parameters()` on flat ground, 1.0 N·s felled 0 of 8 60-s runs,
-//! 1.25 N·s 2 of 8 (the default, close to §6's 5 of 20) and 1.5 N·s 5 of 8. Servo gains are §6's
+//! 1.1 N·s 1 of 8, 1.25 N·s (the default) 4 of 8 and 1.5 N·s 7 of 8 (docs/sim.md). Servo gains are §6's
 //! force-based motor that walked.
 
 use std::time::Duration;
