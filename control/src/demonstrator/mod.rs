@@ -21,9 +21,14 @@
 //! joint conventions: positive hip pitch swings the leg back, positive ankle pitch points the toes down).
 //! The same holds for roll: positive hip roll with negated ankle roll carries the torso to the right. So a
 //! torso leaning forward (positive pitch) or to the right (positive roll) is caught by *negative*
-//! corrections, and the demonstrator answers a tilt with the opposite handle tilt. The simulator notes in
-//! the reference say that torso-tilt feedback on the hips with gain 0.5 prevented falls while the wrong sign
-//! made things worse; the default gain (5 handle units per radian, times γ = 0.1) is exactly that 0.5.
+//! corrections, and the demonstrator answers a tilt with the opposite handle tilt.
+//!
+//! # The gain
+//! The simulator notes in the reference say torso-tilt feedback on the hips with gain 0.5 prevented falls
+//! in a rapier prototype. In this project's simulator, with the 250 ms reaction delay, that gain (5 handle
+//! units per radian times γ = 0.1) made the robot walk backwards (−1.6 m in 60 s, seed 1), and gain 1 fell
+//! after 16 s; gain 2 (0.2 rad of hip per rad of tilt) walked 6.6 m in 60 s without falling through the
+//! demonstration session's pushes. The default is 2; see `docs/demonstration.md` for the runs.
 
 mod model;
 mod noise;

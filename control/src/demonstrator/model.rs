@@ -52,7 +52,7 @@ impl Default for DemonstratorConfig {
     fn default() -> Self {
         DemonstratorConfig {
             reaction_delay: Duration::from_millis(250),
-            gain: 5.0,
+            gain: 2.0,
             dead_zone: 0.01,
             noise: 0.03,
             hand_time_constant: Duration::from_millis(80),

@@ -43,7 +43,7 @@ fn answers_a_tilt_against_it_after_the_reaction_delay() {
     // The tilt appeared at 1010 ms; the delay is 250 ms.
     assert_eq!(first_reaction, Some(1260));
     let tilts = demonstrator.observe(at(2010), &leaning(0.1, 0.1));
-    let expected = -5.0 * (0.1 - 0.01);
+    let expected = -DemonstratorConfig::default().gain * (0.1 - 0.01);
     for handle in [tilts.left, tilts.right] {
         assert!((handle.pitch - expected).abs() < 1e-5, "{handle:?}");
         assert!((handle.roll - expected).abs() < 1e-5, "{handle:?}");
