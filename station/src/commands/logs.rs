@@ -89,11 +89,12 @@ pub fn run(args: LogsArgs) -> CommandResult {
     match args.action {
         LogsAction::Info { file, json } => {
             let report = logs::info(&file)?;
-            if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
+            let text = if json {
+                format!("{}\n", serde_json::to_string_pretty(&report)?)
             } else {
-                print!("{report}");
-            }
+                report.to_string()
+            };
+            write_stdout(&text)?;
             Ok(ExitCode::SUCCESS)
         }
         LogsAction::Check { file } => {
@@ -161,6 +162,14 @@ pub fn run(args: LogsArgs) -> CommandResult {
     }
 }
 
+/// Print to stdout; a reader that went away (`| head`) is not an error, and never a panic.
+fn write_stdout(text: &str) -> std::io::Result<()> {
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
+    }
+}
+
 /// `logs replay`: recompute the core's decisions from the recorded inputs. Batch replay runs as fast as it
 /// can; `--speed` only matters for the review UI, which paces playback.
 fn replay(file: &std::path::Path, verify: bool, speed: f64) -> CommandResult {
@@ -172,9 +181,16 @@ fn replay(file: &std::path::Path, verify: bool, speed: f64) -> CommandResult {
     if !verify {
         return Ok(ExitCode::SUCCESS);
     }
-    println!("{} divergences, {} unmatched records", report.divergences, report.unmatched);
+    println!(
+        "{} divergences, {} unmatched records",
+        report.divergences, report.unmatched
+    );
     if let Some(first) = &report.first_divergence {
         println!("first divergence: {first}");
     }
-    Ok(if report.divergences == 0 && report.unmatched == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+    Ok(if report.divergences == 0 && report.unmatched == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
