@@ -38,8 +38,7 @@ fn swaying(step: u64) -> Imu {
 
 /// Ten minutes of the scripted demonstrator answering the sway, at the 83 Hz body rate, with the IMU
 /// smoothed as the agent smooths it.
-fn demonstration() -> Vec<DemonstrationSample> {
-    let mut demonstrator = Demonstrator::new(DemonstratorConfig::default()).unwrap();
+fn demonstration(mut demonstrator: Demonstrator) -> Vec<DemonstrationSample> {
     let mut smoother = ImuSmoother::default();
     (0..50_000)
         .map(|step| {
@@ -75,7 +74,7 @@ fn shipped_policy_files_load() {
 
 #[test]
 fn a_policy_learned_from_the_scripted_demonstrator_corrects_like_it() {
-    let samples = demonstration();
+    let samples = demonstration(Demonstrator::new(DemonstratorConfig::default()).unwrap());
     let config = LearningConfig {
         pairing: tilt_pairing(),
         ..LearningConfig::default()
