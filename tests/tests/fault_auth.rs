@@ -218,12 +218,20 @@ fn no_key_material_in_agent_or_station_output() {
         ControlState::Allowed
     );
     assert!(matches!(station.command(Command::Arm), Ok(Reply::Ack { .. })));
-    // Provoke the agent's refusal log line with an unpaired station.
+    // Provoke the agent's refusal log line with an unpaired station. It connects directly: the proxy
+    // serves one station at a time.
     let stranger = Identity::generate(Role::Station).expect("identity");
-    let intruder = link_support::connect(proxy.local_addr(), &stranger, pairing.agent, false);
-    std::thread::sleep(Duration::from_millis(800));
+    let intruder = link_support::connect(agent.address, &stranger, pairing.agent, false);
+    let mut agent_output = String::new();
+    let deadline = std::time::Instant::now() + Duration::from_secs(8);
+    while !agent_output.contains("refused a connection") && std::time::Instant::now() < deadline {
+        if let Ok(line) = agent.log.recv_timeout(Duration::from_millis(50)) {
+            agent_output.push_str(&line);
+            agent_output.push('\n');
+        }
+    }
     let mut printed = format!(
-        "{:?}\n{:?}\n{:?}\n{:?}\n",
+        "{:?}\n{:?}\n{:?}\n{:?}\n{agent_output}",
         station.statistics(),
         intruder.statistics(),
         pairing.station,
@@ -232,7 +240,7 @@ fn no_key_material_in_agent_or_station_output() {
     drop(intruder);
     drop(station);
     let mut process = agent;
-    // Stop it, then read everything it printed.
+    // Stop it, then read everything else it printed.
     let _ = process.child.kill();
     let _ = process.child.wait();
     while let Ok(line) = process.log.recv_timeout(Duration::from_millis(200)) {
