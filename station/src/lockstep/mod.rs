@@ -14,9 +14,7 @@ use std::time::Duration;
 
 use agent::executor::{Executor, ExecutorConfig};
 use control::station::{OperatorEvent, Station, StationConfig, StepOutput, Tick};
-use protocol::{
-    Actuation, AgentEvent, AgentMessage, CommandEnvelope, Reply, SensorFrame, StationMessage, schema_hash,
-};
+use protocol::{Actuation, AgentEvent, AgentMessage, CommandEnvelope, Reply, SensorFrame, StationMessage};
 use sim::{GroundTruth, SimConfig, SimError, Simulation};
 
 pub use record::{LockstepRecorder, truth_record};
@@ -64,22 +62,16 @@ pub struct Lockstep {
     agent_events: Vec<AgentEvent>,
 }
 
-/// The station's side of the handshake, as the live link client sends it.
-pub fn station_hello() -> protocol::Hello {
-    protocol::Hello {
-        protocol_version: protocol::PROTOCOL_VERSION,
-        schema_hash: schema_hash(),
-        software: format!("station {}", env!("CARGO_PKG_VERSION")),
-    }
-}
-
 impl Lockstep {
     /// Build the simulator, the executor and the station, and complete the handshake.
     pub fn new(config: LockstepConfig) -> Result<Lockstep, SimError> {
         let simulation = Simulation::new(config.sim)?;
         let mut executor = Executor::new(config.executor);
         executor.connection_opened();
-        executor.handle_message(Duration::ZERO, StationMessage::Hello(station_hello()));
+        executor.handle_message(
+            Duration::ZERO,
+            StationMessage::Hello(crate::link_client::station_hello()),
+        );
         Ok(Lockstep {
             simulation,
             executor,
