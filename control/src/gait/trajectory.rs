@@ -8,7 +8,7 @@
 //!
 //! The left foot swings in the first half of a period and the right foot in the second: the feet differ only
 //! in timing. For the walk to repeat, the waist must advance as far per half cycle as the footprints do, so
-//! α₁ = 2α₂ (Table 2: 40 mm and 20 mm); [`validate`] enforces it. The stance foot therefore runs from α₂
+//! α₁ = 2α₂ (Table 2: 40 mm and 20 mm); [`super::validate`] enforces it. The stance foot therefore runs from α₂
 //! ahead of the waist to α₂ behind it, and the swing foot the other way. The gait's time is continuous, so
 //! the body cycle (12 ms) and the paper's sample time (0.1 s) need not divide each other.
 
