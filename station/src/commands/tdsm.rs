@@ -117,6 +117,9 @@ pub struct EvalArgs {
     /// Label every frame with this terrain instead of reading ground truth.
     #[arg(long, value_enum)]
     pub label: Option<TerrainArgument>,
+    /// Where to write the PNG of recognition rate per phase (the paper's Fig. 10).
+    #[arg(long, default_value = "tdsm_per_phase.png")]
+    pub png: PathBuf,
 }
 
 /// Run `station tdsm`.
@@ -149,7 +152,7 @@ pub fn run(args: TdsmArgs) -> CommandResult {
             let split = parse_split(&train.split)?.ok_or("--split all is only for eval")?;
             train_command(&train.logs, spec, &config, split, train.label, &train.out)
         }
-        TdsmAction::Eval(eval) => eval_command(&eval.model, &eval.logs, eval.json, &eval.split, eval.label),
+        TdsmAction::Eval(eval) => eval_command(&eval),
     }
 }
 
@@ -217,13 +220,14 @@ fn train_command(
     Ok(ExitCode::SUCCESS)
 }
 
-fn eval_command(
-    model_path: &Path,
-    logs: &Path,
-    json: bool,
-    split: &str,
-    label: Option<TerrainArgument>,
-) -> CommandResult {
+fn eval_command(arguments: &EvalArgs) -> CommandResult {
+    let (model_path, logs, json, split, label) = (
+        arguments.model.as_path(),
+        arguments.logs.as_path(),
+        arguments.json,
+        arguments.split.as_str(),
+        arguments.label,
+    );
     let file = tdsm_model::load(model_path)?;
     let (dataset, _) = recordings::load_dataset(logs, &file.model.spec, label)?;
     let skipped = dataset.skipped;
@@ -261,8 +265,45 @@ fn eval_command(
             print_table("Conventional ANN (N = 1)", conventional);
         }
     }
-    eprintln!("per-phase PNG (Fig. 10) not written: the station's plotting module does not exist yet");
+    write_per_phase_png(
+        &arguments.png,
+        file.model.spec.delays,
+        &tdsm_result,
+        conventional_result.as_ref(),
+    )?;
+    eprintln!("wrote {}", arguments.png.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// Fig. 10: recognition rate per phase, TDSM beside the conventional network.
+fn write_per_phase_png(
+    path: &Path,
+    delays: usize,
+    tdsm: &Evaluation,
+    conventional: Option<&Evaluation>,
+) -> Result<(), crate::plot::PlotError> {
+    use crate::plot::{ChartLabels, Point, Series};
+    let series_of = |label: String, evaluation: &Evaluation| Series {
+        label,
+        points: evaluation
+            .per_phase
+            .iter()
+            .map(|phase| Point {
+                x: f64::from(phase.phase) + 1.0,
+                y: 100.0 * phase.rate,
+            })
+            .collect(),
+    };
+    let mut series = vec![series_of(format!("TDSM (N = {delays})"), tdsm)];
+    if let Some(conventional) = conventional {
+        series.push(series_of("conventional (N = 1)".into(), conventional));
+    }
+    let labels = ChartLabels {
+        title: "Recognition rate per gait phase".into(),
+        x_axis: "phase".into(),
+        y_axis: "recognition rate (%)".into(),
+    };
+    crate::plot::line_chart(path, &labels, &series)
 }
 
 fn evaluation_json(evaluation: &Evaluation) -> serde_json::Value {
