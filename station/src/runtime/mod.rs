@@ -7,6 +7,7 @@
 pub mod connect;
 pub mod live;
 pub mod record;
+pub mod review;
 pub mod snapshot_update;
 
 use std::process::ExitCode;
@@ -17,14 +18,14 @@ use agent::body::sim::SimBody;
 use control::station::Station;
 
 use crate::cli::Cli;
-use crate::commands::{CommandResult, not_available};
+use crate::commands::CommandResult;
 use crate::setup::{WalkChoice, station_config};
 use crate::ui::{SharedSnapshot, UiSnapshot};
 
 /// Open the operator UI for a live (or loopback) session, or review mode with `--replay`.
 pub fn operator_session(cli: &Cli) -> CommandResult {
-    if cli.replay.is_some() {
-        return not_available("--replay");
+    if let Some(path) = &cli.replay {
+        return review::review_session(path);
     }
     recover_earlier_logs();
     let (connection, simulator) = match &cli.robot {

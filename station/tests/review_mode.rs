@@ -1,0 +1,189 @@
+//! Review mode on a recorded lockstep walk: snapshots at several positions reflect the log (IMU history,
+//! gait phase, pose, events, timeline), seeks and playback move the position, and an unfinished log is
+//! refused with a pointer to `station logs recover`.
+
+// The recording helper is test code too; clippy only exempts `#[test]` functions themselves.
+#![allow(clippy::unwrap_used)]
+
+use std::time::Duration;
+
+use control::station::OperatorEvent;
+use protocol::GaitTag;
+use station::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use station::lockstep::{LockstepConfig, LockstepRecorder};
+use station::runtime::review::{ReviewError, ReviewPlayer};
+use station::setup::{WalkChoice, station_config};
+use station::ui::imu::ImuSignal;
+use station::ui::review::TimelineKind;
+use station::ui::snapshot::LinkState;
+use station::ui::{OperatorAction, Seek, UiSnapshot};
+
+fn record(path: &std::path::Path) {
+    let station = station_config(&WalkChoice::Gait).unwrap();
+    let config = LockstepConfig {
+        sim: sim::SimConfig {
+            seed: 5,
+            ..sim::SimConfig::default()
+        },
+        executor: Default::default(),
+        station,
+    };
+    let session = logs::SessionInfo::new("lockstep", "sim").with_seed(5);
+    let recorder = LockstepRecorder::create(path, &session, &config.station).unwrap();
+    run_walk(
+        config,
+        &WalkPlan {
+            // A forced gait puts an operator gait switch on the timeline.
+            setup: vec![OperatorEvent::ForceGait(GaitTag::Uphill)],
+            ..WalkPlan::for_duration(Duration::from_secs(4))
+        },
+        Some(recorder),
+        &mut NoCorrection,
+    )
+    .unwrap();
+}
+
+/// Every IMU signal in time order (the ring's storage offset depends on how it was filled).
+fn imu_signals(snapshot: &UiSnapshot) -> Vec<Vec<f32>> {
+    ImuSignal::ALL
+        .iter()
+        .map(|signal| snapshot.imu.signal(*signal).iter().collect())
+        .collect()
+}
+
+fn imu_values(player: &ReviewPlayer) -> Vec<f32> {
+    player.snapshot().imu.signal(ImuSignal::ALL[0]).iter().collect()
+}
+
+#[test]
+fn review_snapshots_follow_the_log() {
+    let directory = std::env::temp_dir().join(format!("station-review-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let path = directory.join("walk.mcap");
+    record(&path);
+
+    let mut player = ReviewPlayer::open(&path).unwrap();
+    let duration = player.duration();
+    assert!(duration > Duration::from_secs(3), "{duration:?}");
+    let review = player.snapshot().review.clone().unwrap();
+    assert!(review.paused);
+    assert_eq!(review.position, Duration::ZERO);
+    assert_eq!(review.duration, duration);
+    assert_eq!(review.file, path);
+
+    // The forced gait is on the timeline, and the events log has the operator's orders.
+    let timeline = player.timeline().to_vec();
+    assert!(
+        timeline
+            .iter()
+            .any(|event| event.kind == TimelineKind::GaitSwitch),
+        "{timeline:?}"
+    );
+    println!("timeline: {timeline:?}");
+    assert!(timeline.windows(2).all(|pair| pair[0].at <= pair[1].at));
+
+    // Standing, before the walk order at 2 s: no phase yet, and no walk order in the events.
+    let standing_at = Duration::from_millis(1_000);
+    player.seek_to(standing_at).unwrap();
+    let standing = player.snapshot().clone();
+    let standing_imu = imu_values(&player);
+    // 1 s of 12 ms frames: the whole log so far, about 83 samples.
+    assert!((70..=95).contains(&standing_imu.len()), "{}", standing_imu.len());
+    assert_eq!(standing.link.state, LinkState::Connected);
+    assert!(standing.link.since_last_frame.unwrap() < Duration::from_millis(20));
+    assert_eq!(standing.session_time, standing_at);
+    assert_eq!(standing.gait.phase, None);
+    assert!(!standing.events.iter().any(|entry| entry.text.contains("Walk")));
+    assert!(standing.events.iter().all(|entry| entry.at <= standing_at));
+
+    let walking_at = Duration::from_millis(2_800);
+    player.seek_to(walking_at).unwrap();
+    let walking = player.snapshot().clone();
+    let walking_imu = imu_values(&player);
+    assert!(walking.gait.phase.is_some(), "walking at 2.8 s");
+    assert!(
+        walking.events.iter().any(|entry| entry.text.contains("Walk")),
+        "{:?}",
+        walking.events
+    );
+    assert!(walking_imu.len() > standing_imu.len());
+
+    let late_at = Duration::from_millis(3_800);
+    player.seek_to(late_at).unwrap();
+    let late = player.snapshot().clone();
+    let late_imu = imu_values(&player);
+    assert_eq!(late_imu.len(), 256, "the IMU history is full after 3 s");
+    assert_ne!(walking_imu.last(), late_imu.last());
+    assert_ne!(
+        walking.gait.phase, late.gait.phase,
+        "the gait phase moves with the position"
+    );
+    assert_ne!(walking.pose, late.pose);
+
+    // Seeking back gives the same snapshot as the first visit: nothing depends on the path taken.
+    player.seek_to(walking_at).unwrap();
+    assert!(
+        player.snapshot() == &walking,
+        "a second seek to 2.8 s differs from the first"
+    );
+
+    // Playing forward incrementally ends where a seek lands, with the same snapshot.
+    player.handle(&OperatorAction::Speed(2.0)).unwrap();
+    player.handle(&OperatorAction::PlayPause).unwrap();
+    for _ in 0..10 {
+        player.advance(Duration::from_millis(50)).unwrap();
+    }
+    assert_eq!(player.position(), late_at);
+    let played = player.snapshot().clone();
+    assert!(!played.review.as_ref().unwrap().paused);
+    assert_eq!(played.review.as_ref().unwrap().speed, 2.0);
+    assert!(
+        imu_signals(&played) == imu_signals(&late),
+        "the IMU history differs after playing"
+    );
+    assert_eq!(played.gait, late.gait);
+    assert_eq!(played.pose, late.pose);
+
+    // Playing past the end stops there, paused.
+    player.advance(Duration::from_secs(10)).unwrap();
+    assert_eq!(player.position(), duration);
+    assert!(player.snapshot().review.as_ref().unwrap().paused);
+
+    // Seeks clamp to the log and step through the timeline.
+    player
+        .handle(&OperatorAction::Seek(Seek::Forward(Duration::from_secs(60))))
+        .unwrap();
+    assert_eq!(player.position(), duration);
+    player
+        .handle(&OperatorAction::Seek(Seek::Backward(Duration::from_secs(60))))
+        .unwrap();
+    assert_eq!(player.position(), Duration::ZERO);
+    // From the start, the next mark after 0 (the forced gait is at 0) or else the end of the log.
+    player.handle(&OperatorAction::Seek(Seek::NextEvent)).unwrap();
+    let next = timeline.iter().map(|event| event.at).find(|at| !at.is_zero());
+    assert_eq!(player.position(), next.unwrap_or(duration));
+    // Back to the latest mark more than half a second before.
+    player.handle(&OperatorAction::Seek(Seek::PreviousEvent)).unwrap();
+    let previous = timeline
+        .iter()
+        .map(|event| event.at)
+        .rev()
+        .find(|at| *at + Duration::from_millis(500) < next.unwrap_or(duration));
+    assert_eq!(player.position(), previous.unwrap_or(Duration::ZERO));
+    std::fs::remove_dir_all(directory).unwrap();
+}
+
+#[test]
+fn an_unfinished_log_is_refused_with_a_pointer_to_recover() {
+    let directory = std::env::temp_dir().join(format!("station-review-cut-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let path = directory.join("walk.mcap");
+    record(&path);
+    let bytes = std::fs::read(&path).unwrap();
+    let truncated = directory.join("truncated.mcap");
+    std::fs::write(&truncated, &bytes[..bytes.len() * 2 / 3]).unwrap();
+    let error = ReviewPlayer::open(&truncated).err().unwrap();
+    assert!(matches!(error, ReviewError::Unfinished { .. }), "{error:?}");
+    assert!(error.to_string().contains("station logs recover"), "{error}");
+    std::fs::remove_dir_all(directory).unwrap();
+}
