@@ -6,7 +6,9 @@ use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use mcap::records::{ChunkIndex, MessageHeader, MessageIndex, Record, op};
-use mcap::sans_io::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+use mcap::sans_io::{
+    LinearReadEvent, LinearReader, LinearReaderOptions, SummaryReadEvent, SummaryReader, SummaryReaderOptions,
+};
 use mcap::{McapError, Summary};
 
 use crate::error::LogsError;
@@ -140,21 +142,9 @@ pub fn is_finished(path: &Path) -> bool {
 
 /// Decode a whole chunk record (opcode and length included) into its messages.
 pub(crate) fn decode_chunk_record(record: &[u8]) -> Result<Vec<RawRecord>, McapError> {
-    let body = record.get(9..).ok_or(McapError::UnexpectedEof)?;
-    match mcap::parse_record(op::CHUNK, body)? {
-        Record::Chunk { header, data } => decode_chunk(header, &data),
-        _ => Err(McapError::BadIndex),
-    }
-}
-
-/// Decompress a chunk's records and keep the messages.
-pub(crate) fn decode_chunk(
-    header: mcap::records::ChunkHeader,
-    data: &[u8],
-) -> Result<Vec<RawRecord>, McapError> {
     let mut messages = Vec::new();
-    for record in mcap::read::ChunkReader::new(header, data)? {
-        if let Record::Message { header, data } = record? {
+    for inner in chunk_contents(record)? {
+        if let Record::Message { header, data } = inner {
             messages.push(RawRecord {
                 header,
                 data: data.into_owned(),
@@ -162,4 +152,40 @@ pub(crate) fn decode_chunk(
         }
     }
     Ok(messages)
+}
+
+/// The largest record a reader accepts inside or as a chunk. The recorder closes chunks at 4 MiB; a
+/// damaged length must not make the reader allocate more than this.
+pub(crate) const LARGEST_RECORD: usize = 256 * 1024 * 1024;
+
+/// The records inside one whole chunk record (opcode and length included), decompressed with the record
+/// length limit applied inside the chunk too, and the chunk's CRC checked, so damaged bytes give an error
+/// instead of a huge allocation or garbage.
+pub(crate) fn chunk_contents(record: &[u8]) -> Result<Vec<Record<'static>>, McapError> {
+    if record.first() != Some(&op::CHUNK) {
+        return Err(McapError::BadIndex);
+    }
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_skip_start_magic(true)
+            .with_skip_end_magic(true)
+            .with_validate_chunk_crcs(true)
+            .with_record_length_limit(LARGEST_RECORD),
+    );
+    let mut remaining = record;
+    let mut records = Vec::new();
+    while let Some(event) = reader.next_event() {
+        match event? {
+            LinearReadEvent::ReadRequest(need) => {
+                let length = need.min(remaining.len());
+                reader.insert(length).copy_from_slice(&remaining[..length]);
+                reader.notify_read(length);
+                remaining = &remaining[length..];
+            }
+            LinearReadEvent::Record { data, opcode } => {
+                records.push(mcap::parse_record(opcode, data)?.into_owned());
+            }
+        }
+    }
+    Ok(records)
 }

@@ -23,3 +23,6 @@ pub use recover::{RecoveryReport, StartupRecovery, default_recovery_path, recove
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod damage_tests;

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use mcap::records::{Channel, MessageHeader, Metadata, Record, SchemaHeader};
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
-use super::file::RawRecord;
+use super::file::{RawRecord, chunk_contents};
 
 /// A schema as stored.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -125,9 +125,9 @@ fn take_record(log: &mut ScannedLog, opcode: u8, data: &[u8]) -> Result<Continue
             log.channels.entry(channel.id).or_insert(channel);
         }
         Record::Message { header, data } => add_message(log, header, data.into_owned()),
-        Record::Chunk { header, data } => {
+        Record::Chunk { .. } => {
             // Decode the whole chunk first: a chunk cut short by a crash contributes nothing.
-            let records = chunk_records(header, &data).map_err(|error| format!("chunk: {error}"))?;
+            let records = chunk_records(data).map_err(|error| format!("chunk: {error}"))?;
             for inner in records {
                 match inner {
                     ChunkItem::Schema(header, data) => add_schema(log, header, &data),
@@ -159,10 +159,15 @@ enum ChunkItem {
     Message(RawRecord),
 }
 
-fn chunk_records(header: mcap::records::ChunkHeader, data: &[u8]) -> Result<Vec<ChunkItem>, mcap::McapError> {
+fn chunk_records(data: &[u8]) -> Result<Vec<ChunkItem>, mcap::McapError> {
+    // Rebuild the whole record, so the chunk is read with the length limit and CRC check.
+    let mut record = Vec::with_capacity(data.len() + 9);
+    record.push(mcap::records::op::CHUNK);
+    record.extend_from_slice(&(data.len() as u64).to_le_bytes());
+    record.extend_from_slice(data);
     let mut items = Vec::new();
-    for record in mcap::read::ChunkReader::new(header.clone(), data)? {
-        match record? {
+    for inner in chunk_contents(&record)? {
+        match inner {
             Record::Schema { header, data } => items.push(ChunkItem::Schema(header, data.into_owned())),
             Record::Channel(channel) => items.push(ChunkItem::Channel(channel)),
             Record::Message { header, data } => items.push(ChunkItem::Message(RawRecord {
