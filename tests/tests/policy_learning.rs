@@ -36,7 +36,7 @@ fn swaying(step: u64) -> Imu {
     }
 }
 
-/// Ten minutes of the scripted demonstrator answering the sway, at the 83 Hz body rate, with the IMU
+/// Ten minutes of the scripted demonstrator answering the sway through the pad mapping (hip = −γ·handle), at the 83 Hz body rate, with the IMU
 /// smoothed as the agent smooths it.
 fn demonstration(mut demonstrator: Demonstrator) -> Vec<DemonstrationSample> {
     let mut smoother = ImuSmoother::default();
@@ -47,10 +47,10 @@ fn demonstration(mut demonstrator: Demonstrator) -> Vec<DemonstrationSample> {
             DemonstrationSample {
                 imu: smoother.push(&raw),
                 correction: HipCorrection {
-                    left_roll: GAMMA * handles.left.roll,
-                    left_pitch: GAMMA * handles.left.pitch,
-                    right_roll: GAMMA * handles.right.roll,
-                    right_pitch: GAMMA * handles.right.pitch,
+                    left_roll: -GAMMA * handles.left.roll,
+                    left_pitch: -GAMMA * handles.left.pitch,
+                    right_roll: -GAMMA * handles.right.roll,
+                    right_pitch: -GAMMA * handles.right.pitch,
                 },
             }
         })
@@ -92,8 +92,8 @@ fn a_policy_learned_from_the_scripted_demonstrator_corrects_like_it() {
     std::fs::remove_dir_all(&directory).unwrap();
     assert_eq!(policy, policy_file.learned.policy);
 
-    // Leaning forward and to the right by 0.08 rad: the demonstrator answered with negative hip pitch and
-    // roll of about γ·gain·(0.08 − dead zone); the learned table must agree in sign and rough size.
+    // Leaning forward and to the right by 0.08 rad: the demonstrator answered with positive hip pitch and
+    // roll (turning the torso back upright) of about γ·gain·(0.08 − dead zone); the learned table must agree in sign and rough size.
     let demonstrator = DemonstratorConfig::default();
     let expected = GAMMA * demonstrator.gain * (0.08 - demonstrator.dead_zone);
     let mut smoother = ImuSmoother::default();
@@ -115,7 +115,7 @@ fn a_policy_learned_from_the_scripted_demonstrator_corrects_like_it() {
         correction.right_roll,
         correction.right_pitch,
     ] {
-        assert!(value < 0.0, "{correction:?}");
+        assert!(value > 0.0, "{correction:?}");
         // The 250 ms delay smears the law, so only the rough size is checked.
         assert!(
             value.abs() > 0.3 * expected && value.abs() < 2.0 * expected,

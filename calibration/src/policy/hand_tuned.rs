@@ -52,15 +52,15 @@ mod tests {
     use std::path::Path;
 
     #[test]
-    fn the_shipped_parameters_load_and_oppose_the_tilt() {
+    fn the_shipped_parameters_load_and_right_the_torso() {
         let shipped = HandTunedPolicy::shipped().unwrap();
         for term in [shipped.terms.left_roll, shipped.terms.right_roll] {
             assert_eq!(term.input, PolicyInput::TorsoRoll);
-            assert!(term.gain < 0.0);
+            assert!(term.gain > 0.0);
         }
         for term in [shipped.terms.left_pitch, shipped.terms.right_pitch] {
             assert_eq!(term.input, PolicyInput::TorsoPitch);
-            assert!(term.gain < 0.0);
+            assert!(term.gain > 0.0);
         }
         assert!(shipped.interval >= 1);
     }

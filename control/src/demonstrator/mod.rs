@@ -14,21 +14,22 @@
 //! - Its hand adds Gaussian noise (`noise`, in handle units, seeded) and moves with a first-order lag of
 //!   `hand_time_constant`, so corrections are smooth like a real wrist.
 //!
-//! # Why the sign is negative
-//! The station maps a handle tilted forward (positive pitch) to a positive hip-pitch correction, and the
-//! agent adds the negated value to the ankle. With the foot on the ground, hip +δ and ankle −δ keep the
-//! torso's orientation but lean the whole leg forward by δ, carrying the torso forward over the foot (NAO
-//! joint conventions: positive hip pitch swings the leg back, positive ankle pitch points the toes down).
-//! The same holds for roll: positive hip roll with negated ankle roll carries the torso to the right. So a
-//! torso leaning forward (positive pitch) or to the right (positive roll) is caught by *negative*
-//! corrections, and the demonstrator answers a tilt with the opposite handle tilt.
+//! # Why the handles go against the tilt
+//! The station maps a handle tilted forward or to the right to a *negative* hip pitch or roll (hip
+//! strategy: with NAO joint conventions a positive hip angle turns the torso back, or to the left, relative
+//! to the leg, so bending a half forward takes a negative one), and the agent adds the negated value to the
+//! ankle. A torso leaning forward (positive pitch) or to the right (positive roll) is therefore answered
+//! with the handle tilted back or to the left, which gives a positive hip correction that turns the torso
+//! upright. In this project's simulator that sign is the one that helps: hand-tuned torso feedback of
+//! +0.1 rad/rad on the hips fell in 3 of 10 pushed 40 s walks against 6 of 10 open-loop, while −0.1 fell
+//! in 8 of 10 (seeds 1–10, `station trial --runs 10 --limit 40`). An earlier version of this module used
+//! the opposite sign, reasoning from a flat-footed stance (shifting the hips over the feet); the walking
+//! robot is mostly on one foot, where the hip term rights the torso directly.
 //!
 //! # The gain
-//! The simulator notes in the reference say torso-tilt feedback on the hips with gain 0.5 prevented falls
-//! in a rapier prototype. In this project's simulator, with the 250 ms reaction delay, that gain (5 handle
-//! units per radian times γ = 0.1) made the robot walk backwards (−1.6 m in 60 s, seed 1), and gain 1 fell
-//! after 16 s; gain 2 (0.2 rad of hip per rad of tilt) walked 6.6 m in 60 s without falling through the
-//! demonstration session's pushes. The default is 2; see `docs/demonstration.md` for the runs.
+//! The reference's rapier prototype found gain 0.5 on the hips to stop falls. Here the default is 2 handle
+//! units per radian, times γ = 0.1: 0.2 rad of hip per rad of tilt, which with the 250 ms delay walked a
+//! 60 s demonstration session with pushes without falling (5.6 m, seed 1).
 
 mod model;
 mod noise;

@@ -12,7 +12,8 @@ use super::sample::PadSample;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PadMapping {
-    /// γ: rad of hip correction per unit of handle tilt (the paper's 0.1).
+    /// γ: rad of hip correction per unit of handle tilt (the paper's 0.1). A handle tilted forward or to
+    /// the right gives a negative hip pitch or roll, which bends that half forward or to the right.
     pub gamma: f32,
     /// A sample older than this is stale and gives zero correction.
     pub maximum_age: Duration,
@@ -108,7 +109,9 @@ impl PadCorrector {
         } else {
             1.0
         };
-        let scale = self.mapping.gamma * fade;
+        // Hip strategy: a positive hip joint angle turns the torso back (pitch) or left (roll) relative to
+        // the leg, so bending a half forward or to the right, as the handle shows, needs the negated value.
+        let scale = -self.mapping.gamma * fade;
         let handles = &sample.handles;
         PadOutput::Correction(self.clamp.apply(HipCorrection {
             left_roll: scale * handles.left.roll,

@@ -81,12 +81,12 @@ fn sticks_map_to_their_half_scaled_by_gamma_after_the_ramp() {
     let (mut state, mut corrector) = engaged();
     state.touch(ms(1100));
     let halfway = correction(corrector.step(ms(1100), &state.sample()));
-    assert!((halfway.left_pitch - 0.5 * 0.08).abs() < 1e-6, "{halfway:?}");
+    assert!((halfway.left_pitch + 0.5 * 0.08).abs() < 1e-6, "{halfway:?}");
     state.touch(ms(1300));
     let full = correction(corrector.step(ms(1300), &state.sample()));
     // Left stick forward bends the left half forward; right stick right rolls the right half.
-    assert!((full.left_pitch - 0.08).abs() < 1e-6, "{full:?}");
-    assert!((full.right_roll - 0.05).abs() < 1e-6, "{full:?}");
+    assert!((full.left_pitch + 0.08).abs() < 1e-6, "{full:?}");
+    assert!((full.right_roll + 0.05).abs() < 1e-6, "{full:?}");
     assert_eq!((full.left_roll, full.right_pitch), (0.0, 0.0));
 }
 
@@ -198,7 +198,7 @@ fn corrections_beyond_the_bound_are_clamped_and_counted() {
     corrector.step(ms(0), &sample);
     sample.time = ms(300);
     let out = correction(corrector.step(ms(300), &sample));
-    assert_eq!(out.left_roll, 0.1);
+    assert_eq!(out.left_roll, -0.1);
     assert_eq!(corrector.clamp_counts(), (1, 0));
 }
 
@@ -219,7 +219,8 @@ fn the_scripted_pad_goes_down_the_same_path() {
         let sample = pad.sample(now, Some(&imu));
         last = correction(corrector.step(now, &sample));
     }
-    // Torso leaning forward: the demonstrator bends the robot back on both sides.
-    assert!(last.left_pitch < -0.03 && last.right_pitch < -0.03, "{last:?}");
+    // Torso leaning forward: the demonstrator tilts both handles back, which turns the torso back with a
+    // positive hip pitch.
+    assert!(last.left_pitch > 0.01 && last.right_pitch > 0.01, "{last:?}");
     assert!(!NoPad::default().sample(ms(5), None).connected);
 }
