@@ -307,4 +307,43 @@ mod tests {
         assert_eq!(samples[0].imu.accelerometer.x, 4.0);
         assert_eq!(samples[0].correction, correction);
     }
+
+    #[test]
+    fn reads_demonstrations_back_from_a_recorded_log() {
+        use logs::{Recorder, RecorderOptions, SessionInfo, Topic, VirtualClock};
+
+        let directory = std::env::temp_dir().join(format!("policy-log-{}", std::process::id()));
+        std::fs::create_dir_all(&directory).unwrap();
+        let path = directory.join("demonstration.mcap");
+        let session = SessionInfo::new("lockstep", "sim");
+        let recorder =
+            Recorder::create(&path, &session, RecorderOptions::default(), VirtualClock::new()).unwrap();
+        let sensors = Topic::<SensorFrame>::new(SENSORS_TOPIC);
+        let inputs = Topic::<crate::topics::StepInputRecord>::new(INPUTS_TOPIC);
+        for sequence in 0..20_u64 {
+            let mut frame = SensorFrame {
+                sequence,
+                ..SensorFrame::default()
+            };
+            frame.imu.accelerometer.y = 1.0;
+            recorder.try_record(&sensors, &frame);
+            let demonstration = (sequence >= 10).then_some(HipCorrection {
+                right_pitch: 0.03,
+                ..HipCorrection::default()
+            });
+            let input = crate::topics::StepInputRecord {
+                time_ns: sequence * 12_000_000,
+                sensor_sequence: Some(sequence),
+                demonstration,
+                events: Vec::new(),
+            };
+            recorder.try_record(&inputs, &input);
+        }
+        recorder.finish().unwrap();
+        let samples = demonstrations_in_log(&path).unwrap();
+        std::fs::remove_dir_all(&directory).unwrap();
+        assert_eq!(samples.len(), 10);
+        assert!(samples.iter().all(|sample| sample.correction.right_pitch == 0.03));
+        assert!(samples.iter().all(|sample| sample.imu.accelerometer.y == 1.0));
+    }
 }
