@@ -41,6 +41,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if let Some(value) = read("SIM_BACKLASH") {
             config.disturbances.backlash = value;
         }
+        // Heading assist overrides (docs/sim.md, "Heading"): SIM_HEADING_K (N·m/rad), SIM_HEADING_D
+        // (N·m·s/rad), SIM_HEADING_LIMIT (N·m); SIM_HEADING_LIMIT=0 turns it off.
+        if let Some(value) = read("SIM_HEADING_K") {
+            config.heading_assist.stiffness = value;
+        }
+        if let Some(value) = read("SIM_HEADING_D") {
+            config.heading_assist.damping = value;
+        }
+        if let Some(value) = read("SIM_HEADING_LIMIT") {
+            config.heading_assist.torque_limit = value;
+        }
         let mut simulation = Simulation::new(config)?;
         let mut engine = WalkEngine::new();
         engine.set_program(WalkProgram::Gait {

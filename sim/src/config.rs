@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::course::{Course, CourseError};
+use crate::heading::HeadingAssist;
 
 /// The LoLA cycle: one [`crate::Simulation::step`] advances this much.
 pub const CYCLE: Duration = Duration::from_millis(12);
@@ -173,6 +174,9 @@ pub struct SimConfig {
     pub servo: ServoConfig,
     /// Fall detection.
     pub fall: FallConfig,
+    /// The yaw-only torque that keeps the walk on its heading (docs/sim.md, "Heading").
+    #[serde(default)]
+    pub heading_assist: HeadingAssist,
 }
 
 impl Default for SimConfig {
@@ -186,6 +190,7 @@ impl Default for SimConfig {
             timestep: Duration::from_millis(4),
             servo: ServoConfig::default(),
             fall: FallConfig::default(),
+            heading_assist: HeadingAssist::default(),
         }
     }
 }
@@ -299,6 +304,17 @@ impl SimConfig {
         check("servo.stiffness", s.stiffness, 0.0, 1.0e5, NONNEG)?;
         check("servo.damping", s.damping, 0.0, 1.0e4, NONNEG)?;
         check("servo.torque_limit", s.torque_limit, 0.0, 100.0, NONNEG)?;
+        let h = &self.heading_assist;
+        check("heading_assist.stiffness", h.stiffness, 0.0, 1.0e3, NONNEG)?;
+        check("heading_assist.damping", h.damping, 0.0, 1.0e3, NONNEG)?;
+        check("heading_assist.torque_limit", h.torque_limit, 0.0, 100.0, NONNEG)?;
+        check(
+            "heading_assist.heading",
+            h.heading,
+            -std::f64::consts::PI,
+            std::f64::consts::PI,
+            "must be within −π..π rad",
+        )?;
         check(
             "fall.max_tilt",
             self.fall.max_tilt,

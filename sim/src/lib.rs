@@ -30,6 +30,7 @@ pub mod config;
 pub mod course;
 pub mod disturbance;
 pub mod fsr;
+pub mod heading;
 pub mod imu;
 pub mod lola_server;
 pub mod nao;
@@ -40,5 +41,6 @@ pub mod truth;
 
 pub use config::{CYCLE, DisturbanceConfig, FallConfig, NoiseConfig, ServoConfig, SimConfig, SimError};
 pub use course::{Course, CourseError, Segment, SegmentKind};
+pub use heading::HeadingAssist;
 pub use simulation::{Simulation, robot_config, stand_actuation};
 pub use truth::{GroundTruth, TorsoPose};

@@ -210,6 +210,15 @@ impl Simulation {
                 if force != Vector::ZERO {
                     torso.add_force(force, true);
                 }
+                torso.reset_torques(false);
+                let yaw = TorsoPose::from_pose(torso.position()).yaw;
+                let yaw_torque = self
+                    .config
+                    .heading_assist
+                    .torque(yaw, f64::from(torso.angvel().z));
+                if yaw_torque != 0.0 {
+                    torso.add_torque(Vector::new(0.0, 0.0, yaw_torque as f32), true);
+                }
             }
             self.world.step();
             self.fsr.accumulate(&self.world, &self.robot, dt);

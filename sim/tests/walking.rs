@@ -1,5 +1,6 @@
 //! Stepping with the real gait engine (`control::walk`): the open-loop walk advances on flat ground and on
-//! ±5° without falling when nothing disturbs it, and pushes make it fall now and then.
+//! ±5° without falling when nothing disturbs it, pushes make it fall now and then, and the heading assist
+//! turns it onto the heading it holds.
 
 use std::time::Duration;
 
@@ -61,5 +62,36 @@ fn strong_pushes_topple_the_open_loop_walk() -> Result<(), Box<dyn std::error::E
         "2 N·s pushes every second should topple an uncorrected walk: {truth:?}"
     );
     assert!(truth.pushes >= 1);
+    Ok(())
+}
+
+#[test]
+fn the_heading_assist_turns_the_walk_onto_its_heading() -> Result<(), Box<dyn std::error::Error>> {
+    let target = 0.15;
+    let config = |heading_assist| SimConfig {
+        disturbances: DisturbanceConfig::none(),
+        heading_assist,
+        ..SimConfig::default()
+    };
+    let steered = walk(
+        config(sim::HeadingAssist {
+            heading: target,
+            ..sim::HeadingAssist::default()
+        }),
+        8.0,
+    )?;
+    let free = walk(config(sim::HeadingAssist::none()), 8.0)?;
+    assert!(!steered.fallen && !free.fallen, "{steered:?} {free:?}");
+    // Without the assist nothing turns the robot; with it, the walk swings round to the held heading.
+    assert!(
+        free.torso.yaw.abs() < 0.05,
+        "free walk turned to {} rad",
+        free.torso.yaw
+    );
+    assert!(
+        (steered.torso.yaw - target).abs() < 0.05,
+        "steered walk at {} rad, wanted {target}",
+        steered.torso.yaw
+    );
     Ok(())
 }
