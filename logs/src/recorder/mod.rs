@@ -366,7 +366,6 @@ fn outcome_to_result(
 
 /// Take an exclusive advisory lock, held until the process ends (even by `kill -9`), so start-up recovery
 /// in another station never rewrites a file that is still being recorded.
-#[allow(clippy::incompatible_msrv)] // File::try_lock is std since 1.89; the toolchain here is newer.
 fn lock_for_recording(file: &File, path: &Path) -> Result<(), LogsError> {
     match file.try_lock() {
         Ok(()) => Ok(()),
@@ -378,7 +377,6 @@ fn lock_for_recording(file: &File, path: &Path) -> Result<(), LogsError> {
 }
 
 /// Whether another open handle holds the recording lock on `path` (it is being recorded right now).
-#[allow(clippy::incompatible_msrv)] // See lock_for_recording.
 pub fn is_being_recorded(path: &Path) -> bool {
     let Ok(file) = File::open(path) else {
         return false;
