@@ -23,6 +23,7 @@ use protocol::{
     SensorFrame, StationDatagram, StationMessage, WalkProgram, WatchdogState,
 };
 
+use control::smoothing::ImuSmoother;
 use control::walk::{WalkEngine, WalkOutput};
 
 use crate::watchdog::{Activity, Watchdog, WatchdogConfig};
@@ -107,6 +108,8 @@ pub struct Executor {
     walk: WalkEngine,
     walk_output: Option<WalkOutput>,
     last_cycle: Option<Duration>,
+    imu_smoother: ImuSmoother,
+    smoothed_imu: protocol::Imu,
 }
 
 impl Executor {
@@ -135,6 +138,8 @@ impl Executor {
             counters: ExecutorCounters::default(),
             walk: WalkEngine::new(),
             walk_output: None,
+            imu_smoother: ImuSmoother::default(),
+            smoothed_imu: protocol::Imu::default(),
             last_cycle: None,
         }
     }
@@ -363,6 +368,9 @@ impl Executor {
             .map_or(Duration::ZERO, |last| now.saturating_sub(last))
             .min(Duration::from_millis(50));
         self.last_cycle = Some(now);
+        // Policies were learned on smoothed IMU readings (the playback paper's running mean of 5), so they
+        // are evaluated on the same smoothing.
+        self.smoothed_imu = self.imu_smoother.push(&sensors.imu);
         self.walk_output = if self.is_walking() {
             Some(self.walk.step(dt))
         } else {
@@ -516,7 +524,7 @@ impl Executor {
                     position.legs = output.legs.map(|value| value as f32);
                     position.hip_yaw_pitch = output.hip_yaw_pitch as f32;
                 }
-                let correction = add(self.correction.at(now), self.policy_correction(sensors));
+                let correction = add(self.correction.at(now), self.policy_correction());
                 let offsets = correction.to_leg_offsets();
                 position.legs = position.legs.zip_with(offsets, |value, delta| value + delta);
                 Actuation {
@@ -527,9 +535,9 @@ impl Executor {
         }
     }
 
-    fn policy_correction(&self, sensors: &BodySensors) -> HipCorrection {
+    fn policy_correction(&self) -> HipCorrection {
         match &self.policy {
-            Some(policy) => control::policy::evaluate(policy, &sensors.imu, self.sequence),
+            Some(policy) => control::policy::evaluate(policy, &self.smoothed_imu, self.sequence),
             None => HipCorrection::default(),
         }
     }
