@@ -16,6 +16,7 @@ use station::setup::{WalkChoice, station_config};
 use station::ui::imu::ImuSignal;
 use station::ui::review::TimelineKind;
 use station::ui::snapshot::LinkState;
+use station::ui::telemetry::TerrainClass;
 use station::ui::{OperatorAction, Seek, UiSnapshot};
 
 fn record(path: &std::path::Path) {
@@ -170,6 +171,70 @@ fn review_snapshots_follow_the_log() {
         .rev()
         .find(|at| *at + Duration::from_millis(500) < next.unwrap_or(duration));
     assert_eq!(player.position(), previous.unwrap_or(Duration::ZERO));
+    std::fs::remove_dir_all(directory).unwrap();
+}
+
+#[test]
+fn falls_and_ground_truth_from_the_simulator_reach_the_timeline() {
+    let directory = std::env::temp_dir().join(format!("station-review-fall-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let path = directory.join("uphill.mcap");
+    let config = LockstepConfig {
+        sim: sim::SimConfig {
+            course: sim::Course::parse("flat:1.0,uphill:4:1.5,flat:1.0").unwrap(),
+            seed: 1,
+            ..sim::SimConfig::default()
+        },
+        executor: Default::default(),
+        station: station_config(&WalkChoice::Gait).unwrap(),
+    };
+    let session = logs::SessionInfo::new("lockstep", "sim").with_seed(1);
+    let recorder = LockstepRecorder::create(&path, &session, &config.station).unwrap();
+    let plan = WalkPlan::for_duration(Duration::from_secs(20));
+    let summary = run_walk(config, &plan, Some(recorder), &mut NoCorrection).unwrap();
+
+    let mut player = ReviewPlayer::open(&path).unwrap();
+    let falls: Vec<Duration> = player
+        .timeline()
+        .iter()
+        .filter(|event| event.kind == TimelineKind::Fall)
+        .map(|event| event.at)
+        .collect();
+    // Whatever the gait does on this course, the timeline shows exactly the walk's own fall, if any.
+    match summary.fall_time_s {
+        Some(fall) => {
+            assert_eq!(falls.len(), 1, "{falls:?}");
+            assert!(
+                (falls[0].as_secs_f64() - fall).abs() < 0.05,
+                "{falls:?} vs {fall}"
+            );
+            player.seek_to(falls[0]).unwrap();
+            let events = &player.snapshot().events;
+            assert!(
+                events.iter().any(|entry| entry.text.contains("fell")),
+                "{events:?}"
+            );
+        }
+        None => assert!(falls.is_empty(), "{falls:?}"),
+    }
+    // The course starts flat; at the end the screen shows the terrain of the last recorded truth.
+    player.seek_to(Duration::from_millis(500)).unwrap();
+    assert_eq!(player.snapshot().terrain.ground_truth, Some(TerrainClass::Flat));
+    let mut index = logs::LogIndex::open(&path).unwrap();
+    let last: station::topics::GroundTruthRecord = index
+        .latest_at("/sim/ground_truth", index.end_unix_ns())
+        .unwrap()
+        .unwrap()
+        .decode()
+        .unwrap();
+    let expected = match last.terrain {
+        station::topics::TerrainLabel::Uphill => TerrainClass::Uphill,
+        station::topics::TerrainLabel::Flat => TerrainClass::Flat,
+        station::topics::TerrainLabel::Downhill => TerrainClass::Downhill,
+    };
+    player.seek_to(player.duration()).unwrap();
+    assert_eq!(player.snapshot().terrain.ground_truth, Some(expected));
+    println!("fall {:?}, last truth {:?}", summary.fall_time_s, last.terrain);
     std::fs::remove_dir_all(directory).unwrap();
 }
 
