@@ -4,7 +4,9 @@
 //! (`/station/inputs`, `demonstration`) with the sensor frame it was given against (`/robot/sensors`, by
 //! sequence), smooths the IMU exactly as the agent does before a policy sees it (running mean of 5, in
 //! frame order), and fits the per-bin table with `control::policy::learn`. `show` prints a learned or
-//! hand-tuned policy; a learned one also gets its Fig. 7 statistics (count, mean, variance per bin).
+//! hand-tuned policy; a learned one also gets its Fig. 7 statistics (count, mean, variance per bin) printed
+//! and drawn to a PNG: the mean demonstrated correction per populated bin with a bar of ± one standard
+//! deviation, one colour per hip joint.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -20,6 +22,7 @@ use control::smoothing::ImuSmoother;
 use protocol::{CorrectionPolicy, HipCorrection, HipTerms, SensorFrame};
 
 use super::CommandResult;
+use crate::plot::{ChartLabels, ErrorPoint, ErrorSeries, PlotError, scatter_with_bars};
 
 /// Arguments of `station policy`.
 #[derive(Debug, Args)]
@@ -63,6 +66,10 @@ pub enum PolicyAction {
     Show {
         /// Policy file.
         policy: std::path::PathBuf,
+        /// Where the Fig. 7 PNG of a learned policy goes (default: `<policy file stem>.png` in the current
+        /// directory).
+        #[arg(long)]
+        plot: Option<std::path::PathBuf>,
     },
 }
 
@@ -91,7 +98,10 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             };
             learn_command(&logs, &out, config)
         }
-        PolicyAction::Show { policy } => show_command(&policy),
+        PolicyAction::Show { policy, plot } => {
+            let plot = plot.unwrap_or_else(|| default_plot_path(&policy));
+            show_command(&policy, &plot)
+        }
     }
 }
 
@@ -221,7 +231,53 @@ fn print_fits(fits: &HipTerms<JointFit>) {
     }
 }
 
-fn show_command(path: &Path) -> CommandResult {
+/// `<policy file stem>.png` in the current directory, so showing a shipped policy never writes into
+/// `calibration/`.
+fn default_plot_path(policy: &Path) -> PathBuf {
+    let stem = policy
+        .file_stem()
+        .map_or_else(|| "policy".to_owned(), |stem| stem.to_string_lossy().into_owned());
+    PathBuf::from(format!("{stem}.png"))
+}
+
+/// The counterpart of the paper's Fig. 7: for every joint, each bin with data as its mean correction at the
+/// bin's centre, with a bar of ± one standard deviation.
+pub fn plot_fits(path: &Path, fits: &HipTerms<JointFit>) -> Result<(), PlotError> {
+    let series: Vec<ErrorSeries> = named(fits)
+        .into_iter()
+        .map(|(joint, fit)| {
+            let width = f64::from(fit.maximum - fit.minimum) / fit.bins.len().max(1) as f64;
+            let points = fit
+                .bins
+                .iter()
+                .enumerate()
+                .filter(|(_, bin)| bin.count > 0)
+                .map(|(index, bin)| {
+                    let mean = f64::from(bin.mean);
+                    let deviation = f64::from(bin.variance).max(0.0).sqrt();
+                    ErrorPoint {
+                        x: f64::from(fit.minimum) + (index as f64 + 0.5) * width,
+                        y: mean,
+                        low: mean - deviation,
+                        high: mean + deviation,
+                    }
+                })
+                .collect();
+            ErrorSeries {
+                label: format!("{joint} from {:?}", fit.input),
+                points,
+            }
+        })
+        .collect();
+    let labels = ChartLabels {
+        title: "Demonstrated correction per sensor bin: mean ± standard deviation".to_owned(),
+        x_axis: "smoothed accelerometer reading (m/s²)".to_owned(),
+        y_axis: "hip correction (rad)".to_owned(),
+    };
+    scatter_with_bars(path, &labels, &series)
+}
+
+fn show_command(path: &Path, plot: &Path) -> CommandResult {
     let bytes = std::fs::read(path).map_err(|error| format!("{}: {error}", path.display()))?;
     if let Ok(learned) = file::parse::<LearnedPolicyFile>(path, &bytes) {
         println!("learned policy from {}", learned.source);
@@ -231,9 +287,8 @@ fn show_command(path: &Path) -> CommandResult {
         );
         print_fits(&learned.learned.fits);
         print_binned(&learned.learned.policy, &learned.learned.fits);
-        println!(
-            "(PNG of sensor value against correction not written: the station's plot module is not there yet)"
-        );
+        plot_fits(plot, &learned.learned.fits)?;
+        println!("wrote {} (mean ± standard deviation per bin)", plot.display());
         return Ok(ExitCode::SUCCESS);
     }
     if let Ok(hand_tuned) = file::parse::<HandTunedPolicy>(path, &bytes) {
@@ -247,6 +302,7 @@ fn show_command(path: &Path) -> CommandResult {
                 term.gain, term.input, term.offset
             );
         }
+        println!("(no PNG: a linear policy has no per-bin statistics to draw)");
         return Ok(ExitCode::SUCCESS);
     }
     // Neither kind parsed: report the reason the generic loader gives, which names the field.
@@ -345,5 +401,63 @@ mod tests {
         assert_eq!(samples.len(), 10);
         assert!(samples.iter().all(|sample| sample.correction.right_pitch == 0.03));
         assert!(samples.iter().all(|sample| sample.imu.accelerometer.y == 1.0));
+    }
+
+    #[test]
+    fn the_fig7_png_is_drawn_from_a_learned_fit() {
+        // Demonstrations that answer a sideways reading with the opposite correction, with some scatter.
+        let samples: Vec<DemonstrationSample> = (0..400)
+            .map(|index| {
+                let reading = (index % 40) as f32 * 0.1 - 2.0;
+                let scatter = if index % 2 == 0 { 0.002 } else { -0.002 };
+                let mut imu = protocol::Imu::default();
+                imu.accelerometer.x = reading;
+                imu.accelerometer.y = -reading;
+                let value = -0.01 * reading + scatter;
+                DemonstrationSample {
+                    imu,
+                    correction: HipCorrection {
+                        left_roll: value,
+                        left_pitch: value,
+                        right_roll: value,
+                        right_pitch: value,
+                    },
+                }
+            })
+            .collect();
+        let learned = learn(&samples, &LearningConfig::default()).unwrap();
+        let path = std::env::temp_dir().join(format!("policy-fig7-{}.png", std::process::id()));
+        plot_fits(&path, &learned.fits).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"));
+        assert_eq!(
+            default_plot_path(Path::new("calibration/data/policy_learned.json")),
+            PathBuf::from("policy_learned.png")
+        );
+    }
+
+    #[test]
+    fn every_shipped_policy_file_loads_and_shows() {
+        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../calibration/data");
+        let mut shipped = 0;
+        for entry in std::fs::read_dir(&data).unwrap() {
+            let path = entry.unwrap().path();
+            let is_policy = path
+                .file_name()
+                .is_some_and(|name| name.to_string_lossy().starts_with("policy_"));
+            if !is_policy || path.extension().is_none_or(|extension| extension != "json") {
+                continue;
+            }
+            load_policy(&path).unwrap();
+            let plot = std::env::temp_dir().join(format!("shipped-{}-{shipped}.png", std::process::id()));
+            assert_eq!(show_command(&path, &plot).unwrap(), ExitCode::SUCCESS);
+            let _ = std::fs::remove_file(&plot);
+            shipped += 1;
+        }
+        assert!(
+            shipped >= 2,
+            "expected the hand-tuned and the learned policy, found {shipped}"
+        );
     }
 }

@@ -2,9 +2,10 @@
 //! per correction method — the counterpart of the playback paper's Fig. 8.
 //!
 //! Every run plays back the shipped walk cycle (the paper's open-loop walk) on flat ground; the methods
-//! differ only in the correction policy uploaded to the agent, which runs it itself.
+//! differ only in the correction policy uploaded to the agent, which runs it itself. `--compare` runs
+//! several methods on the same seeds, and `--plot` draws the distances as one box per method.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
 
@@ -15,14 +16,19 @@ use serde::Serialize;
 use super::CommandResult;
 use crate::lockstep::LockstepConfig;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
 use crate::setup::{WalkChoice, station_config};
 
 /// Arguments of `station trial`.
 #[derive(Debug, Args)]
 pub struct TrialArgs {
     /// `open-loop`, `hand-tuned` or `learned:POLICY`.
-    #[arg(long)]
-    pub method: String,
+    #[arg(long, required_unless_present = "compare", conflicts_with = "compare")]
+    pub method: Option<String>,
+    /// Several methods, comma-separated, each run with the same seeds (e.g.
+    /// `open-loop,hand-tuned,learned:calibration/data/policy_learned.json`).
+    #[arg(long, value_delimiter = ',')]
+    pub compare: Vec<String>,
     /// Number of runs.
     #[arg(long, default_value_t = 20)]
     pub runs: u32,
@@ -35,9 +41,27 @@ pub struct TrialArgs {
     /// The walk cycle to play back.
     #[arg(long, default_value = "calibration/data/walk_cycles/flat.json")]
     pub walk_cycle: PathBuf,
-    /// Print one JSON object.
+    /// Print one JSON object per method, one per line.
     #[arg(long)]
     pub json: bool,
+    /// Write a box plot of the distances (one box per method) to this PNG; nothing is drawn without it.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+impl TrialArgs {
+    /// The methods to run, in order: `--method`, or every `--compare` entry.
+    pub fn methods(&self) -> Vec<String> {
+        match &self.method {
+            Some(method) => vec![method.clone()],
+            None => self
+                .compare
+                .iter()
+                .map(|method| method.trim().to_owned())
+                .filter(|method| !method.is_empty())
+                .collect(),
+        }
+    }
 }
 
 /// What `--json` prints. Field names are relied on by scripts.
@@ -85,15 +109,18 @@ fn median(sorted: &[f64]) -> f64 {
     }
 }
 
-/// Run the trials.
-pub fn trials(args: &TrialArgs) -> Result<TrialReport, Box<dyn std::error::Error + Send + Sync>> {
+/// Run the trials of one method with the seeds, limit and walk cycle of `args`.
+pub fn trials(
+    method: &str,
+    args: &TrialArgs,
+) -> Result<TrialReport, Box<dyn std::error::Error + Send + Sync>> {
     if args.runs == 0 {
         return Err("--runs must be at least 1".into());
     }
     if !(args.limit.is_finite() && args.limit > 0.0) {
         return Err(format!("--limit {} must be a positive number of seconds", args.limit).into());
     }
-    let policy = method_policy(&args.method)?;
+    let policy = method_policy(method)?;
     let mut distances = Vec::new();
     let mut falls = 0;
     for run in 0..args.runs {
@@ -117,7 +144,7 @@ pub fn trials(args: &TrialArgs) -> Result<TrialReport, Box<dyn std::error::Error
     let mut sorted = distances.clone();
     sorted.sort_by(f64::total_cmp);
     Ok(TrialReport {
-        method: args.method.clone(),
+        method: method.to_owned(),
         min_m: sorted[0],
         median_m: median(&sorted),
         max_m: sorted[sorted.len() - 1],
@@ -127,21 +154,150 @@ pub fn trials(args: &TrialArgs) -> Result<TrialReport, Box<dyn std::error::Error
     })
 }
 
+/// Draw the distances of every report as one box (the counterpart of the paper's Fig. 8).
+pub fn plot_reports(path: &Path, reports: &[TrialReport]) -> Result<(), PlotError> {
+    let groups: Vec<BoxGroup> = reports
+        .iter()
+        .map(|report| BoxGroup {
+            label: format!("{} ({} falls)", short_name(&report.method), report.falls),
+            values: report.runs.clone(),
+        })
+        .collect();
+    let seeds = reports.first().map_or([0, 0], |report| report.seeds);
+    let labels = ChartLabels {
+        title: format!(
+            "Distance before falling, {} runs per method, seeds {}-{}",
+            reports.first().map_or(0, |report| report.runs.len()),
+            seeds[0],
+            seeds[1]
+        ),
+        x_axis: "correction method".to_owned(),
+        y_axis: "distance walked before falling or time limit (m)".to_owned(),
+    };
+    box_plot(path, &labels, &groups)
+}
+
+/// `learned:calibration/data/policy_learned.json` is too long for an axis label; the file stem names it.
+fn short_name(method: &str) -> String {
+    match method.split_once(':') {
+        Some((kind, file)) => {
+            let stem = Path::new(file)
+                .file_stem()
+                .map_or_else(|| file.to_owned(), |stem| stem.to_string_lossy().into_owned());
+            format!("{kind}:{stem}")
+        }
+        None => method.to_owned(),
+    }
+}
+
 /// Run `station trial`.
 pub fn run(args: TrialArgs) -> CommandResult {
-    let report = trials(&args)?;
-    if args.json {
-        println!("{}", serde_json::to_string(&report)?);
-    } else {
-        println!(
-            "{}: {} runs, {} falls; distance min {:.2} m, median {:.2} m, max {:.2} m",
-            report.method,
-            report.runs.len(),
-            report.falls,
-            report.min_m,
-            report.median_m,
-            report.max_m
-        );
+    let methods = args.methods();
+    if methods.is_empty() {
+        return Err("--compare names no method".into());
+    }
+    // Check every method before the first (long) run, so a typo in the last one fails at once.
+    for method in &methods {
+        method_policy(method)?;
+    }
+    let mut reports = Vec::new();
+    for method in &methods {
+        let report = trials(method, &args)?;
+        if args.json {
+            println!("{}", serde_json::to_string(&report)?);
+        } else {
+            println!(
+                "{}: {} runs, {} falls; distance min {:.2} m, median {:.2} m, max {:.2} m",
+                report.method,
+                report.runs.len(),
+                report.falls,
+                report.min_m,
+                report.median_m,
+                report.max_m
+            );
+        }
+        reports.push(report);
+    }
+    if let Some(path) = &args.plot {
+        plot_reports(path, &reports)?;
+        if !args.json {
+            println!("wrote {}", path.display());
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Command {
+        #[command(flatten)]
+        trial: TrialArgs,
+    }
+
+    #[test]
+    fn compare_lists_every_method_in_order() {
+        let command = Command::parse_from([
+            "trial",
+            "--compare",
+            "open-loop, hand-tuned,learned:policy.json",
+            "--plot",
+            "box.png",
+        ]);
+        assert_eq!(
+            command.trial.methods(),
+            ["open-loop", "hand-tuned", "learned:policy.json"]
+        );
+        assert_eq!(command.trial.plot, Some(PathBuf::from("box.png")));
+    }
+
+    #[test]
+    fn method_and_compare_exclude_each_other_and_one_is_needed() {
+        assert!(
+            Command::try_parse_from(["trial", "--method", "open-loop", "--compare", "hand-tuned"]).is_err()
+        );
+        assert!(Command::try_parse_from(["trial"]).is_err());
+    }
+
+    #[test]
+    fn unknown_methods_are_refused_by_name() {
+        let error = method_policy("closed-loop").err().map(|e| e.to_string());
+        assert!(error.is_some_and(|message| message.contains("closed-loop")));
+        assert!(method_policy("learned:").is_err());
+    }
+
+    #[test]
+    fn the_box_plot_is_written_with_one_box_per_method() {
+        let report = |method: &str, runs: Vec<f64>| TrialReport {
+            method: method.to_owned(),
+            falls: 1,
+            min_m: 0.0,
+            median_m: 0.0,
+            max_m: 0.0,
+            runs,
+            seeds: [1, 3],
+        };
+        let path = std::env::temp_dir().join(format!("trial-box-{}.png", std::process::id()));
+        let reports = [
+            report("open-loop", vec![1.0, 2.0, 3.0]),
+            report("learned:some/dir/policy_learned.json", vec![2.0, 4.0, 5.0]),
+        ];
+        plot_reports(&path, &reports).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"));
+        assert_eq!(short_name(&reports[1].method), "learned:policy_learned");
+        // A NaN distance is refused, not drawn.
+        let bad = [report("open-loop", vec![f64::NAN])];
+        assert!(plot_reports(&path, &bad).is_err());
+    }
+
+    #[test]
+    fn median_of_odd_and_even_counts() {
+        assert_eq!(median(&[1.0, 2.0, 7.0]), 2.0);
+        assert_eq!(median(&[1.0, 2.0, 4.0, 7.0]), 3.0);
+    }
 }
