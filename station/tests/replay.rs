@@ -1,6 +1,6 @@
 //! Replay of a lockstep log through the core: zero divergences with equal code and configuration, and
-#![allow(clippy::unwrap_used)] // Test helpers fail the test loudly, like the tests themselves.
 //! divergences as soon as the core would decide differently.
+#![allow(clippy::unwrap_used)] // Test helpers fail the test loudly, like the tests themselves.
 
 use std::time::Duration;
 
