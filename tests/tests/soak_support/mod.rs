@@ -54,6 +54,10 @@ pub struct SoakReport {
     pub command_p99: Duration,
     /// Longest command latency.
     pub command_max: Duration,
+    /// The first command that did not get an Ack, and what it got instead.
+    pub first_failure: Option<String>,
+    /// The agent's state at the end (a watchdog fallback shows here).
+    pub final_state: protocol::AgentState,
     /// Sensor frames the station received.
     pub frames_received: u64,
     /// Connections the agent accepted (1 means the link never dropped).
@@ -107,6 +111,12 @@ impl std::fmt::Display for SoakReport {
             "  commands              {} sent, {} failed, latency p99 {:?}, max {:?}",
             self.commands, self.failed_commands, self.command_p99, self.command_max
         )?;
+        writeln!(
+            formatter,
+            "  first failure         {}",
+            self.first_failure.as_deref().unwrap_or("none")
+        )?;
+        writeln!(formatter, "  final agent state     {:?}", self.final_state)?;
         write!(
             formatter,
             "  frames / connections  {} frames, {} connection(s)",
@@ -202,6 +212,7 @@ pub fn run(duration: Duration) -> Result<SoakReport, String> {
     let mut rss_peak = 0;
     let mut latencies = Vec::new();
     let mut failed_commands = 0;
+    let mut first_failure = None;
     let mut worst_p99 = Duration::ZERO;
     let mut sequence = 0u64;
     let mut next_command = started + Duration::from_secs(1);
@@ -225,7 +236,16 @@ pub fn run(duration: Duration) -> Result<SoakReport, String> {
             let sent = Instant::now();
             match station.command(switch) {
                 Ok(Reply::Ack { .. }) => latencies.push(sent.elapsed()),
-                _ => failed_commands += 1,
+                other => {
+                    failed_commands += 1;
+                    if first_failure.is_none() {
+                        first_failure = Some(format!(
+                            "at {:.1} s: {other:?} (agent {:?})",
+                            started.elapsed().as_secs_f64(),
+                            agent.state()
+                        ));
+                    }
+                }
             }
         }
         if now >= next_sample {
@@ -249,6 +269,7 @@ pub fn run(duration: Duration) -> Result<SoakReport, String> {
     latencies.sort();
     let index = ((latencies.len() as f64 - 1.0) * 0.99).round().max(0.0) as usize;
     let round_trip = link.health.round_trip.unwrap_or_default();
+    let final_state = agent.state();
     drop(station);
     agent.stop();
     Ok(SoakReport {
@@ -268,6 +289,8 @@ pub fn run(duration: Duration) -> Result<SoakReport, String> {
         failed_commands,
         command_p99: latencies.get(index).copied().unwrap_or_default(),
         command_max: latencies.last().copied().unwrap_or_default(),
+        first_failure,
+        final_state,
         frames_received: link.health.frames_received,
         connections: agent_statistics.connections,
     })
