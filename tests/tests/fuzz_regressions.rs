@@ -365,9 +365,8 @@ fn child_reads_huge_chunk_allocation() {
 /// Found by `mcap_read` within seconds: a chunk header whose uncompressed size is about 2^62 bytes makes
 /// `logs::info` (through the scan in logs/src/reader/scan.rs and mcap 0.26's linear reader, which calls
 /// `reserve_exact` with that size) abort the whole process on a failed allocation. A station that opens a
-/// damaged log must get an error instead. Un-ignore once the logs reader bounds chunk sizes.
+/// damaged log must get an error instead.
 #[test]
-#[ignore = "known bug in logs (mcap reader): a damaged chunk size aborts the process; see docs/reliability.md"]
 fn a_damaged_chunk_size_does_not_abort_the_reader() {
     let output = replay_in_child("child_reads_huge_chunk_allocation");
     assert!(
