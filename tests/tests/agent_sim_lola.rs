@@ -1,0 +1,71 @@
+//! The real `agent --body lola` against the simulator's LoLA server (`sim lola`), both as processes on a
+//! Unix socket: the agent must answer the simulator's 896-byte frames with well-formed actuator messages,
+//! unchanged from how it would talk to a NAO.
+#![allow(clippy::unwrap_used)] // Test plumbing fails the test loudly.
+
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+fn statistic(text: &str, name: &str) -> u64 {
+    let start = text
+        .find(&format!("{name}: "))
+        .unwrap_or_else(|| panic!("no {name} in {text}"))
+        + name.len()
+        + 2;
+    text[start..]
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect::<String>()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn the_agent_answers_the_simulators_lola_server() {
+    let directory = std::env::temp_dir().join(format!("agent-sim-lola-{}", std::process::id()));
+    std::fs::create_dir_all(&directory).unwrap();
+    let socket = directory.join("robocup");
+    let mut simulator = Command::new(tests::binary("sim").unwrap())
+        .args(["lola", "--socket", socket.to_str().unwrap(), "--duration", "4"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let mut agent = Command::new(tests::binary("agent").unwrap())
+        .args([
+            "--body",
+            "lola",
+            "--lola-socket",
+            socket.to_str().unwrap(),
+            "--listen",
+            "127.0.0.1:0",
+        ])
+        .args(["--config-dir", directory.join("config").to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let output = simulator.wait_with_output().unwrap();
+    agent.kill().unwrap();
+    agent.wait().unwrap();
+    let report = format!(
+        "{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(output.status.success(), "{report}");
+    // The agent may reconnect once if a loaded machine stalls it past LoLA's patience; it must connect.
+    assert!(statistic(&report, "clients") >= 1, "{report}");
+    assert_eq!(statistic(&report, "messages_malformed"), 0, "{report}");
+    let sent = statistic(&report, "frames_sent");
+    let answered = statistic(&report, "messages_received");
+    // 4 s at 83 Hz is 333 cycles; a debug-build simulator on a loaded machine serves fewer, and the agent
+    // connects after start-up and may drain a few frames, but it must answer the large majority.
+    assert!(sent >= 50, "{report}");
+    assert!(
+        answered * 10 >= sent * 7,
+        "the agent answered {answered} of {sent} frames: {report}"
+    );
+    std::fs::remove_dir_all(directory).unwrap();
+}
