@@ -50,12 +50,13 @@ impl HeadingAssist {
 
 impl Default for HeadingAssist {
     fn default() -> Self {
-        // Measured in the simulator (docs/sim.md, "Heading"): enough to hold the walk within a few
-        // degrees on flat ground and on ±5°, far below the ≈ 5 N·m the feet's friction can resist.
+        // Chosen in the simulator (docs/sim.md, "Heading"): the weakest of the gains tried that holds
+        // the pushed walk within about 15° over a minute; stiffer ones (2 N·m/rad, 1 N·m) held it
+        // tighter but fell more often under the default pushes (6–7 of 8 runs against 4–5 of 8).
         HeadingAssist {
-            stiffness: 2.0,
-            damping: 0.2,
-            torque_limit: 1.0,
+            stiffness: 0.5,
+            damping: 0.05,
+            torque_limit: 0.3,
             heading: 0.0,
         }
     }

@@ -78,9 +78,9 @@ fn the_heading_assist_turns_the_walk_onto_its_heading() -> Result<(), Box<dyn st
             heading: target,
             ..sim::HeadingAssist::default()
         }),
-        8.0,
+        12.0,
     )?;
-    let free = walk(config(sim::HeadingAssist::none()), 8.0)?;
+    let free = walk(config(sim::HeadingAssist::none()), 12.0)?;
     assert!(!steered.fallen && !free.fallen, "{steered:?} {free:?}");
     // Without the assist nothing turns the robot; with it, the walk swings round to the held heading.
     assert!(
