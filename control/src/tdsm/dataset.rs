@@ -35,7 +35,7 @@ pub struct LabelledWindow {
 pub struct SkipCounts {
     /// A sample was NaN or infinite.
     pub not_finite: u64,
-    /// Too few samples, or the phase began before the recording.
+    /// Too few samples, the phase began before the recording, or it was shorter than the window.
     pub incomplete: u64,
     /// The recording's phase count differs from the spec's.
     pub phase_count_mismatch: u64,
@@ -110,7 +110,9 @@ impl Dataset {
                         });
                     }
                     WindowContent::Skipped(SkipReason::NotFinite) => self.skipped.not_finite += 1,
-                    WindowContent::Skipped(SkipReason::Incomplete) => self.skipped.incomplete += 1,
+                    WindowContent::Skipped(SkipReason::Incomplete | SkipReason::PhaseTooShort { .. }) => {
+                        self.skipped.incomplete += 1;
+                    }
                     WindowContent::Skipped(SkipReason::PhaseCountMismatch { .. }) => {
                         self.skipped.phase_count_mismatch += 1;
                     }

@@ -23,6 +23,15 @@ pub enum SkipReason {
         /// Phases per period the model was trained with.
         model: u16,
     },
+    /// The phase was shorter than the window (N samples span (N − 1) sample periods), so the window
+    /// would mix earlier phases into this phase's network: the gait's timing is not the model's (the
+    /// 0.8 s walk against a model trained at the paper's 12.8 s period, for example).
+    PhaseTooShort {
+        /// How long the phase lasted, from its first frame to its last, ns.
+        phase_ns: u64,
+        /// The span the window needs, ns.
+        window_ns: u64,
+    },
 }
 
 /// What a finished phase yielded.
@@ -56,6 +65,7 @@ struct PhaseInProgress {
     index: u16,
     phase_count: u16,
     seen_from_start: bool,
+    first_time_ns: u64,
     last_time_ns: u64,
     gait: GaitTag,
 }
@@ -133,6 +143,10 @@ impl DelayLine {
             _ => None,
         };
         let content = finished.map(|phase| self.close_window(&phase));
+        let first_time_ns = match (self.phase, finished) {
+            (Some(phase), None) => phase.first_time_ns,
+            _ => frame.robot_time_ns,
+        };
         let seen_from_start = match (self.phase, finished) {
             (None, _) => walk.fraction <= LATE_START_FRACTION,
             (Some(_), Some(_)) => true,
@@ -143,6 +157,7 @@ impl DelayLine {
             index: walk.index,
             phase_count: walk.phase_count,
             seen_from_start,
+            first_time_ns,
             last_time_ns: frame.robot_time_ns,
             gait: frame.agent.gait,
         });
@@ -171,6 +186,13 @@ impl DelayLine {
         }
         if !phase.seen_from_start || self.ring_filled < self.delays {
             return Err(SkipReason::Incomplete);
+        }
+        let window_ns = self
+            .sample_period_ns
+            .saturating_mul(u64::try_from(self.delays.saturating_sub(1)).unwrap_or(u64::MAX));
+        let phase_ns = phase.last_time_ns.saturating_sub(phase.first_time_ns);
+        if phase_ns < window_ns {
+            return Err(SkipReason::PhaseTooShort { phase_ns, window_ns });
         }
         let width = self.signals.len();
         for delay in 0..self.delays {
@@ -236,8 +258,11 @@ mod tests {
 
     /// A frame every 12 ms whose pitch equals the time in seconds; phases last 0.4 s.
     fn frame(step: u64, phase_count: u16) -> SensorFrame {
+        frame_with_phase_length(step, phase_count, 400_000_000)
+    }
+
+    fn frame_with_phase_length(step: u64, phase_count: u16, phase_length_ns: u64) -> SensorFrame {
         let time_ns = step * 12_000_000;
-        let phase_length_ns = 400_000_000;
         let phase_number = time_ns / phase_length_ns;
         let mut frame = SensorFrame {
             sequence: step,
@@ -320,5 +345,32 @@ mod tests {
             }
         }
         assert_eq!(first, Some(true));
+    }
+
+    #[test]
+    fn phases_shorter_than_the_window_are_skipped() {
+        // 50 ms phases (a 0.8 s walk in 16 phases) cannot hold three samples 0.1 s apart.
+        let mut line = DelayLine::new(&spec()).unwrap();
+        let mut reasons = Vec::new();
+        for step in 0..200 {
+            if let Some(window) = line.push(&frame_with_phase_length(step, 4, 50_000_000)) {
+                reasons.push(match window.content {
+                    WindowContent::Skipped(reason) => Some(reason),
+                    WindowContent::Features(_) => None,
+                });
+            }
+        }
+        assert!(reasons.len() > 10, "{reasons:?}");
+        assert!(reasons.iter().all(Option::is_some), "{reasons:?}");
+        assert!(
+            reasons.iter().any(|reason| matches!(
+                reason,
+                Some(SkipReason::PhaseTooShort {
+                    window_ns: 200_000_000,
+                    ..
+                })
+            )),
+            "{reasons:?}"
+        );
     }
 }
