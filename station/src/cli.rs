@@ -16,7 +16,7 @@ use crate::commands;
 #[derive(Debug, Parser)]
 #[command(name = "station", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
-    /// Connect to a real agent at HOST[:PORT] instead of the loopback simulator.
+    /// Connect to a real agent at `HOST[:PORT]` instead of the loopback simulator.
     #[arg(long, value_name = "HOST[:PORT]", global = false)]
     pub robot: Option<String>,
     /// Open a recorded log in review mode instead of a live session.
