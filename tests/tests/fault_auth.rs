@@ -25,7 +25,6 @@ fn tampered_packets_change_nothing() {
         rig.station.wait_for_handshake(Duration::from_secs(5)),
         ControlState::Allowed
     );
-    let before = rig.proxy.counts().to_agent;
     rig.proxy
         .set_direction_faults(
             Direction::ToAgent,
@@ -35,6 +34,10 @@ fn tampered_packets_change_nothing() {
             },
         )
         .expect("faults");
+    // A packet the relay had already taken in when the faults switched goes out clean; let it pass before
+    // counting, so every packet counted below was relayed under the new faults.
+    std::thread::sleep(Duration::from_millis(100));
+    let before = rig.proxy.counts().to_agent;
     // Every packet towards the agent now has one bit flipped: QUIC's AEAD must refuse all of them.
     let reply = rig.station.command(Command::Arm);
     assert!(
@@ -45,7 +48,7 @@ fn tampered_packets_change_nothing() {
     let counts = rig.proxy.counts();
     assert!(counts.to_agent.corrupted > 0, "{counts:?}");
     assert_eq!(
-        counts.to_agent.corrupted,
+        counts.to_agent.corrupted - before.corrupted,
         counts.to_agent.forwarded - before.forwarded,
         "every packet since the switch was tampered: {counts:?}"
     );
