@@ -8,6 +8,7 @@ pub mod connect;
 pub mod live;
 pub mod record;
 pub mod review;
+pub mod signals;
 pub mod snapshot_update;
 
 use std::process::ExitCode;
@@ -53,6 +54,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
             None
         }
     };
+    signals::finish_on_signal(recorder.as_ref().map(record::LiveRecorder::finish_handle))?;
     let (actions, received) = std::sync::mpsc::channel();
     let stop = Arc::new(AtomicBool::new(false));
     let control_loop = live::LiveLoop {

@@ -41,6 +41,11 @@ impl LiveRecorder {
         })
     }
 
+    /// A handle that finishes the file from another thread (the signal handler).
+    pub fn finish_handle(&self) -> logs::FinishHandle {
+        self.recorder.finish_handle()
+    }
+
     /// The file.
     pub fn path(&self) -> &Path {
         self.recorder.path()

@@ -43,7 +43,8 @@ pub fn key_press(event: KeyEvent) -> Option<KeyPress> {
     })
 }
 
-fn restore_terminal() -> io::Result<()> {
+/// Leave raw mode and the alternate screen (also for a signal handler that ends the process).
+pub fn restore_terminal() -> io::Result<()> {
     // Raw mode first: it has the larger effect on the shell the operator returns to.
     let raw = disable_raw_mode();
     let mut stdout = io::stdout();
