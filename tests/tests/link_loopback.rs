@@ -7,27 +7,13 @@ use std::time::{Duration, Instant};
 
 use link::ControlState;
 use link_support::{connect, paired, spawn_agent, wait_until};
-use protocol::{
-    ArmState, Command, GaitParameters, GaitTag, HipCorrection, ProgramKind, Reply, StationDatagram,
-    WalkProgram,
-};
+use protocol::{ArmState, Command, GaitTag, HipCorrection, ProgramKind, Reply, StationDatagram, WalkProgram};
 
 fn gait() -> WalkProgram {
     WalkProgram::Gait {
         tag: GaitTag::Flat,
-        parameters: GaitParameters {
-            step_half_length: 0.04,
-            step_height: 0.04,
-            foot_lateral_offset: 0.05,
-            waist_advance: 0.02,
-            waist_sway: 0.065,
-            half_period_samples: 64,
-            sample_time: 0.1,
-            hip_height: 0.18,
-            torso_pitch: 0.0,
-            ankle_pitch_offset: 0.0,
-            phase_count: 32,
-        },
+        // The paper's Table 2 gait: slow enough that any test machine keeps up.
+        parameters: control::gait::parameters::paper_parameters(),
     }
 }
 

@@ -14,8 +14,8 @@ use std::time::{Duration, Instant};
 use link::ControlState;
 use link_support::{connect, paired, spawn_agent, wait_until};
 use protocol::{
-    Command, GaitParameters, GaitTag, HipCorrection, NackReason, ProgramKind, Reply, StationDatagram,
-    WalkProgram, WatchdogState,
+    Command, GaitTag, HipCorrection, NackReason, ProgramKind, Reply, StationDatagram, WalkProgram,
+    WatchdogState,
 };
 
 const CHILD_VARIABLE: &str = "LINK_TEST_STATION_CHILD";
@@ -23,19 +23,8 @@ const CHILD_VARIABLE: &str = "LINK_TEST_STATION_CHILD";
 fn gait() -> WalkProgram {
     WalkProgram::Gait {
         tag: GaitTag::Flat,
-        parameters: GaitParameters {
-            step_half_length: 0.04,
-            step_height: 0.04,
-            foot_lateral_offset: 0.05,
-            waist_advance: 0.02,
-            waist_sway: 0.065,
-            half_period_samples: 64,
-            sample_time: 0.1,
-            hip_height: 0.18,
-            torso_pitch: 0.0,
-            ankle_pitch_offset: 0.0,
-            phase_count: 32,
-        },
+        // The paper's Table 2 gait: slow enough that any test machine keeps up.
+        parameters: control::gait::parameters::paper_parameters(),
     }
 }
 

@@ -1,26 +1,15 @@
 //! The executor on a virtual clock, fed by a stand-in body: handshake, failsafes, latches, corrections.
 
 use super::*;
-use protocol::{GaitParameters, JointId};
+use protocol::JointId;
 
 const CYCLE: Duration = Duration::from_millis(12);
 
 fn gait() -> WalkProgram {
     WalkProgram::Gait {
         tag: GaitTag::Flat,
-        parameters: GaitParameters {
-            step_half_length: 0.04,
-            step_height: 0.04,
-            foot_lateral_offset: 0.05,
-            waist_advance: 0.02,
-            waist_sway: 0.065,
-            half_period_samples: 64,
-            sample_time: 0.1,
-            hip_height: 0.18,
-            torso_pitch: 0.0,
-            ankle_pitch_offset: 0.0,
-            phase_count: 32,
-        },
+        // The paper's Table 2 gait: slow enough that any test machine keeps up.
+        parameters: control::gait::parameters::paper_parameters(),
     }
 }
 
