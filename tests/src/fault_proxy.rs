@@ -137,8 +137,10 @@ pub struct DirectionCounts {
     pub duplicated: u64,
     /// Held back so that later datagrams overtook them.
     pub reordered: u64,
-    /// Sent with one bit flipped.
+    /// Had one bit flipped (counted when the fault is applied, before any delay).
     pub corrupted: u64,
+    /// Sent on with a bit flipped (counted when sent, so it never runs ahead of `forwarded`).
+    pub forwarded_tampered: u64,
     /// Injected again by [`FaultProxy::replay_captured`].
     pub replayed: u64,
     /// Dropped because the delay queue was full.
@@ -166,6 +168,7 @@ struct AtomicCounts {
     duplicated: AtomicU64,
     reordered: AtomicU64,
     corrupted: AtomicU64,
+    forwarded_tampered: AtomicU64,
     replayed: AtomicU64,
     overflowed: AtomicU64,
     refused: AtomicU64,
@@ -182,6 +185,7 @@ impl AtomicCounts {
             duplicated: load(&self.duplicated),
             reordered: load(&self.reordered),
             corrupted: load(&self.corrupted),
+            forwarded_tampered: load(&self.forwarded_tampered),
             replayed: load(&self.replayed),
             overflowed: load(&self.overflowed),
             refused: load(&self.refused),
@@ -254,6 +258,7 @@ struct Pending {
     release: Instant,
     order: u64,
     bytes: Vec<u8>,
+    tampered: bool,
 }
 
 impl Ord for Pending {
@@ -485,7 +490,8 @@ impl Relay {
             bump(&lane.counts.lost);
             return;
         }
-        if !bytes.is_empty() && self.random.chance(faults.corruption) {
+        let tampered = !bytes.is_empty() && self.random.chance(faults.corruption);
+        if tampered {
             let bit = self.random.below(bytes.len() as u64 * 8);
             let index = (bit / 8) as usize;
             bytes[index] ^= 1 << (bit % 8);
@@ -514,6 +520,7 @@ impl Relay {
                 release,
                 order: *order,
                 bytes: bytes.clone(),
+                tampered,
             });
         }
     }
@@ -536,6 +543,7 @@ impl Relay {
                 release: now,
                 order: *order,
                 bytes,
+                tampered: false,
             });
         }
     }
@@ -561,6 +569,9 @@ impl Relay {
             };
             if sent {
                 bump(&self.lane().counts.forwarded);
+                if pending.tampered {
+                    bump(&self.lane().counts.forwarded_tampered);
+                }
             }
         }
     }

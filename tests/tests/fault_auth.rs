@@ -34,9 +34,16 @@ fn tampered_packets_change_nothing() {
             },
         )
         .expect("faults");
-    // A packet the relay had already taken in when the faults switched goes out clean; let it pass before
-    // counting, so every packet counted below was relayed under the new faults.
-    std::thread::sleep(Duration::from_millis(100));
+    // Packets the relay took in before the switch go out clean. The relay sends in arrival order (no delay
+    // is configured), so once one tampered packet has gone out, every earlier clean one has too.
+    let switched = time_until(Duration::from_secs(3), || {
+        rig.proxy.counts().to_agent.forwarded_tampered > 0
+    });
+    assert!(
+        switched.is_some(),
+        "no tampered packet was relayed: {:?}",
+        rig.proxy.counts()
+    );
     let before = rig.proxy.counts().to_agent;
     // Every packet towards the agent now has one bit flipped: QUIC's AEAD must refuse all of them.
     let reply = rig.station.command(Command::Arm);
@@ -48,9 +55,9 @@ fn tampered_packets_change_nothing() {
     let counts = rig.proxy.counts();
     assert!(counts.to_agent.corrupted > 0, "{counts:?}");
     assert_eq!(
-        counts.to_agent.corrupted - before.corrupted,
         counts.to_agent.forwarded - before.forwarded,
-        "every packet since the switch was tampered: {counts:?}"
+        counts.to_agent.forwarded_tampered - before.forwarded_tampered,
+        "every packet relayed since the switch was tampered: {counts:?}"
     );
     let body = rig.body_log();
     assert_eq!((body.non_finite, body.out_of_limits), (0, 0), "{body:?}");
