@@ -75,6 +75,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             .send(&StationMessage::Command(CommandEnvelope {
                 id: 1,
                 command: Command::Arm,
+                expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
             }))
             .await
             .expect("send");
@@ -90,6 +91,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             .send(&StationMessage::Command(CommandEnvelope {
                 id: 2,
                 command: Command::Arm,
+                expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
             }))
             .await
             .expect("send");
@@ -124,6 +126,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             .send(&StationMessage::Command(CommandEnvelope {
                 id: 2,
                 command: Command::Disarm,
+                expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
             }))
             .await
             .expect("send");
@@ -138,6 +141,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
             .send(&StationMessage::Command(CommandEnvelope {
                 id: 3,
                 command: Command::Relax,
+                expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
             }))
             .await
             .expect("send");

@@ -234,23 +234,38 @@ impl StationLink {
         }
     }
 
-    /// Send `command` and wait for the agent's reply.
+    /// Send `command` and wait for the agent's reply, at most the command timeout. The envelope expires on
+    /// the robot no later than that: a command reported here as timed out is never executed afterwards.
+    /// Stopping commands ([`Command::is_safe_when_late`]) never expire.
     pub async fn command(&self, command: Command) -> Result<Reply, LinkError> {
-        let (sender, receiver) = oneshot::channel();
-        let id = self.shared.next_id.fetch_add(1, Ordering::Relaxed);
+        let deadline = tokio::time::Instant::now() + self.command_timeout;
+        let timeout_ms = u64::try_from(self.command_timeout.as_millis()).unwrap_or(u64::MAX);
         self.ensure_control()?;
-        {
+        let expires_at_robot_ns = if command.is_safe_when_late() {
+            CommandEnvelope::NEVER_EXPIRES
+        } else {
+            self.robot_expiry(deadline).await?
+        };
+        let (sender, receiver) = oneshot::channel();
+        let id = {
             let live = self.shared.live.lock().map_err(|_| LinkError::NotConnected)?;
             let live = live.as_ref().ok_or(LinkError::NotConnected)?;
+            // Taken under the lock that orders the sends, so identifiers reach the stream in increasing
+            // order even when several tasks send at once (the agent refuses a smaller one as replayed).
+            let id = self.shared.next_id.fetch_add(1, Ordering::Relaxed);
             if let Ok(mut pending) = self.shared.pending.lock() {
                 pending.insert(id, sender);
             }
             live.commands
-                .send(CommandEnvelope { id, command })
+                .send(CommandEnvelope {
+                    id,
+                    command,
+                    expires_at_robot_ns,
+                })
                 .map_err(|_| LinkError::NotConnected)?;
-        }
-        let timeout_ms = u64::try_from(self.command_timeout.as_millis()).unwrap_or(u64::MAX);
-        let result = tokio::time::timeout(self.command_timeout, receiver).await;
+            id
+        };
+        let result = tokio::time::timeout_at(deadline, receiver).await;
         if let Ok(mut pending) = self.shared.pending.lock() {
             pending.remove(&id);
         }
@@ -258,6 +273,30 @@ impl StationLink {
             Ok(Ok(reply)) => Ok(reply),
             Ok(Err(_)) => Err(LinkError::NotConnected),
             Err(_) => Err(LinkError::Timeout { id, timeout_ms }),
+        }
+    }
+
+    /// The robot time at which a command sent now must expire so that it cannot run after `deadline`.
+    /// Waits for the first heartbeat echo of a new connection (10 Hz), at most until `deadline`.
+    async fn robot_expiry(&self, deadline: tokio::time::Instant) -> Result<u64, LinkError> {
+        loop {
+            let clock = self
+                .shared
+                .health
+                .lock()
+                .ok()
+                .and_then(|health| health.robot_clock());
+            if let Some(clock) = clock {
+                let give_up =
+                    self.shared.now() + deadline.saturating_duration_since(tokio::time::Instant::now());
+                return Ok(clock.earliest_robot_time_ns(give_up));
+            }
+            if tokio::time::Instant::now() >= deadline {
+                return Err(LinkError::RobotClockUnknown {
+                    waited_ms: u64::try_from(self.command_timeout.as_millis()).unwrap_or(u64::MAX),
+                });
+            }
+            tokio::time::sleep(Duration::from_millis(5)).await;
         }
     }
 

@@ -78,6 +78,14 @@ pub enum LinkError {
         /// The deadline.
         timeout_ms: u64,
     },
+    /// No heartbeat echo has given the robot's clock yet, so a command's expiry cannot be set.
+    #[error(
+        "no heartbeat echo from the agent within {waited_ms} ms, so the command's expiry on the robot clock is unknown; not sent"
+    )]
+    RobotClockUnknown {
+        /// How long the station waited for an echo.
+        waited_ms: u64,
+    },
     /// The handshake did not complete.
     #[error("handshake: {0}")]
     Handshake(String),

@@ -40,6 +40,28 @@ pub struct RoundTrip {
     pub samples: usize,
 }
 
+/// The robot clock relative to the station's monotonic clock.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RobotClock {
+    /// Robot time minus station time, nanoseconds.
+    pub offset_ns: i64,
+    /// How far the true offset may be from `offset_ns`.
+    pub uncertainty: Duration,
+}
+
+impl RobotClock {
+    /// The robot time, in nanoseconds, at station time `station_time`, at the earliest it could be. An
+    /// expiry set from it has passed on the robot by the time `station_time` has passed at the station.
+    pub fn earliest_robot_time_ns(&self, station_time: Duration) -> u64 {
+        let station_ns = i128::try_from(station_time.as_nanos()).unwrap_or(i128::MAX);
+        let uncertainty_ns = i128::try_from(self.uncertainty.as_nanos()).unwrap_or(i128::MAX);
+        let robot = station_ns
+            .saturating_add(i128::from(self.offset_ns))
+            .saturating_sub(uncertainty_ns);
+        u64::try_from(robot.max(0)).unwrap_or(u64::MAX)
+    }
+}
+
 /// A snapshot of the link's health.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HealthSnapshot {
@@ -113,6 +135,18 @@ impl LinkHealth {
         push_bounded(&mut self.clock_samples, (round_trip, offset), CLOCK_SAMPLES);
     }
 
+    /// The robot clock as seen from the station's: the offset from the fastest echo, whose error is at most
+    /// half its round trip. `None` before the first echo of this connection.
+    pub fn robot_clock(&self) -> Option<RobotClock> {
+        self.clock_samples
+            .iter()
+            .min_by_key(|(round_trip, _)| *round_trip)
+            .map(|(round_trip, offset)| RobotClock {
+                offset_ns: *offset,
+                uncertainty: *round_trip / 2,
+            })
+    }
+
     /// Forget sequences and clock samples: a new connection means a new agent session may number afresh.
     pub fn reconnected(&mut self) {
         self.sequences.clear();
@@ -146,11 +180,7 @@ impl LinkHealth {
                 .count() as f64
                 / RATE_WINDOW.as_secs_f64(),
             since_last_frame: self.last_frame.map(|frame| now.saturating_sub(frame)),
-            robot_clock_offset_ns: self
-                .clock_samples
-                .iter()
-                .min_by_key(|(round_trip, _)| *round_trip)
-                .map(|(_, offset)| *offset),
+            robot_clock_offset_ns: self.robot_clock().map(|clock| clock.offset_ns),
             frames_received: self.frames_received,
         }
     }

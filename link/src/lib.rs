@@ -32,7 +32,7 @@ pub use client::{ClientSettings, ControlState, LinkStatistics, StationLink};
 pub use counters::{DropCounters, DropCounts};
 pub use error::LinkError;
 pub use fingerprint::Fingerprint;
-pub use health::{HealthSnapshot, LinkHealth, LinkState, RoundTrip};
+pub use health::{HealthSnapshot, LinkHealth, LinkState, RobotClock, RoundTrip};
 pub use identity::{Identity, Role};
 pub use server::{AgentConnection, AgentListener};
 pub use transport::DEFAULT_PORT;

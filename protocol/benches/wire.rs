@@ -65,6 +65,7 @@ fn benchmarks(criterion: &mut Criterion) {
     let command = StationMessage::Command(CommandEnvelope {
         id: 17,
         command: Command::Arm,
+        expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
     });
     criterion.bench_function("wire/command_frame_round_trip", |bencher| {
         let mut decoder = FrameDecoder::<StationMessage>::new();

@@ -9,7 +9,7 @@ use crate::sensors::SensorFrame;
 
 /// Bumped whenever a message changes meaning. Paired with [`crate::schema_hash`], which catches changes of
 /// shape that nobody remembered to version.
-pub const PROTOCOL_VERSION: u32 = 1;
+pub const PROTOCOL_VERSION: u32 = 2;
 
 /// The first message on the command stream, in both directions.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -46,6 +46,14 @@ pub enum Command {
     UploadPolicy(CorrectionPolicy),
 }
 
+impl Command {
+    /// Whether the agent executes this command even after its expiry. Only commands that take motion
+    /// away qualify: running them late can only leave the robot safer than the operator expected.
+    pub fn is_safe_when_late(&self) -> bool {
+        matches!(self, Command::EmergencyStop | Command::Disarm)
+    }
+}
+
 /// A command with the identifier its reply will carry. Identifiers strictly increase within a connection,
 /// so a replayed or reordered command is refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -54,6 +62,16 @@ pub struct CommandEnvelope {
     pub id: u64,
     /// The command.
     pub command: Command,
+    /// Robot time (the agent's clock, the `robot_time_ns` of its frames) after which the agent refuses the
+    /// command as expired, unless [`Command::is_safe_when_late`]. The station sets it to no later than the
+    /// moment it stops waiting for the reply, so a command it reported as timed out never runs afterwards,
+    /// however late QUIC delivers it. [`CommandEnvelope::NEVER_EXPIRES`] for stopping commands.
+    pub expires_at_robot_ns: u64,
+}
+
+impl CommandEnvelope {
+    /// The expiry of a command that must run whenever it arrives (an emergency stop).
+    pub const NEVER_EXPIRES: u64 = u64::MAX;
 }
 
 /// Why a command was refused.
@@ -74,6 +92,13 @@ pub enum NackReason {
     EmergencyStopLatched,
     /// The content is invalid (NaN, out of range, wrong shape), with the reason.
     Invalid(String),
+    /// The command arrived after its expiry; the station had already given up on it.
+    Expired {
+        /// The envelope's `expires_at_robot_ns`.
+        expires_at_robot_ns: u64,
+        /// The agent's robot time when it arrived.
+        robot_time_ns: u64,
+    },
 }
 
 /// The answer to one command.

@@ -63,28 +63,33 @@ fn tampered_packets_change_nothing() {
     assert_eq!((body.non_finite, body.out_of_limits), (0, 0), "{body:?}");
 }
 
-/// A command the station gave up on must not run later. Today it does: QUIC retransmits the stream data
-/// once the path is clean, and `CommandEnvelope` carries no expiry, so the agent arms about 0.1 s after
-/// the station reported a timeout to the operator. Reported to the link/agent owner; un-ignore once
-/// commands expire (or a timed-out command is cancelled on the agent).
+/// A command the station gave up on must not run later. QUIC retransmits the stream data once the path is
+/// clean, so this holds only because the envelope expires on the robot clock no later than the station's
+/// timeout, and the agent refuses it as `Expired` when it finally arrives.
 #[test]
-#[ignore = "known bug: timed-out commands execute late (no command expiry); see docs/reliability.md"]
 fn an_abandoned_command_is_never_executed_later() {
     let rig = Rig::start(Faults::none(), 55, Duration::from_millis(500));
     assert_eq!(
         rig.station.wait_for_handshake(Duration::from_secs(5)),
         ControlState::Allowed
     );
-    rig.proxy.set_outage(true);
-    assert!(rig.station.command(Command::Arm).is_err());
-    rig.proxy.set_outage(false);
-    let late = time_until(Duration::from_secs(2), || {
-        rig.agent.state().arm == ArmState::Armed
+    // The expiry needs the robot clock, which the first heartbeat echo gives.
+    let clock = time_until(Duration::from_secs(2), || {
+        rig.station.statistics().health.robot_clock_offset_ns.is_some()
     });
-    assert_eq!(
-        late, None,
-        "the abandoned Arm was executed {late:?} after the path recovered"
-    );
+    assert!(clock.is_some(), "no heartbeat echo");
+    rig.proxy.set_outage(true);
+    let reply = rig.station.command(Command::Arm);
+    assert!(matches!(reply, Err(link::LinkError::Timeout { .. })), "{reply:?}");
+    rig.proxy.set_outage(false);
+    // QUIC does deliver the abandoned Arm once the path is clean; the agent must refuse it.
+    let refused = time_until(Duration::from_secs(5), || {
+        rig.agent.statistics().executor.expired_commands == 1
+    });
+    assert!(refused.is_some(), "the abandoned Arm never reached the agent");
+    assert_eq!(rig.agent.state().arm, ArmState::Disarmed);
+    // And the link is still usable for a fresh command.
+    assert!(matches!(rig.station.command(Command::Arm), Ok(Reply::Ack { .. })));
 }
 
 #[test]
@@ -127,7 +132,13 @@ fn replayed_packets_and_identifiers_are_rejected() {
         executor.handle_message(now, StationMessage::Hello(station_hello())),
         AgentMessage::Hello(_)
     ));
-    let envelope = |id, command| StationMessage::Command(CommandEnvelope { id, command });
+    let envelope = |id, command| {
+        StationMessage::Command(CommandEnvelope {
+            id,
+            command,
+            expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
+        })
+    };
     let reply = executor.handle_message(now, envelope(5, Command::Arm));
     assert_eq!(reply, AgentMessage::Reply(Reply::Ack { id: 5 }));
     let reply = executor.handle_message(now, envelope(6, Command::Disarm));

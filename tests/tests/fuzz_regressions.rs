@@ -57,10 +57,12 @@ fn station_messages() -> Vec<StationMessage> {
         StationMessage::Command(CommandEnvelope {
             id: 1,
             command: Command::Arm,
+            expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
         }),
         StationMessage::Command(CommandEnvelope {
             id: 2,
             command: Command::SetWalkProgram(WalkProgram::Stand),
+            expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
         }),
     ]
 }

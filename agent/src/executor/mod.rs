@@ -80,6 +80,8 @@ pub struct ExecutorCounters {
     pub rejected_corrections: u64,
     /// Actuations rejected by the limiter (the previous one was held).
     pub rejected_actuations: u64,
+    /// Commands that arrived after their expiry and were refused.
+    pub expired_commands: u64,
 }
 
 /// The executor. See the module documentation.
@@ -203,7 +205,11 @@ impl Executor {
         let verdict = self
             .session
             .admit(id)
+            .and_then(|()| refuse_if_expired(now, &envelope))
             .and_then(|()| self.execute(now, envelope.command));
+        if matches!(verdict, Err(NackReason::Expired { .. })) {
+            self.counters.expired_commands += 1;
+        }
         match verdict {
             Ok(()) => Reply::Ack { id },
             Err(reason) => Reply::Nack { id, reason },
@@ -567,6 +573,19 @@ fn add(a: HipCorrection, b: HipCorrection) -> HipCorrection {
         right_roll: a.right_roll + b.right_roll,
         right_pitch: a.right_pitch + b.right_pitch,
     }
+}
+
+/// A command that arrives after its expiry was already reported to the operator as timed out; running it
+/// now would surprise them (an `Arm` seconds after "no answer"). Stopping commands run regardless.
+fn refuse_if_expired(now: Duration, envelope: &CommandEnvelope) -> Result<(), NackReason> {
+    let robot_time_ns = duration_ns(now);
+    if robot_time_ns > envelope.expires_at_robot_ns && !envelope.command.is_safe_when_late() {
+        return Err(NackReason::Expired {
+            expires_at_robot_ns: envelope.expires_at_robot_ns,
+            robot_time_ns,
+        });
+    }
+    Ok(())
 }
 
 fn duration_ns(time: Duration) -> u64 {

@@ -41,9 +41,17 @@ impl Rig {
     }
 
     fn command(&mut self, command: Command) -> Reply {
+        self.command_expiring(command, CommandEnvelope::NEVER_EXPIRES)
+    }
+
+    fn command_expiring(&mut self, command: Command, expires_at_robot_ns: u64) -> Reply {
         let id = self.next_id;
         self.next_id += 1;
-        let message = StationMessage::Command(CommandEnvelope { id, command });
+        let message = StationMessage::Command(CommandEnvelope {
+            id,
+            command,
+            expires_at_robot_ns,
+        });
         match self.executor.handle_message(self.now, message) {
             AgentMessage::Reply(reply) => reply,
             other => panic!("unexpected {other:?}"),
@@ -116,6 +124,7 @@ fn nothing_is_accepted_before_the_handshake() {
         StationMessage::Command(CommandEnvelope {
             id: 1,
             command: Command::Arm,
+            expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
         }),
     );
     assert_eq!(
@@ -209,6 +218,39 @@ fn replayed_identifiers_are_refused_and_change_nothing() {
     ));
     rig.run(CYCLE, true, true);
     assert_eq!(rig.state().arm, ArmState::Armed);
+}
+
+#[test]
+fn a_late_command_is_refused_but_a_late_stop_still_runs() {
+    let mut rig = Rig::new();
+    rig.run(Duration::from_millis(600), true, true);
+    let now_ns = rig.now.as_nanos() as u64;
+    assert!(acked(rig.command_expiring(Command::Arm, now_ns)));
+    assert!(acked(rig.command(Command::Disarm)));
+    let late = rig.command_expiring(Command::Arm, now_ns - 1);
+    assert!(
+        matches!(
+            late,
+            Reply::Nack {
+                reason: NackReason::Expired {
+                    expires_at_robot_ns,
+                    robot_time_ns,
+                },
+                ..
+            } if expires_at_robot_ns == now_ns - 1 && robot_time_ns == now_ns
+        ),
+        "{late:?}"
+    );
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().arm, ArmState::Disarmed);
+    assert_eq!(rig.executor.counters().expired_commands, 1);
+    // Stopping can only make the robot safer, so it runs however late it arrives.
+    assert!(acked(rig.command_expiring(Command::EmergencyStop, 0)));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().arm, ArmState::EmergencyStopped);
+    assert!(acked(rig.command_expiring(Command::Disarm, 0)));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().arm, ArmState::Disarmed);
 }
 
 #[test]

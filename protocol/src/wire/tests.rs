@@ -103,7 +103,11 @@ fn station_message() -> impl Strategy<Value = StationMessage> {
                 4 => Command::SetWalkProgram(WalkProgram::Sit),
                 _ => Command::SetWalkProgram(WalkProgram::Stand),
             };
-            StationMessage::Command(CommandEnvelope { id, command })
+            StationMessage::Command(CommandEnvelope {
+                id,
+                command,
+                expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
+            })
         }),
     ]
 }

@@ -136,9 +136,13 @@ impl Lockstep {
         self.replies.clear();
         // Cloned, not drained: the commands stay in the output for the log.
         for command in self.output.commands.iter().cloned() {
+            // Delivered at once, so any expiry after now would do; a link-like one second keeps the
+            // envelope meaningful in the log.
+            let expires = self.now + Duration::from_secs(1);
             let envelope = CommandEnvelope {
                 id: self.next_command_id,
                 command,
+                expires_at_robot_ns: u64::try_from(expires.as_nanos()).unwrap_or(u64::MAX),
             };
             self.next_command_id += 1;
             match self
