@@ -11,9 +11,8 @@ seconds="${FUZZ_SECONDS:-20}"
 targets=(lola_sensor lola_actuator wire_decode wire_stream calibration_file mcap_read)
 # Targets with a known, reported, not yet fixed crash (regression test ignored in
 # tests/tests/fuzz_regressions.rs). Their corpus replay must pass; their fuzzing run is reported but does
-# not fail the script unless FUZZ_STRICT=1. Remove a target from here once its bug is fixed.
-#   mcap_read: a damaged chunk size aborts the logs reader on a huge allocation (docs/reliability.md).
-known_crashing=(mcap_read)
+# not fail the script unless FUZZ_STRICT=1. Remove a target from here once its bug is fixed. None today.
+known_crashing=()
 export RUSTC_BOOTSTRAP=1
 known_failures=()
 

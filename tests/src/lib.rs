@@ -3,6 +3,7 @@
 //! than one crate or a real process.
 
 pub mod fault_proxy;
+pub mod tmux;
 
 use std::path::PathBuf;
 

@@ -345,11 +345,16 @@ fn read_damaged_mcap(input: &Path) {
     let _ = std::fs::remove_dir_all(&scratch);
 }
 
-/// Replays one regression input in a child process and returns whether the child exited cleanly.
+/// Replays the regression inputs in a child process whose address space is capped at 2 GiB (`ulimit -v`),
+/// so an input that makes the reader ask for gigabytes aborts the child and fails the test, instead of
+/// passing on a machine with memory to spare.
 fn replay_in_child(test_name: &str) -> std::process::Output {
     let executable = std::env::current_exe().expect("test executable");
-    std::process::Command::new(executable)
-        .args([test_name, "--exact", "--ignored", "--nocapture"])
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 2097152 && exec \"$0\" \"$1\" --exact --ignored --nocapture")
+        .arg(executable)
+        .arg(test_name)
         .env(CHILD_VARIABLE, "1")
         .output()
         .expect("child runs")
@@ -357,27 +362,42 @@ fn replay_in_child(test_name: &str) -> std::process::Output {
 
 #[test]
 #[ignore = "run as a child process by the regression test below"]
-fn child_reads_huge_chunk_allocation() {
+fn child_reads_every_damaged_mcap_regression() {
     if std::env::var_os(CHILD_VARIABLE).is_none() {
         return;
     }
-    read_damaged_mcap(&regression_input("mcap_read", "huge_chunk_allocation"));
+    let directory = regression_input("mcap_read", "");
+    let mut inputs: Vec<PathBuf> = std::fs::read_dir(&directory)
+        .expect("fuzz/regressions/mcap_read")
+        .map(|entry| entry.expect("entry").path())
+        .collect();
+    inputs.sort();
+    for input in inputs {
+        eprintln!("reading {}", input.display());
+        read_damaged_mcap(&input);
+    }
 }
 
-/// Found by `mcap_read` within seconds: a chunk header whose uncompressed size is about 2^62 bytes makes
-/// `logs::info` (through the scan in logs/src/reader/scan.rs and mcap 0.26's linear reader, which calls
-/// `reserve_exact` with that size) abort the whole process on a failed allocation. A station that opens a
-/// damaged log must get an error instead.
+/// Every input the `mcap_read` fuzz target has found, each kept under fuzz/regressions/mcap_read/:
+/// - `huge_chunk_allocation`: a chunk header whose uncompressed size is about 2^62 bytes, which mcap 0.26's
+///   linear reader passed to `reserve_exact`;
+/// - `metadata_name_length`: a metadata record whose name claims 3.4 GB inside a small record (binrw reserves
+///   a string's declared length before reading it);
+/// - `record_length_oom`: a record length of a few GB.
+///
+/// Each once aborted the process on a failed allocation. A station that opens a damaged log must get an
+/// error instead; `logs/src/reader/guard.rs` checks every length prefix first.
 #[test]
-fn a_damaged_chunk_size_does_not_abort_the_reader() {
-    let output = replay_in_child("child_reads_huge_chunk_allocation");
+fn damaged_lengths_do_not_abort_the_reader() {
+    let output = replay_in_child("child_reads_every_damaged_mcap_regression");
     assert!(
         output.status.success(),
-        "reading fuzz/regressions/mcap_read/huge_chunk_allocation ended with {:?}: {}",
+        "reading fuzz/regressions/mcap_read/ ended with {:?}: {}",
         output.status,
         String::from_utf8_lossy(&output.stderr)
             .lines()
-            .take(5)
+            .rev()
+            .take(8)
             .collect::<Vec<_>>()
             .join("\n")
     );

@@ -1,4 +1,4 @@
-//! The CI version of the soak: 15 s of the real-time loopback session (see `soak_support`). The one-hour
+//! The CI version of the soak: 2 minutes of the real-time loopback session (see `soak_support`). The one-hour
 //! run is `cargo run -p tests --release --example soak -- --seconds 3600`; docs/reliability.md has its
 //! figures. On 2 shared cores under load the body thread is simply not scheduled on time (60 missed cycles in
 //! 15 s with 0.4 ms of work per cycle, at load 8), so missed cycles are printed and only bounded loosely
@@ -11,15 +11,15 @@ use std::time::Duration;
 
 #[test]
 fn a_short_soak_has_no_panics_no_leak_and_keeps_the_cycle() {
-    let report = soak_support::run(Duration::from_secs(15)).expect("soak session");
+    let report = soak_support::run(Duration::from_secs(120)).expect("soak session");
     eprintln!("{report}");
     assert_eq!(report.panics, 0, "{report}");
     assert_eq!(report.failed_commands, 0, "{report}");
     assert_eq!(report.connections, 1, "the link dropped: {report}");
-    assert!(report.commands >= 10, "{report}");
+    assert!(report.commands >= 100, "{report}");
     assert!(report.rss_growth_percent() < 10.0, "{report}");
     assert!(report.missed_percent() < 25.0, "{report}");
-    // 15 s at 83 Hz, allowing for the shared machine.
-    assert!(report.frames_received > 15 * 60, "{report}");
+    // 120 s at 83 Hz, allowing for the shared machine.
+    assert!(report.frames_received > 120 * 60, "{report}");
     assert!(report.round_trip_p99 < Duration::from_millis(100), "{report}");
 }

@@ -69,7 +69,10 @@ pub fn check(path: &Path) -> Result<CheckReport, LogsError> {
         }
     }
     if finished {
-        match mcap::Summary::read(&bytes) {
+        let summary = super::guard::check_summary_section(&bytes)
+            .map_err(super::guard::invalid)
+            .and_then(|()| mcap::Summary::read(&bytes));
+        match summary {
             Ok(Some(summary)) => {
                 if let Some(stats) = &summary.stats {
                     if stats.message_count != log.messages.len() as u64 {

@@ -29,7 +29,9 @@ pub fn cut(input: &Path, window: Window, output: &Path) -> Result<CutReport, Log
     let messages = index.messages_between(start, end)?;
     // Channels and schemas come from the summary; ids are kept as they were.
     let bytes = std::fs::read(input).map_err(|source| LogsError::io("read log", input, source))?;
-    let summary = mcap::Summary::read(&bytes)
+    let summary = super::guard::check_summary_section(&bytes)
+        .map_err(super::guard::invalid)
+        .and_then(|()| mcap::Summary::read(&bytes))
         .map_err(|source| LogsError::mcap("read summary", input, source))?
         .ok_or_else(|| LogsError::Unfinished {
             path: input.to_path_buf(),

@@ -11,6 +11,7 @@ use mcap::sans_io::{
 };
 use mcap::{McapError, Summary};
 
+use super::guard::{FOOTER_AND_MAGIC, check_fields, check_records, footer_of, invalid, summary_range};
 use crate::error::LogsError;
 
 /// One message as stored, before its channel is looked up.
@@ -73,6 +74,8 @@ impl LogFile {
     pub(crate) fn message_indexes(&mut self, index: &ChunkIndex) -> Result<Vec<MessageIndex>, LogsError> {
         let start = index.chunk_start_offset + index.chunk_length;
         let buffer = self.read_range(start, index.message_index_length)?;
+        check_records(&buffer)
+            .map_err(|reason| LogsError::mcap("read message index", &self.path, invalid(reason)))?;
         let mut indexes = Vec::new();
         for record in mcap::read::LinearReader::sans_magic(&buffer) {
             match record {
@@ -91,6 +94,7 @@ impl LogFile {
             .iter()
             .filter_map(|index| {
                 let buffer = self.read_range(index.offset, index.length).ok()?;
+                check_records(&buffer).ok()?;
                 match mcap::read::LinearReader::sans_magic(&buffer).next()? {
                     Ok(Record::Metadata(metadata)) => Some(metadata),
                     _ => None,
@@ -113,6 +117,7 @@ impl LogFile {
 
 /// The summary of a file, `Ok(None)` if it has none.
 pub(crate) fn read_summary(file: &mut File, bytes: u64) -> Result<Option<Summary>, McapError> {
+    check_summary_of(file, bytes)?;
     let mut reader = SummaryReader::new_with_options(SummaryReaderOptions::default().with_file_size(bytes));
     while let Some(event) = reader.next_event() {
         match event? {
@@ -127,6 +132,28 @@ pub(crate) fn read_summary(file: &mut File, bytes: u64) -> Result<Option<Summary
         }
     }
     Ok(reader.finish())
+}
+
+/// Walk the summary section with [`check_records`] before `mcap` parses it.
+fn check_summary_of(file: &mut File, bytes: u64) -> Result<(), McapError> {
+    let Some(tail_start) = bytes.checked_sub(FOOTER_AND_MAGIC) else {
+        return Ok(());
+    };
+    let mut tail = vec![0_u8; usize::try_from(FOOTER_AND_MAGIC).unwrap_or(0)];
+    file.seek(SeekFrom::Start(tail_start))?;
+    file.read_exact(&mut tail)?;
+    let Some((start, end)) = summary_range(bytes, footer_of(&tail)) else {
+        return Ok(());
+    };
+    let length =
+        usize::try_from(end - start).map_err(|_| invalid(format!("summary of {} bytes", end - start)))?;
+    let mut summary = vec![0_u8; length];
+    file.seek(SeekFrom::Start(start))?;
+    file.read_exact(&mut summary)?;
+    check_records(&summary).map_err(|reason| invalid(format!("summary section: {reason}")))?;
+    // The summary reader expects the file as it was handed over.
+    file.seek(SeekFrom::Start(0))?;
+    Ok(())
 }
 
 /// Whether `path` is a finished MCAP file (end magic and a readable summary).
@@ -183,6 +210,7 @@ pub(crate) fn chunk_contents(record: &[u8]) -> Result<Vec<Record<'static>>, Mcap
                 remaining = &remaining[length..];
             }
             LinearReadEvent::Record { data, opcode } => {
+                check_fields(opcode, data).map_err(invalid)?;
                 records.push(mcap::parse_record(opcode, data)?.into_owned());
             }
         }

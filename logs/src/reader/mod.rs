@@ -7,6 +7,7 @@ mod check;
 mod cut;
 mod export;
 mod file;
+mod guard;
 mod index;
 mod info;
 mod recover;

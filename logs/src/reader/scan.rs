@@ -9,6 +9,7 @@ use mcap::records::{Channel, MessageHeader, Metadata, Record, SchemaHeader};
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use super::file::{RawRecord, chunk_contents};
+use super::guard::check_fields;
 
 /// A schema as stored.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -118,6 +119,7 @@ enum Continue {
 }
 
 fn take_record(log: &mut ScannedLog, opcode: u8, data: &[u8]) -> Result<Continue, String> {
+    check_fields(opcode, data)?;
     let record = mcap::parse_record(opcode, data).map_err(|error| error.to_string())?;
     match record {
         Record::Schema { header, data } => add_schema(log, header, &data),
