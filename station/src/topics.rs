@@ -76,6 +76,146 @@ pub struct StepOutputRecord {
     pub terrain: Option<control::station::TerrainEstimate>,
 }
 
+/// The link's health as the operator saw it, recorded once a second in live sessions (`/link/statistics`),
+/// so a review shows the round trip and loss of the moment, and a slow decision can be traced to the link.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct LinkStatisticsRecord {
+    /// `up`, `lost` or `waiting` (no frame or echo yet).
+    pub state: LinkStateLabel,
+    /// Whether a QUIC connection is open.
+    pub connected: bool,
+    /// Why control is refused (a version or schema mismatch), if it is.
+    pub telemetry_only_reason: Option<String>,
+    /// Heartbeat round trip: smallest, median and 99th percentile, ms, over the recent window.
+    pub round_trip_ms: Option<RoundTripRecord>,
+    /// Sensor frames missing from the recent sequence range, percent.
+    pub frame_loss_percent: f64,
+    /// Heartbeats without an echo, percent.
+    pub heartbeat_loss_percent: f64,
+    /// Sensor frames received per second, recent window.
+    pub frame_rate_hz: f64,
+    /// Time since the last sensor frame, ms.
+    pub since_last_frame_ms: Option<f64>,
+    /// Robot clock minus station clock, ns, from the fastest echo.
+    pub robot_clock_offset_ns: Option<i64>,
+    /// Sensor frames received since the start.
+    pub frames_received: u64,
+    /// Connections made since the start (1 means the link never dropped).
+    pub connections: u64,
+    /// Inputs the link dropped (garbage, truncated, oversized, wrong version, replayed, unauthenticated,
+    /// refused control), summed since the start.
+    pub dropped_inputs: u64,
+    /// The last connection error, for the operator.
+    pub last_error: Option<String>,
+}
+
+/// The gamepad as one control step saw it (`/pad/samples`): raw and calibrated stick values, the buttons,
+/// and the demonstration correction it produced.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct PadSampleRecord {
+    /// The step's time on the station clock, ns.
+    pub time_ns: u64,
+    /// When the pad thread last updated the sample, station clock, ns.
+    pub sample_time_ns: u64,
+    /// A pad is connected.
+    pub connected: bool,
+    /// The connected pad has a calibration.
+    pub calibrated: bool,
+    /// The deadman button is held.
+    pub deadman_held: bool,
+    /// The pad's emergency stop is latched.
+    pub emergency_stop: bool,
+    /// Stick values as the driver reported them.
+    pub raw: StickValues,
+    /// Stick values after calibration, −1..1.
+    pub calibrated_tilt: StickValues,
+    /// The demonstration correction sent this step, if any.
+    pub correction: Option<HipCorrection>,
+}
+
+/// The four correction axes of a pad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct StickValues {
+    /// Left stick sideways (left hip roll).
+    pub left_roll: f32,
+    /// Left stick forward/back (left hip pitch).
+    pub left_pitch: f32,
+    /// Right stick sideways (right hip roll).
+    pub right_roll: f32,
+    /// Right stick forward/back (right hip pitch).
+    pub right_pitch: f32,
+}
+
+impl StickValues {
+    /// The values of both handles.
+    pub fn of(handles: &control::demonstrator::HandleTilts) -> StickValues {
+        StickValues {
+            left_roll: handles.left.roll,
+            left_pitch: handles.left.pitch,
+            right_roll: handles.right.roll,
+            right_pitch: handles.right.pitch,
+        }
+    }
+}
+
+/// The link state, as recorded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+#[allow(missing_docs)]
+pub enum LinkStateLabel {
+    Up,
+    Lost,
+    Waiting,
+}
+
+/// Round-trip figures, ms.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct RoundTripRecord {
+    /// Smallest.
+    pub minimum: f64,
+    /// Median.
+    pub median: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// Echoes summarised.
+    pub samples: usize,
+}
+
+impl LinkStatisticsRecord {
+    /// The record of one statistics snapshot.
+    pub fn from_statistics(statistics: &link::LinkStatistics) -> LinkStatisticsRecord {
+        let health = &statistics.health;
+        let milliseconds = |duration: std::time::Duration| duration.as_secs_f64() * 1e3;
+        LinkStatisticsRecord {
+            state: match health.state {
+                link::LinkState::Up => LinkStateLabel::Up,
+                link::LinkState::Lost => LinkStateLabel::Lost,
+                link::LinkState::Waiting => LinkStateLabel::Waiting,
+            },
+            connected: statistics.connected,
+            telemetry_only_reason: match &statistics.control {
+                link::ControlState::TelemetryOnly(reason) => Some(reason.clone()),
+                _ => None,
+            },
+            round_trip_ms: health.round_trip.map(|trip| RoundTripRecord {
+                minimum: milliseconds(trip.minimum),
+                median: milliseconds(trip.median),
+                p99: milliseconds(trip.p99),
+                samples: trip.samples,
+            }),
+            frame_loss_percent: health.frame_loss_percent,
+            heartbeat_loss_percent: health.heartbeat_loss_percent,
+            frame_rate_hz: health.frame_rate_hz,
+            since_last_frame_ms: health.since_last_frame.map(milliseconds),
+            robot_clock_offset_ns: health.robot_clock_offset_ns,
+            frames_received: health.frames_received,
+            connections: statistics.connections,
+            dropped_inputs: statistics.drops.total(),
+            last_error: statistics.last_error.clone(),
+        }
+    }
+}
+
 impl StepOutputRecord {
     /// The record of the core's `output` for the step at `time_ns`: what every mode logs and what replay
     /// recomputes and compares.
@@ -121,6 +261,10 @@ pub struct Topics {
     pub agent_events: Topic<AgentEvent>,
     /// The station core's configuration, once at the start.
     pub config: Topic<control::station::StationConfig>,
+    /// Link health, once a second in live sessions.
+    pub link: Topic<LinkStatisticsRecord>,
+    /// Gamepad samples in live sessions.
+    pub pad: Topic<PadSampleRecord>,
 }
 
 impl Default for Topics {
@@ -133,6 +277,8 @@ impl Default for Topics {
             replies: Topic::new("/agent/replies"),
             agent_events: Topic::new("/agent/events"),
             config: Topic::new("/station/config"),
+            link: Topic::new("/link/statistics"),
+            pad: Topic::new("/pad/samples"),
         }
     }
 }

@@ -5,7 +5,8 @@
 pub mod fault_proxy;
 pub mod tmux;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 /// The path of a workspace binary (`station`, `agent`, `sim`) built into the same target directory as the
 /// running test. `./x test` builds them before the tests run; a missing binary is reported with the
@@ -25,5 +26,27 @@ pub fn binary(name: &str) -> Result<PathBuf, String> {
             "{} not found: run `cargo build --workspace --bins` first",
             path.display()
         ))
+    }
+}
+
+/// Read `files` with the second implementation: Python's `mcap` package and `jsonschema`, through
+/// `tests/python/check_mcap.py`, which decodes every message and validates it against its channel's schema.
+/// Returns whether it passed and everything it printed.
+pub fn python_mcap_check(files: &[&Path]) -> (bool, String) {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("python/check_mcap.py");
+    let output = Command::new("python3").arg(&script).args(files).output();
+    match output {
+        Ok(output) => (
+            output.status.success(),
+            format!(
+                "{}{}",
+                String::from_utf8_lossy(&output.stdout),
+                String::from_utf8_lossy(&output.stderr)
+            ),
+        ),
+        Err(error) => (
+            false,
+            format!("python3 must be installed (./x test installs ci/requirements.txt): {error}"),
+        ),
     }
 }

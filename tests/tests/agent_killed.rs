@@ -2,7 +2,7 @@
 //! binary (stand-in body) on 127.0.0.1, the `station` binary in tmux connected to it with `--robot` and
 //! recording with `--record`. After SIGKILL the UI must show "LINK LOST" within about a second, the
 //! recording must go on (messages keep arriving after the kill), and quitting must leave a finished,
-//! readable file.
+//! readable file, whose `/link/statistics` shows the link up with a round trip, then lost.
 
 use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
@@ -178,4 +178,40 @@ fn killing_the_agent_shows_link_lost_and_the_recording_goes_on() {
         "station inputs were recorded for only {:.2} s after the kill",
         span as f64 / 1e9
     );
+
+    // The link's health was recorded once a second: up with a round trip before the kill, lost after it.
+    let link_records: Vec<serde_json::Value> = index
+        .topic_between("/link/statistics", 0, index.end_unix_ns() + 1)
+        .unwrap_or_default()
+        .iter()
+        .map(|message| {
+            message
+                .decode::<serde_json::Value>()
+                .expect("link statistics json")
+        })
+        .collect();
+    let states: Vec<&str> = link_records
+        .iter()
+        .filter_map(|record| record["state"].as_str())
+        .collect();
+    assert!(
+        states.contains(&"up") && states.last() == Some(&"lost"),
+        "{states:?}"
+    );
+    assert!(
+        link_records
+            .iter()
+            .any(|record| record["round_trip_ms"]["p99"].as_f64().is_some()),
+        "no round trip recorded: {link_records:?}"
+    );
+    // No pad on a test machine: the pad topic still says so about once a second.
+    let pad_records = index
+        .topic_between("/pad/samples", 0, index.end_unix_ns() + 1)
+        .unwrap_or_default();
+    assert!(!pad_records.is_empty(), "no /pad/samples recorded");
+    let first: serde_json::Value = pad_records[0].decode().expect("pad sample json");
+    assert_eq!(first["connected"], serde_json::Value::Bool(false), "{first}");
+    // And a second implementation reads it and validates every message against its schema.
+    let (ok, text) = tests::python_mcap_check(&[&recording]);
+    assert!(ok, "{text}");
 }

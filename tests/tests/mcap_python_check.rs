@@ -65,21 +65,6 @@ fn record_session(recorder: &Recorder, advance: &dyn Fn()) {
     recorder.try_log(LogLevel::Info, "operator", "session end");
 }
 
-fn run_checker(files: &[&Path]) -> (bool, String) {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("python/check_mcap.py");
-    let output = Command::new("python3")
-        .arg(&script)
-        .args(files)
-        .output()
-        .expect("python3 must be installed (./x test installs ci/requirements.txt)");
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    (output.status.success(), text)
-}
-
 #[test]
 fn python_mcap_reads_every_mode_and_validates_every_message() {
     let directory = TempDir(std::env::temp_dir().join(format!("mcap-python-{}", std::process::id())));
@@ -145,7 +130,7 @@ fn python_mcap_reads_every_mode_and_validates_every_message() {
     )
     .expect("cut");
 
-    let (ok, text) = run_checker(&[&live, &lockstep, &recovered, &cut]);
+    let (ok, text) = tests::python_mcap_check(&[&live, &lockstep, &recovered, &cut]);
     assert!(ok, "{text}");
     assert_eq!(text.matches("ok ").count(), 4, "{text}");
 
@@ -163,7 +148,7 @@ fn python_mcap_reads_every_mode_and_validates_every_message() {
     bad.imu.gyroscope.x = f32::NAN;
     recorder.try_record(&Topic::<SensorFrame>::new("/robot/sensors"), &bad);
     recorder.finish().expect("finish broken");
-    let (ok, text) = run_checker(&[&broken]);
+    let (ok, text) = tests::python_mcap_check(&[&broken]);
     assert!(!ok, "a schema violation must fail the check: {text}");
     assert!(text.contains("fails schema SensorFrame"), "{text}");
 }

@@ -12,6 +12,9 @@ pub struct PadSample {
     pub time: Duration,
     /// Handle tilts after calibration, −1..1 (roll positive right, pitch positive forward).
     pub handles: HandleTilts,
+    /// The same axes as the driver reported them, before calibration (what the calibration wizard
+    /// measures, and what the log keeps beside the calibrated values). Only finite values are kept.
+    pub raw: HandleTilts,
     /// The deadman button is held.
     pub deadman_held: bool,
     /// The emergency stop button has been pressed (latched until the operator resets it).

@@ -34,6 +34,7 @@ impl PadSource for ScriptedPad {
         PadSample {
             time: now,
             handles: self.handles,
+            raw: self.handles,
             deadman_held: true,
             emergency_stop: false,
             connected: true,
@@ -44,9 +45,10 @@ impl PadSource for ScriptedPad {
     fn describe(&self) -> String {
         let config = self.demonstrator.config();
         format!(
-            "scripted demonstrator (delay {} ms, gain {}, seed {})",
+            "scripted demonstrator (delay {} ms, roll gain {}, pitch gain {}, seed {})",
             config.reaction_delay.as_millis(),
-            config.gain,
+            config.roll_gain,
+            config.pitch_gain,
             config.seed
         )
     }

@@ -67,6 +67,7 @@ pub struct PadState {
     calibrations: PadCalibrations,
     connected: Vec<ConnectedPad>,
     handles: HandleTilts,
+    raw: HandleTilts,
     deadman_held: bool,
     emergency_stop: bool,
     updated: Duration,
@@ -81,6 +82,7 @@ impl PadState {
             calibrations,
             connected: Vec::new(),
             handles: HandleTilts::default(),
+            raw: HandleTilts::default(),
             deadman_held: false,
             emergency_stop: false,
             updated: Duration::ZERO,
@@ -148,6 +150,7 @@ impl PadState {
         if self.active().map(|pad| pad.pad) != previous {
             // A different pad (or none) is now in charge: nothing it did before counts.
             self.handles = HandleTilts::default();
+            self.raw = HandleTilts::default();
             self.deadman_held = false;
         }
     }
@@ -163,6 +166,15 @@ impl PadState {
     }
 
     fn axis(&mut self, now: Duration, axis: StickAxis, value: f32) {
+        if value.is_finite() {
+            let raw = match axis {
+                StickAxis::LeftRoll => &mut self.raw.left.roll,
+                StickAxis::LeftPitch => &mut self.raw.left.pitch,
+                StickAxis::RightRoll => &mut self.raw.right.roll,
+                StickAxis::RightPitch => &mut self.raw.right.pitch,
+            };
+            *raw = value;
+        }
         if self.settling(now) {
             self.problems.settling += 1;
             return;
@@ -218,6 +230,7 @@ impl PadState {
             } else {
                 HandleTilts::default()
             },
+            raw: self.raw,
             deadman_held: connected && self.deadman_held,
             emergency_stop: self.emergency_stop,
             connected,

@@ -13,6 +13,7 @@ use link::BlockingStationLink;
 use link::ControlState;
 use protocol::{Command, Reply, SensorFrame, StationDatagram};
 
+use super::live_pad::LivePad;
 use super::snapshot_update::{apply_link, apply_step, push_event};
 use agent::body::sim::{SimHandle, SimRequest};
 use sim::Course;
@@ -30,6 +31,9 @@ pub const LIVE_PUSH_NEWTON_SECONDS: [f64; 3] = [0.0, 1.0, 0.0];
 
 /// The control loop's period: one LoLA cycle.
 pub const LOOP_PERIOD: Duration = Duration::from_millis(12);
+
+/// How often the link's health goes to the recording (`/link/statistics`).
+pub const LINK_RECORD_PERIOD: Duration = Duration::from_secs(1);
 
 /// A command and what became of it, for the event log and the recorder.
 pub type CommandOutcome = (Command, Result<Reply, String>);
@@ -91,10 +95,20 @@ impl LiveLoop {
         let (outcome_sender, outcomes) = std::sync::mpsc::channel();
         let (commands, sender_thread) = spawn_command_sender(Arc::clone(&self.link), outcome_sender)?;
         let started = Instant::now();
+        let (mut pad, notices) = LivePad::start(started);
+        let description = pad.describe();
+        self.snapshot.update(|snapshot| {
+            push_event(snapshot, Duration::ZERO, Severity::Info, description);
+            for notice in notices {
+                push_event(snapshot, Duration::ZERO, Severity::Warning, notice);
+            }
+        });
+        let mut next_pad_record = Duration::ZERO;
         let mut output = StepOutput::default();
         let mut last_sequence = None;
         let mut events = Vec::new();
         let mut next = Instant::now();
+        let mut next_link_record = Duration::ZERO;
         while !self.stop.load(Ordering::Relaxed) {
             let now = started.elapsed();
             let frame = self
@@ -105,17 +119,31 @@ impl LiveLoop {
                 last_sequence = Some(frame.sequence);
             }
             events.clear();
+            let pad_step = pad.step(now);
+            if pad_step.emergency_stop {
+                // Before any operator key of this step, as Space is.
+                events.push(OperatorEvent::EmergencyStop);
+                self.snapshot.update(|snapshot| {
+                    let text = "pad emergency stop: latched until disarm";
+                    push_event(snapshot, now, Severity::Critical, text);
+                });
+            }
             let actions: Vec<OperatorAction> = self.actions.try_iter().collect();
             for action in actions {
                 match operator_event(&action) {
-                    Some(event) => events.push(event),
-                    None => self.runtime_action(&action, now),
+                    Some(event) => {
+                        if event == OperatorEvent::Disarm {
+                            pad.reset_emergency_stop();
+                        }
+                        events.push(event);
+                    }
+                    None => self.runtime_action(&action, now, &mut pad),
                 }
             }
             let tick = Tick {
                 time: now,
                 sensors: frame.as_ref(),
-                demonstration: None,
+                demonstration: pad_step.demonstration,
                 events: &events,
             };
             self.station.step(&tick, &mut output);
@@ -123,9 +151,18 @@ impl LiveLoop {
             for (command, outcome) in outcomes.try_iter() {
                 self.report_outcome(&command, &outcome, now);
             }
-            self.publish(frame.as_ref(), &output, now);
+            self.publish(frame.as_ref(), &output, now, &pad);
             if let Some(recorder) = self.recorder.as_mut() {
                 recorder.record_step(frame.as_ref(), &tick, &output);
+                // Every step while a pad is connected; once a second otherwise, so the log shows none.
+                if pad_step.sample.connected || now >= next_pad_record {
+                    recorder.record_pad(now, &pad_step);
+                    next_pad_record = now + LINK_RECORD_PERIOD;
+                }
+                if now >= next_link_record {
+                    recorder.record_link(&self.link.statistics());
+                    next_link_record = now + LINK_RECORD_PERIOD;
+                }
             }
             next += LOOP_PERIOD;
             let pause = next.saturating_duration_since(Instant::now());
@@ -185,8 +222,20 @@ impl LiveLoop {
         }
     }
 
-    fn runtime_action(&mut self, action: &OperatorAction, now: Duration) {
+    fn runtime_action(&mut self, action: &OperatorAction, now: Duration, pad: &mut LivePad) {
         let text = match action {
+            OperatorAction::CalibrationStarted => {
+                pad.set_calibrating(true);
+                "pad calibration: corrections paused".to_owned()
+            }
+            OperatorAction::CalibrationCancelled => {
+                pad.set_calibrating(false);
+                "pad calibration cancelled; the old calibration stays".to_owned()
+            }
+            OperatorAction::CalibrationFinished(calibration) => match pad.save_calibration(calibration) {
+                Ok(text) => text,
+                Err(error) => format!("pad calibration not saved: {error}"),
+            },
             OperatorAction::ToggleRecording => match self.recorder.take() {
                 Some(recorder) => {
                     let path = recorder.finish();
@@ -232,8 +281,9 @@ impl LiveLoop {
             .update(|snapshot| push_event(snapshot, now, Severity::Info, text));
     }
 
-    fn publish(&self, frame: Option<&SensorFrame>, output: &StepOutput, now: Duration) {
+    fn publish(&self, frame: Option<&SensorFrame>, output: &StepOutput, now: Duration, pad: &LivePad) {
         let statistics = self.link.statistics();
+        let pad_status = pad.status();
         let recording = self.recorder.as_ref().map(super::record::LiveRecorder::status);
         let truth = self.simulator.as_ref().and_then(SimHandle::ground_truth);
         self.snapshot.update(|snapshot| {
@@ -258,6 +308,7 @@ impl LiveLoop {
                 });
             }
             snapshot.recording = recording.unwrap_or_default();
+            snapshot.pad = pad_status;
         });
     }
 }

@@ -6,6 +6,7 @@
 
 pub mod connect;
 pub mod live;
+pub mod live_pad;
 pub mod record;
 pub mod review;
 pub mod signals;

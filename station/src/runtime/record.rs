@@ -9,7 +9,9 @@ use logs::recorder::{MessageTime, RecorderOptions};
 use logs::{LogsError, MonotonicClock, PublishTimeMapper, Recorder, SessionInfo};
 use protocol::{Reply, SensorFrame};
 
-use crate::topics::{StepInputRecord, StepOutputRecord, Topics};
+use crate::topics::{
+    LinkStatisticsRecord, PadSampleRecord, StepInputRecord, StepOutputRecord, StickValues, Topics,
+};
 use crate::ui::snapshot::RecordingStatus;
 
 /// The live recorder.
@@ -91,6 +93,30 @@ impl LiveRecorder {
             let record = StepOutputRecord::from_output(time_ns, output);
             self.recorder.try_record(&self.topics.outputs, &record);
         }
+    }
+
+    /// Record the link's health (once a second is enough: its figures are windowed already).
+    pub fn record_link(&mut self, statistics: &link::LinkStatistics) {
+        let record = LinkStatisticsRecord::from_statistics(statistics);
+        self.recorder.try_record(&self.topics.link, &record);
+    }
+
+    /// Record the pad's part of the step at `now`.
+    pub fn record_pad(&mut self, now: std::time::Duration, step: &super::live_pad::PadStep) {
+        let nanoseconds = |time: std::time::Duration| u64::try_from(time.as_nanos()).unwrap_or(u64::MAX);
+        let sample = &step.sample;
+        let record = PadSampleRecord {
+            time_ns: nanoseconds(now),
+            sample_time_ns: nanoseconds(sample.time),
+            connected: sample.connected,
+            calibrated: sample.calibrated,
+            deadman_held: sample.deadman_held,
+            emergency_stop: sample.emergency_stop,
+            raw: StickValues::of(&sample.raw),
+            calibrated_tilt: StickValues::of(&sample.handles),
+            correction: step.demonstration,
+        };
+        self.recorder.try_record(&self.topics.pad, &record);
     }
 
     /// Record an ack or nack.

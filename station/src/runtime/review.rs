@@ -18,7 +18,9 @@ use logs::{LogIndex, LogLevel, LogsError, RecordedMessage};
 use protocol::{AgentEvent, GaitTag, Reply, SensorFrame};
 
 use super::snapshot_update::class_of;
-use crate::topics::{GroundTruthRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics};
+use crate::topics::{
+    GroundTruthRecord, LinkStatisticsRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics,
+};
 use crate::ui::events::{EVENT_LOG_CAPACITY, EventEntry, Severity};
 use crate::ui::review::{ReviewStatus, TimelineEvent, TimelineKind};
 use crate::ui::snapshot::{LinkState, RobotKind};
@@ -72,6 +74,18 @@ struct Overview {
     gaits: Vec<(Duration, GaitTag, GaitSelection)>,
     /// Every change of the simulator's terrain under the robot.
     truths: Vec<(Duration, TerrainClass)>,
+    /// The recorded link health.
+    links: Vec<RecordedLink>,
+}
+
+/// The link health recorded at one time.
+#[derive(Debug, Clone, Copy)]
+struct RecordedLink {
+    at: Duration,
+    /// Round-trip median and p99.
+    round_trip: Option<(Duration, Duration)>,
+    /// Frame loss, as a fraction.
+    loss: f32,
 }
 
 /// A log opened for review, with a play position and a snapshot at it.
@@ -268,6 +282,11 @@ impl ReviewPlayer {
             Some(_) => LinkState::Lost,
             None => LinkState::Connecting,
         };
+        if let Some(link) = until(&overview.links, position, |link| link.at).last() {
+            snapshot.link.round_trip_median = link.round_trip.map(|trip| trip.0);
+            snapshot.link.round_trip_p99 = link.round_trip.map(|trip| trip.1);
+            snapshot.link.loss_fraction = link.loss;
+        }
 
         let events = until(&overview.events, position, |entry| entry.at);
         snapshot.events = Default::default();
@@ -418,6 +437,14 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64) -> Result<Overview, LogsErro
                 mark_fall(&mut overview, at);
             }
             fallen = truth.fallen;
+        } else if topic == topics.link.name() {
+            let link: LinkStatisticsRecord = message.decode()?;
+            let round_trip = link.round_trip_ms.map(|trip| {
+                let duration = |ms: f64| Duration::from_secs_f64(ms.max(0.0) / 1e3);
+                (duration(trip.median), duration(trip.p99))
+            });
+            let loss = (link.frame_loss_percent / 100.0).clamp(0.0, 1.0) as f32;
+            overview.links.push(RecordedLink { at, round_trip, loss });
         } else if topic == topics.agent_events.name() {
             let event: AgentEvent = message.decode()?;
             if event == AgentEvent::Fall {
