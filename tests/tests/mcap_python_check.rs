@@ -3,8 +3,7 @@
 //! validated against its channel's JSON schema with `jsonschema` (`tests/python/check_mcap.py`). A file
 //! with a message that breaks its schema must fail the same check, so the checker is known to bite.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 use std::time::Duration;
 
 use logs::{
