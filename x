@@ -52,6 +52,8 @@ case "${1:-help}" in
     step cargo test --workspace --locked
     RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --locked
     step cargo bench --workspace --locked --no-run
+    # Replays every fuzz corpus and fuzzes each target briefly (installs cargo-fuzz on first use).
+    FUZZ_SECONDS="${FUZZ_SECONDS:-15}" step bash ci/fuzz.sh
     echo; echo "x test: all steps passed in $(( $(date +%s) - start )) s"
     ;;
   *)

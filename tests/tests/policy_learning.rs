@@ -74,7 +74,13 @@ fn shipped_policy_files_load() {
 
 #[test]
 fn a_policy_learned_from_the_scripted_demonstrator_corrects_like_it() {
-    let samples = demonstration(Demonstrator::new(DemonstratorConfig::default()).unwrap());
+    // Both axes answered (the default operator leaves roll alone), so all four joints have a law to learn.
+    let demonstrator = DemonstratorConfig {
+        roll_gain: 2.0,
+        pitch_gain: 2.0,
+        ..DemonstratorConfig::default()
+    };
+    let samples = demonstration(Demonstrator::new(demonstrator).unwrap());
     let config = LearningConfig {
         pairing: tilt_pairing(),
         ..LearningConfig::default()
@@ -94,8 +100,7 @@ fn a_policy_learned_from_the_scripted_demonstrator_corrects_like_it() {
 
     // Leaning forward and to the right by 0.08 rad: the demonstrator answered with positive hip pitch and
     // roll (turning the torso back upright) of about γ·gain·(0.08 − dead zone); the learned table must agree in sign and rough size.
-    let demonstrator = DemonstratorConfig::default();
-    let expected = GAMMA * demonstrator.gain * (0.08 - demonstrator.dead_zone);
+    let expected = GAMMA * demonstrator.pitch_gain * (0.08 - demonstrator.dead_zone);
     let mut smoother = ImuSmoother::default();
     let leaning = Imu {
         accelerometer: Vector3::new(GRAVITY * 0.08_f32.sin(), -GRAVITY * 0.08_f32.sin(), -GRAVITY),

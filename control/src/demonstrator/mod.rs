@@ -36,5 +36,8 @@ mod noise;
 #[cfg(test)]
 mod tests;
 
-pub use model::{Demonstrator, DemonstratorConfig, DemonstratorError, HandleTilt, HandleTilts};
+pub use model::{
+    Demonstrator, DemonstratorConfig, DemonstratorError, HandleTilt, HandleTilts, PERCEPTION_TIME_CONSTANT,
+    PITCH_GAIN,
+};
 pub use noise::NormalNoise;

@@ -12,6 +12,15 @@ use super::noise::NormalNoise;
 /// still 512 ms, above the longest sensible reaction delay.
 const HISTORY: usize = 512;
 
+/// The default pitch gain, handle units per radian: through γ = 0.1 a hip pitch of 0.5 rad per rad of
+/// torso pitch. Without delay 0.5–1.0 rad/rad prevents most push falls; with the 250 ms reaction delay
+/// 0.5 is the most that stays stable (0.75 and 1.0 oscillate and fall in every session), see
+/// docs/demonstration.md, "Step 1".
+pub const PITCH_GAIN: f32 = 5.0;
+
+/// The default perception time constant (docs/demonstration.md, "Step 2").
+pub const PERCEPTION_TIME_CONSTANT: Duration = Duration::from_millis(0);
+
 /// One virtual handle: roll (positive = rolled right) and pitch (positive = tilted forward), in −1..1.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct HandleTilt {
@@ -36,14 +45,19 @@ pub struct HandleTilts {
 pub struct DemonstratorConfig {
     /// How late the demonstrator sees the torso.
     pub reaction_delay: Duration,
-    /// Handle units per radian of tilt beyond the dead zone.
-    pub gain: f32,
+    /// Handle units per radian of sideways tilt (roll) beyond the dead zone.
+    pub roll_gain: f32,
+    /// Handle units per radian of forward/backward tilt (pitch) beyond the dead zone.
+    pub pitch_gain: f32,
     /// Tilts smaller than this (rad) get no answer.
     pub dead_zone: f32,
     /// Standard deviation of the hand's noise, handle units.
     pub noise: f32,
     /// Time constant of the hand's first-order lag.
     pub hand_time_constant: Duration,
+    /// Time constant of the first-order low-pass through which the demonstrator perceives the tilt: a person
+    /// watching a walking robot sees its lean, not each step's wobble (zero: sees every wobble).
+    pub perception_time_constant: Duration,
     /// Seed of the noise.
     pub seed: u64,
 }
@@ -52,10 +66,14 @@ impl Default for DemonstratorConfig {
     fn default() -> Self {
         DemonstratorConfig {
             reaction_delay: Duration::from_millis(250),
-            gain: 2.0,
+            // Step 1 of docs/demonstration.md: hip feedback on torso pitch prevents the push falls, feedback
+            // on roll (either sign) causes more of them, so a competent operator answers pitch only.
+            roll_gain: 0.0,
+            pitch_gain: PITCH_GAIN,
             dead_zone: 0.01,
             noise: 0.03,
             hand_time_constant: Duration::from_millis(80),
+            perception_time_constant: PERCEPTION_TIME_CONSTANT,
             seed: 1,
         }
     }
@@ -90,14 +108,23 @@ impl DemonstratorConfig {
                 "must be at most 2 s",
             );
         }
-        if !(self.gain.is_finite() && self.gain >= 0.0) {
-            return error("gain", self.gain.to_string(), "must be finite and not negative");
+        for (field, gain) in [("roll_gain", self.roll_gain), ("pitch_gain", self.pitch_gain)] {
+            if !(gain.is_finite() && gain >= 0.0) {
+                return error(field, gain.to_string(), "must be finite and not negative");
+            }
         }
         if !(self.dead_zone.is_finite() && self.dead_zone >= 0.0) {
             return error(
                 "dead_zone",
                 self.dead_zone.to_string(),
                 "must be finite and not negative",
+            );
+        }
+        if self.perception_time_constant > Duration::from_secs(5) {
+            return error(
+                "perception_time_constant",
+                format!("{:?}", self.perception_time_constant),
+                "must be at most 5 s",
             );
         }
         if !(self.noise.is_finite() && self.noise >= 0.0) {
@@ -122,6 +149,7 @@ pub struct Demonstrator {
     stored: usize,
     hand: HandleTilts,
     last_time: Option<Duration>,
+    perceived: Option<TorsoAngles>,
     noise: NormalNoise,
 }
 
@@ -136,6 +164,7 @@ impl Demonstrator {
             stored: 0,
             hand: HandleTilts::default(),
             last_time: None,
+            perceived: None,
             noise: NormalNoise::new(config.seed),
         })
     }
@@ -150,19 +179,17 @@ impl Demonstrator {
     /// Allocation-free.
     pub fn observe(&mut self, time: Duration, imu: &Imu) -> HandleTilts {
         let in_order = self.last_time.is_none_or(|last| time >= last);
-        if in_order && imu.angles.roll.is_finite() && imu.angles.pitch.is_finite() {
-            self.history[self.next] = Observation {
-                time,
-                angles: imu.angles,
-            };
-            self.next = (self.next + 1) % HISTORY;
-            self.stored = (self.stored + 1).min(HISTORY);
-        }
         let elapsed = match self.last_time {
             Some(last) if time > last => time - last,
             Some(_) => Duration::ZERO,
             None => Duration::ZERO,
         };
+        if in_order && imu.angles.roll.is_finite() && imu.angles.pitch.is_finite() {
+            let angles = self.perceive(imu.angles, elapsed);
+            self.history[self.next] = Observation { time, angles };
+            self.next = (self.next + 1) % HISTORY;
+            self.stored = (self.stored + 1).min(HISTORY);
+        }
         if in_order {
             self.last_time = Some(time);
         }
@@ -171,6 +198,24 @@ impl Demonstrator {
             None => HandleTilts::default(),
         };
         self.move_hand(aim, elapsed)
+    }
+
+    /// The perceived lean after seeing `angles`, `elapsed` after the previous reading (the first reading is
+    /// taken as it is).
+    fn perceive(&mut self, angles: TorsoAngles, elapsed: Duration) -> TorsoAngles {
+        let tau = self.config.perception_time_constant.as_secs_f32();
+        let perceived = match self.perceived {
+            Some(previous) if tau > 0.0 => {
+                let follow = 1.0 - (-elapsed.as_secs_f32() / tau).exp();
+                TorsoAngles {
+                    roll: previous.roll + (angles.roll - previous.roll) * follow,
+                    pitch: previous.pitch + (angles.pitch - previous.pitch) * follow,
+                }
+            }
+            _ => angles,
+        };
+        self.perceived = Some(perceived);
+        perceived
     }
 
     /// The newest observation no later than `time`; the oldest one kept if the history does not reach back
@@ -187,18 +232,18 @@ impl Demonstrator {
         if self.stored == HISTORY { oldest } else { None }
     }
 
-    fn respond(&self, tilt: f32) -> f32 {
+    fn respond(&self, tilt: f32, gain: f32) -> f32 {
         let beyond = tilt.abs() - self.config.dead_zone;
         if beyond <= 0.0 {
             return 0.0;
         }
-        (-self.config.gain * beyond * tilt.signum()).clamp(-1.0, 1.0)
+        (-gain * beyond * tilt.signum()).clamp(-1.0, 1.0)
     }
 
     fn answer(&self, angles: TorsoAngles) -> HandleTilts {
         let handle = HandleTilt {
-            roll: self.respond(angles.roll),
-            pitch: self.respond(angles.pitch),
+            roll: self.respond(angles.roll, self.config.roll_gain),
+            pitch: self.respond(angles.pitch, self.config.pitch_gain),
         };
         HandleTilts {
             left: handle,

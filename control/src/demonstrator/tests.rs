@@ -15,6 +15,8 @@ fn leaning(roll: f32, pitch: f32) -> Imu {
 
 fn quiet() -> DemonstratorConfig {
     DemonstratorConfig {
+        roll_gain: 2.0,
+        pitch_gain: 3.0,
         noise: 0.0,
         hand_time_constant: Duration::ZERO,
         ..DemonstratorConfig::default()
@@ -43,10 +45,9 @@ fn answers_a_tilt_against_it_after_the_reaction_delay() {
     // The tilt appeared at 1010 ms; the delay is 250 ms.
     assert_eq!(first_reaction, Some(1260));
     let tilts = demonstrator.observe(at(2010), &leaning(0.1, 0.1));
-    let expected = -DemonstratorConfig::default().gain * (0.1 - 0.01);
     for handle in [tilts.left, tilts.right] {
-        assert!((handle.pitch - expected).abs() < 1e-5, "{handle:?}");
-        assert!((handle.roll - expected).abs() < 1e-5, "{handle:?}");
+        assert!((handle.pitch - -3.0 * (0.1 - 0.01)).abs() < 1e-5, "{handle:?}");
+        assert!((handle.roll - -2.0 * (0.1 - 0.01)).abs() < 1e-5, "{handle:?}");
     }
 }
 
@@ -95,8 +96,42 @@ fn bad_readings_and_parameters_are_refused() {
         HandleTilts::default()
     );
     let bad = DemonstratorConfig {
-        gain: f32::NAN,
+        pitch_gain: f32::NAN,
         ..DemonstratorConfig::default()
     };
-    assert!(Demonstrator::new(bad).unwrap_err().to_string().contains("`gain`"));
+    assert!(
+        Demonstrator::new(bad)
+            .unwrap_err()
+            .to_string()
+            .contains("`pitch_gain`")
+    );
+    let negative = DemonstratorConfig {
+        roll_gain: -1.0,
+        ..DemonstratorConfig::default()
+    };
+    assert!(
+        Demonstrator::new(negative)
+            .unwrap_err()
+            .to_string()
+            .contains("`roll_gain`")
+    );
+}
+
+#[test]
+fn the_default_operator_answers_pitch_and_leaves_roll_alone() {
+    let mut demonstrator = Demonstrator::new(DemonstratorConfig {
+        noise: 0.0,
+        hand_time_constant: Duration::ZERO,
+        ..DemonstratorConfig::default()
+    })
+    .unwrap();
+    for step in 0..50 {
+        demonstrator.observe(at(step * 10), &leaning(0.05, 0.05));
+    }
+    let tilts = demonstrator.observe(at(500), &leaning(0.05, 0.05));
+    assert_eq!(tilts.left.roll, 0.0);
+    assert!(
+        (tilts.left.pitch - -PITCH_GAIN * (0.05 - 0.01)).abs() < 1e-5,
+        "{tilts:?}"
+    );
 }

@@ -25,7 +25,7 @@ pub use learn::{
     BinStatistics, DemonstrationSample, JointFit, LearnError, LearnedPolicy, LearningConfig, SampleSelection,
     learn,
 };
-pub use pairing::{SensorPairing, paper_pairing, tilt_pairing};
+pub use pairing::{ANGLE_RANGE, SensorPairing, angle_pairing, paper_pairing, tilt_pairing};
 pub use table::{fill_empty_bins, largest_step, smooth_table};
 pub use validate::{MAXIMUM_BINS, MAXIMUM_CORRECTION, PolicyError, validate};
 

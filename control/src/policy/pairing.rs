@@ -6,7 +6,11 @@
 //! torso frame, X specific force follows torso *pitch* (≈ g·sin pitch) and Y follows *roll*; the paper's
 //! pairing works because a walking NAO's roll and pitch sway are coupled through the gait. [`tilt_pairing`]
 //! is the physically matched alternative (Y drives the rolls, X the pitches), for when a demonstrator
-//! corrects each axis from the same axis of tilt.
+//! corrects each axis from the same axis of tilt. [`angle_pairing`] indexes the tables by the fused torso
+//! angles instead (roll → rolls, pitch → pitches, binned over ±[`ANGLE_RANGE`]): in this project's
+//! simulator the walk's own accelerations (±2.5 m/s² along X at the 0.5 s half cycle) swamp the tilt's share
+//! of the specific force (g·0.02 rad ≈ 0.2 m/s²), so an accelerometer-indexed table cannot see the tilt the
+//! demonstrator answers (docs/demonstration.md, "Why the accelerometer pairings learn a constant").
 
 use protocol::{HipTerms, PolicyInput};
 
@@ -31,5 +35,19 @@ pub fn tilt_pairing() -> SensorPairing {
         left_pitch: PolicyInput::AccelerometerX,
         right_roll: PolicyInput::AccelerometerY,
         right_pitch: PolicyInput::AccelerometerX,
+    }
+}
+
+/// The range the angle pairing bins over, ± rad: beyond 0.5 rad (29°) of torso tilt the walk has fallen.
+pub const ANGLE_RANGE: f32 = 0.5;
+
+/// The fused torso angles as inputs: roll → both hip rolls, pitch → both hip pitches. Learn it with the
+/// range ±[`ANGLE_RANGE`] rad (the accelerometer's ±2 g would put every sample in a handful of bins).
+pub fn angle_pairing() -> SensorPairing {
+    HipTerms {
+        left_roll: PolicyInput::TorsoRoll,
+        left_pitch: PolicyInput::TorsoPitch,
+        right_roll: PolicyInput::TorsoRoll,
+        right_pitch: PolicyInput::TorsoPitch,
     }
 }

@@ -38,6 +38,32 @@ pub struct CollectArgs {
     /// Output directory for the MCAP logs.
     #[arg(long)]
     pub out: PathBuf,
+    /// The gait database whose `flat-paper`, `uphill-paper` and `downhill-paper` entries are walked
+    /// (default: the shipped `calibration/data/gaits.json`); for tuning those entries.
+    #[arg(long, value_name = "FILE")]
+    pub gait_database: Option<PathBuf>,
+}
+
+/// The paper-timing gaits (`flat-paper`, `uphill-paper`, `downhill-paper`) of the database at `path`, or
+/// of the shipped database.
+pub fn paper_gaits(
+    path: Option<&std::path::Path>,
+) -> Result<control::station::GaitChoices, Box<dyn std::error::Error + Send + Sync>> {
+    let Some(path) = path else {
+        return paper_gait_choices();
+    };
+    let database = calibration::gait_database::GaitDatabase::load(path)?;
+    let entry = |name: &str| {
+        database
+            .by_name(name)
+            .map(|entry| entry.parameters)
+            .ok_or_else(|| format!("{}: no gait named {name:?}", path.display()))
+    };
+    Ok(control::station::GaitChoices {
+        flat: entry("flat-paper")?,
+        uphill: entry("uphill-paper")?,
+        downhill: entry("downhill-paper")?,
+    })
 }
 
 /// Run `station collect`.
@@ -59,6 +85,7 @@ pub fn run(args: CollectArgs) -> CommandResult {
     if args.sets == 0 || args.periods == 0 {
         return Err("--sets and --periods must be at least 1".into());
     }
+    let paper = paper_gaits(args.gait_database.as_deref())?;
     std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
     let mut index = 0u64;
     let mut failures = 0u32;
@@ -73,7 +100,7 @@ pub fn run(args: CollectArgs) -> CommandResult {
                     gait_name(*gait)
                 );
                 let path = args.out.join(name);
-                let summary = collect_one(terrain, *gait, seed, args.periods, &path)?;
+                let summary = collect_one(terrain, *gait, &paper, seed, args.periods, &path)?;
                 let status = if summary.fell { "FELL" } else { "ok" };
                 if summary.fell {
                     failures += 1;
@@ -107,12 +134,13 @@ fn gait_name(tag: GaitTag) -> &'static str {
 fn collect_one(
     terrain: &str,
     gait: GaitTag,
+    paper: &control::station::GaitChoices,
     seed: u64,
     periods: u32,
     path: &std::path::Path,
 ) -> Result<crate::lockstep::walk::WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
     let mut station = station_config(&WalkChoice::Gait)?;
-    station.gaits = paper_gait_choices()?;
+    station.gaits = paper.clone();
     let period = station.gaits.flat.period_seconds();
     let sim = sim::SimConfig {
         course: sim::Course::parse(terrain)?,

@@ -37,6 +37,18 @@ pub struct DemonstrateArgs {
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
+    /// The demonstrator's reaction delay, milliseconds (a human's is about 200–300 ms).
+    #[arg(long, default_value_t = 250)]
+    pub reaction_delay_ms: u64,
+    /// Handle units per radian of torso roll (default: roll is left alone, see docs/demonstration.md).
+    #[arg(long, default_value_t = 0.0)]
+    pub roll_gain: f32,
+    /// Time constant of the low-pass through which the demonstrator sees the tilt, milliseconds.
+    #[arg(long, default_value_t = control::demonstrator::PERCEPTION_TIME_CONSTANT.as_millis() as u64)]
+    pub perception_ms: u64,
+    /// Handle units per radian of torso pitch.
+    #[arg(long, default_value_t = control::demonstrator::PITCH_GAIN)]
+    pub pitch_gain: f32,
 }
 
 /// Run `station demonstrate`.
@@ -74,6 +86,10 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
         let recorder = LockstepRecorder::create(&path, &session, &config.station)?;
         let mut demonstrator = ScriptedDemonstration::new(DemonstratorConfig {
             seed,
+            reaction_delay: Duration::from_millis(args.reaction_delay_ms),
+            roll_gain: args.roll_gain,
+            pitch_gain: args.pitch_gain,
+            perception_time_constant: Duration::from_millis(args.perception_ms),
             ..DemonstratorConfig::default()
         })?;
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.duration));

@@ -16,10 +16,11 @@ use calibration::file;
 use calibration::policy::{HandTunedPolicy, LearnedPolicyFile, load_policy};
 use clap::{Args, Subcommand, ValueEnum};
 use control::policy::{
-    DemonstrationSample, JointFit, LearningConfig, SampleSelection, learn, paper_pairing, tilt_pairing,
+    ANGLE_RANGE, DemonstrationSample, JointFit, LearningConfig, SampleSelection, angle_pairing, learn,
+    paper_pairing, tilt_pairing,
 };
 use control::smoothing::ImuSmoother;
-use protocol::{CorrectionPolicy, HipCorrection, HipTerms, SensorFrame};
+use protocol::{CorrectionPolicy, HipCorrection, HipTerms, PolicyInput, SensorFrame};
 
 use super::CommandResult;
 use crate::plot::{ChartLabels, ErrorPoint, ErrorSeries, PlotError, scatter_with_bars};
@@ -39,6 +40,8 @@ pub enum Pairing {
     Paper,
     /// Physically matched: accelerometer Y (sideways) → hip rolls, X (forward) → hip pitches.
     Tilt,
+    /// The fused torso angles: roll → hip rolls, pitch → hip pitches, binned over ±0.5 rad.
+    Angles,
 }
 
 /// `station policy` actions.
@@ -83,18 +86,26 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             interval,
             corrected_only,
         } => {
+            let defaults = LearningConfig::default();
+            let (minimum, maximum) = match pairing {
+                Pairing::Angles => (-ANGLE_RANGE, ANGLE_RANGE),
+                Pairing::Paper | Pairing::Tilt => (defaults.minimum, defaults.maximum),
+            };
             let config = LearningConfig {
                 pairing: match pairing {
                     Pairing::Paper => paper_pairing(),
                     Pairing::Tilt => tilt_pairing(),
+                    Pairing::Angles => angle_pairing(),
                 },
+                minimum,
+                maximum,
                 interval,
                 selection: if corrected_only {
                     SampleSelection::CorrectedOnly
                 } else {
                     SampleSelection::All
                 },
-                ..LearningConfig::default()
+                ..defaults
             };
             learn_command(&logs, &out, config)
         }
@@ -271,10 +282,22 @@ pub fn plot_fits(path: &Path, fits: &HipTerms<JointFit>) -> Result<(), PlotError
         .collect();
     let labels = ChartLabels {
         title: "Demonstrated correction per sensor bin: mean ± standard deviation".to_owned(),
-        x_axis: "smoothed accelerometer reading (m/s²)".to_owned(),
+        x_axis: axis_label(fits).to_owned(),
         y_axis: "hip correction (rad)".to_owned(),
     };
     scatter_with_bars(path, &labels, &series)
+}
+
+/// The x axis names the unit of the sensors the tables are indexed by.
+fn axis_label(fits: &HipTerms<JointFit>) -> &'static str {
+    let angles = named(fits)
+        .iter()
+        .all(|(_, fit)| matches!(fit.input, PolicyInput::TorsoRoll | PolicyInput::TorsoPitch));
+    if angles {
+        "smoothed torso angle (rad)"
+    } else {
+        "smoothed accelerometer reading (m/s²)"
+    }
 }
 
 fn show_command(path: &Path, plot: &Path) -> CommandResult {
