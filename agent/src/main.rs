@@ -66,6 +66,14 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         identity.fingerprint(),
         trust.fingerprints().len()
     );
+    // The body thread reports its scheduling as its first act; a short wait is enough to print it.
+    for _ in 0..50 {
+        if let Some(scheduling) = agent.body_scheduling() {
+            eprintln!("agent: body thread runs with {scheduling}");
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
     wait_for_interrupt();
     let statistics = agent.statistics();
     eprintln!(

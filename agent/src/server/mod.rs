@@ -4,10 +4,11 @@
 
 pub mod body_loop;
 pub mod connection;
+pub mod realtime;
 
 use std::net::SocketAddr;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 use link::{AgentListener, DropCounts, Identity, LinkError, TrustStore};
@@ -18,6 +19,7 @@ use crate::body::Body;
 use crate::executor::{Executor, ExecutorConfig, ExecutorCounters};
 use body_loop::{LoopCounters, LoopShared};
 use connection::ConnectionContext;
+pub use realtime::BodyScheduling;
 
 /// How to start an agent.
 #[derive(Debug, Clone)]
@@ -80,6 +82,7 @@ pub struct RunningAgent {
     link_counters: Arc<link::DropCounters>,
     connections: Arc<std::sync::atomic::AtomicU64>,
     frames: watch::Receiver<Option<protocol::SensorFrame>>,
+    scheduling: Arc<OnceLock<BodyScheduling>>,
 }
 
 impl std::fmt::Debug for RunningAgent {
@@ -123,9 +126,16 @@ impl RunningAgent {
             counters: Arc::clone(&counters),
             stop: Arc::clone(&stop),
         };
+        let scheduling = Arc::new(OnceLock::new());
         let body_thread = std::thread::Builder::new()
             .name("agent-body".into())
-            .spawn(move || body_loop::run(body, shared))
+            .spawn({
+                let scheduling = Arc::clone(&scheduling);
+                move || {
+                    let _ = scheduling.set(realtime::promote_current_thread());
+                    body_loop::run(body, shared)
+                }
+            })
             .map_err(|source| AgentError::Start {
                 what: "body thread",
                 source,
@@ -149,6 +159,7 @@ impl RunningAgent {
             link_counters,
             connections,
             frames: frame_receiver,
+            scheduling,
         })
     }
 
@@ -168,6 +179,11 @@ impl RunningAgent {
     /// The newest frame the body loop produced.
     pub fn latest_frame(&self) -> Option<protocol::SensorFrame> {
         *self.frames.borrow()
+    }
+
+    /// How the body thread is scheduled (`None` until the thread has started).
+    pub fn body_scheduling(&self) -> Option<BodyScheduling> {
+        self.scheduling.get().cloned()
     }
 
     /// A statistics snapshot.
