@@ -18,8 +18,27 @@ pub struct RunArgs {
     #[arg(long, default_value = "gait")]
     pub walk: String,
     /// Terrain course, e.g. `uphill:4` or `flat:1.0,uphill:4:1.5,flat:1.0`.
-    #[arg(long, default_value = "flat")]
+    #[arg(long, visible_alias = "course", default_value = "flat")]
     pub terrain: String,
+    /// Gait timing: `ordinary` (the 0.8 s walk of the gait database) or `paper` (the TDSM paper's 12.8 s
+    /// period, the timing the shipped terrain model is trained at, so recognition switches gaits).
+    #[arg(long, value_enum, default_value_t = Timing::Ordinary)]
+    pub timing: Timing,
+    /// Terrain model (default: the shipped `calibration/data/tdsm_model.json`).
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// Gait database for `--timing paper` (default: the shipped one).
+    #[arg(long, value_name = "FILE")]
+    pub gait_database: Option<PathBuf>,
+    /// Decision threshold (evidence in natural-log units) instead of the default.
+    #[arg(long)]
+    pub decider_threshold: Option<f64>,
+    /// Most evidence one phase adds, instead of the default (must stay below the threshold).
+    #[arg(long)]
+    pub decider_cap: Option<f64>,
+    /// Phases after a switch during which no other switch happens, instead of the default.
+    #[arg(long)]
+    pub decider_dwell: Option<u32>,
     /// Simulated seconds to walk.
     #[arg(long, default_value_t = 60.0)]
     pub duration: f64,
@@ -38,6 +57,15 @@ pub struct RunArgs {
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Which gait timing `station run` walks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Timing {
+    /// The gait database's ordinary entries (0.8 s period).
+    Ordinary,
+    /// The `-paper` entries (12.8 s period, 32 phases of 0.4 s).
+    Paper,
 }
 
 /// Run `station run`.
@@ -59,10 +87,29 @@ pub fn run(args: RunArgs) -> CommandResult {
         seed: args.seed,
         ..sim::SimConfig::default()
     };
+    let mut station = station_config(&walk)?;
+    if args.timing == Timing::Paper {
+        station.gaits = super::collect::paper_gaits(args.gait_database.as_deref())?;
+    }
+    if let Some(path) = &args.model {
+        station.terrain = crate::setup::terrain_setup(path)?;
+        if station.terrain.is_none() {
+            return Err(format!("--model {}: no such file", path.display()).into());
+        }
+    }
+    if let Some(terrain) = station.terrain.as_mut() {
+        let decider = &mut terrain.decider;
+        decider.evidence_threshold = args.decider_threshold.unwrap_or(decider.evidence_threshold);
+        decider.evidence_cap = args.decider_cap.unwrap_or(decider.evidence_cap);
+        decider.dwell_phases = args.decider_dwell.unwrap_or(decider.dwell_phases);
+        decider
+            .validate()
+            .map_err(|error| format!("--decider-*: {error}"))?;
+    }
     let config = LockstepConfig {
         sim,
         executor: Default::default(),
-        station: station_config(&walk)?,
+        station,
     };
     let recorder = if args.no_record {
         None
@@ -96,6 +143,24 @@ pub fn run(args: RunArgs) -> CommandResult {
                 .as_ref()
                 .map_or("not recorded".into(), |p| p.display().to_string()),
         );
+        if let Some(online) = &summary.online {
+            println!(
+                "terrain: {} phases, {:.2} % classified right, decision right {:.2} %, {} switches ({} false), delays {:?}, {} missed",
+                online.phases,
+                100.0 * online.estimate_rate(),
+                100.0 * online.decisions_correct as f64 / online.phases.max(1) as f64,
+                online.switches,
+                online.false_switches,
+                online.detection_delays,
+                online.missed
+            );
+        }
+        for switch in &summary.decisions {
+            println!(
+                "  {:.1} s (period {}, phase {}): decided {:?} on {:?} at {:.2} m",
+                switch.time_s, switch.cycle, switch.phase, switch.decision, switch.actual, switch.distance_m
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

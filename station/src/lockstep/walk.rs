@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use control::station::OperatorEvent;
+use control::tdsm::Terrain;
+use control::terrain::{OnlinePhase, OnlineScore};
 use protocol::{GaitTag, HipCorrection};
 use serde::Serialize;
 
@@ -30,8 +32,39 @@ pub struct WalkSummary {
     pub final_gait: GaitTag,
     /// The MCAP log, when recorded.
     pub log: Option<PathBuf>,
+    /// Terrain recognition scored phase by phase against the simulator's ground truth, when the station
+    /// classified any phase.
+    pub online: Option<OnlineScore>,
+    /// The decision switches, in order.
+    pub decisions: Vec<DecisionSwitch>,
     /// The seed.
     pub seed: u64,
+}
+
+/// One change of the terrain decision during a walk.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DecisionSwitch {
+    /// Simulated time of the switch, s.
+    pub time_s: f64,
+    /// Walk period of the phase that decided it.
+    pub cycle: u64,
+    /// Phase index of the phase that decided it.
+    pub phase: u16,
+    /// The new decision.
+    pub decision: Terrain,
+    /// The ground truth under the robot then.
+    pub actual: Terrain,
+    /// Distance along the course then, m.
+    pub distance_m: f64,
+}
+
+/// The ground truth as a terrain class.
+pub fn truth_terrain(kind: sim::SegmentKind) -> Terrain {
+    match kind {
+        sim::SegmentKind::Flat => Terrain::Flat,
+        sim::SegmentKind::Uphill => Terrain::Uphill,
+        sim::SegmentKind::Downhill => Terrain::Downhill,
+    }
 }
 
 /// Something that corrects the walk each cycle (the scripted demonstrator, a test double).
@@ -88,6 +121,11 @@ pub fn run_walk(
     let (mut fall_time, mut switches) = (None, 0u32);
     let mut demonstration = None;
     let mut walk_requested = false;
+    let mut online = Vec::new();
+    let mut decisions = Vec::new();
+    // A phase is classified on the first frame of the next one, so it is scored against the truth of the
+    // frame before.
+    let mut previous_truth = None;
     while lockstep.now() < duration {
         let now = lockstep.now();
         let events: &[OperatorEvent] = if now.is_zero() {
@@ -102,6 +140,24 @@ pub fn run_walk(
         if report.output.telemetry.gait_switch.is_some() {
             switches += 1;
         }
+        if let (Some(estimate), Some(actual)) = (report.output.telemetry.terrain, previous_truth) {
+            online.push(OnlinePhase {
+                actual,
+                estimate: estimate.terrain,
+                decision: estimate.decision,
+            });
+            if estimate.switched {
+                decisions.push(DecisionSwitch {
+                    time_s: now.as_secs_f64(),
+                    cycle: estimate.cycle,
+                    phase: estimate.phase,
+                    decision: estimate.decision,
+                    actual,
+                    distance_m: report.truth.distance,
+                });
+            }
+        }
+        previous_truth = Some(truth_terrain(report.truth.segment_kind));
         if now >= WALK_AFTER {
             let start = *start_distance.get_or_insert(report.truth.distance);
             last_distance = report.truth.distance - start;
@@ -128,6 +184,8 @@ pub fn run_walk(
         gait_switches: switches,
         final_gait: lockstep.station().gait(),
         log,
+        online: (!online.is_empty()).then(|| OnlineScore::of(&online)),
+        decisions,
         seed,
     })
 }
