@@ -4,9 +4,18 @@ use std::process::ExitCode;
 
 use station::cli::{self, Command};
 use station::commands::{self, CommandResult};
+use station::runtime::signals::Terminal;
 
 fn main() -> ExitCode {
     let cli = cli::parse();
+    let batch = matches!(
+        cli.command,
+        Some(Command::Run(_) | Command::Collect(_) | Command::Demonstrate(_) | Command::Trial(_))
+    );
+    // Batch tools record lockstep logs; a SIGINT or SIGTERM finishes the open one before exiting.
+    if batch && let Err(error) = station::runtime::signals::watch_signals(Terminal::Untouched) {
+        eprintln!("station: cannot watch for signals ({error}); a kill leaves an unfinished log");
+    }
     let result: CommandResult = match cli.command {
         Some(Command::Run(args)) => commands::run::run(args),
         Some(Command::Collect(args)) => commands::collect::run(args),

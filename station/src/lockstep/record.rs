@@ -58,6 +58,7 @@ impl LockstepRecorder {
         let recorder = Recorder::create(path, session, RecorderOptions::default(), clock.clone())?;
         let topics = Topics::default();
         let outcome = recorder.record_waiting(&topics.config, config, MessageTime::at(FIXED_EPOCH_UNIX_NS));
+        crate::runtime::signals::set_current_recording(Some(recorder.finish_handle()));
         let mut this = LockstepRecorder {
             recorder,
             clock,
@@ -131,7 +132,9 @@ impl LockstepRecorder {
     /// Write the summary and close the file.
     pub fn finish(self) -> Result<std::path::PathBuf, LogsError> {
         let path = self.recorder.path().to_owned();
-        self.recorder.finish()?;
+        let finished = self.recorder.finish();
+        crate::runtime::signals::set_current_recording(None);
+        finished?;
         Ok(path)
     }
 }

@@ -85,6 +85,8 @@ pub struct LiveLoop {
     pub stop: Arc<AtomicBool>,
     /// Live session recorder, if recording.
     pub recorder: Option<super::record::LiveRecorder>,
+    /// The robot's name in recording file names.
+    pub robot_name: String,
     /// The loopback simulator, for pushes, terrain changes and the ground truth display.
     pub simulator: Option<SimHandle>,
 }
@@ -244,14 +246,16 @@ impl LiveLoop {
                         path.map_or("failed".into(), |p| p.display().to_string())
                     )
                 }
-                None => match super::record::LiveRecorder::start(None, self.station.config()) {
-                    Ok(recorder) => {
-                        let text = format!("recording to {}", recorder.path().display());
-                        self.recorder = Some(recorder);
-                        text
+                None => {
+                    match super::record::LiveRecorder::start(None, &self.robot_name, self.station.config()) {
+                        Ok(recorder) => {
+                            let text = format!("recording to {}", recorder.path().display());
+                            self.recorder = Some(recorder);
+                            text
+                        }
+                        Err(error) => format!("recording could not start: {error}"),
                     }
-                    Err(error) => format!("recording could not start: {error}"),
-                },
+                }
             },
             OperatorAction::ChangeTerrain(terrain) => match &self.simulator {
                 Some(simulator) => {

@@ -48,7 +48,9 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     initial.robot.kind = connection.kind;
     let snapshot = SharedSnapshot::new(initial);
     let station = Station::new(station_config(&WalkChoice::Gait)?);
-    let recorder = match record::LiveRecorder::start(cli.record.as_deref(), station.config()) {
+    // Recordings are named after the robot: its address, or the loopback simulator.
+    let robot_name = cli.robot.clone().unwrap_or_else(|| "loopback-sim".to_owned());
+    let recorder = match record::LiveRecorder::start(cli.record.as_deref(), &robot_name, station.config()) {
         Ok(recorder) => Some(recorder),
         Err(error) => {
             snapshot.update(|s| s.recording.alert = Some(format!("recording could not start: {error}")));
@@ -65,6 +67,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
         actions: received,
         stop: Arc::clone(&stop),
         recorder,
+        robot_name,
         simulator,
     };
     let control_thread = std::thread::Builder::new()

@@ -22,13 +22,15 @@ pub struct LiveRecorder {
 }
 
 impl LiveRecorder {
-    /// Start recording to `path`, or to a new file in the default log directory, beginning with the
-    /// station's configuration so replay can rebuild the same core.
+    /// Start recording to `path`, or to a new file in the default log directory named after the date,
+    /// time, `robot` and mode, beginning with the station's configuration so replay can rebuild the same
+    /// core. Until it is finished, a SIGINT or SIGTERM finishes it.
     pub fn start(
         path: Option<&Path>,
+        robot: &str,
         config: &control::station::StationConfig,
     ) -> Result<LiveRecorder, LogsError> {
-        let session = SessionInfo::new("live", "loopback");
+        let session = SessionInfo::new("live", robot);
         let path = match path {
             Some(path) => path.to_owned(),
             None => logs::default_log_path(&session, SystemTime::now())?,
@@ -36,6 +38,7 @@ impl LiveRecorder {
         let recorder = Recorder::create(&path, &session, RecorderOptions::default(), MonotonicClock::new())?;
         let topics = Topics::default();
         recorder.try_record(&topics.config, config);
+        super::signals::set_current_recording(Some(recorder.finish_handle()));
         Ok(LiveRecorder {
             recorder,
             topics,
@@ -127,6 +130,8 @@ impl LiveRecorder {
     /// Finish the file; returns its path, or `None` when finishing failed (the alert says why).
     pub fn finish(self) -> Option<PathBuf> {
         let path = self.recorder.path().to_owned();
-        self.recorder.finish().ok().map(|_| path)
+        let finished = self.recorder.finish();
+        super::signals::set_current_recording(None);
+        finished.ok().map(|_| path)
     }
 }
