@@ -135,3 +135,26 @@ fn the_default_operator_answers_pitch_and_leaves_roll_alone() {
         "{tilts:?}"
     );
 }
+
+#[test]
+fn a_slow_perception_sees_the_lean_and_not_the_wobble() {
+    let config = DemonstratorConfig {
+        perception_time_constant: Duration::from_millis(400),
+        reaction_delay: Duration::ZERO,
+        dead_zone: 0.0,
+        ..quiet()
+    };
+    let mut demonstrator = Demonstrator::new(config).unwrap();
+    // A 0.1 rad wobble at 2.5 Hz around a lean of 0.05 rad, seen for 4 s.
+    let mut largest = 0.0_f32;
+    for step in 0..400 {
+        let time = step as f32 * 0.01;
+        let wobble = 0.1 * (std::f32::consts::TAU * 2.5 * time).sin();
+        let tilts = demonstrator.observe(at(step * 10), &leaning(0.0, 0.05 + wobble));
+        if step >= 300 {
+            largest = largest.max(tilts.left.pitch.abs());
+        }
+    }
+    // Seen raw the answer would swing up to 3·0.15 = 0.45; through the low-pass it stays near 3·0.05.
+    assert!(largest > 0.1 && largest < 0.25, "{largest}");
+}

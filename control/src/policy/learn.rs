@@ -64,6 +64,11 @@ pub struct LearningConfig {
     pub interval: u32,
     /// Which samples to fit.
     pub selection: SampleSelection,
+    /// How much earlier than its correction each sample's reading was taken: the operator's reaction time
+    /// the caller compensated when pairing (zero = in sync, the paper's recording). [`learn`] only records
+    /// it; the pairing is the caller's.
+    #[serde(default)]
+    pub reaction_lag: std::time::Duration,
 }
 
 impl Default for LearningConfig {
@@ -80,6 +85,7 @@ impl Default for LearningConfig {
             smoothing_bins: 9,
             interval: 1,
             selection: SampleSelection::All,
+            reaction_lag: std::time::Duration::ZERO,
         }
     }
 }

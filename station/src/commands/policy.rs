@@ -8,22 +8,23 @@
 //! and drawn to a PNG: the mean demonstrated correction per populated bin with a bar of ± one standard
 //! deviation, one colour per hip joint.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use calibration::file;
 use calibration::policy::{HandTunedPolicy, LearnedPolicyFile, load_policy};
 use clap::{Args, Subcommand, ValueEnum};
 use control::policy::{
-    ANGLE_RANGE, DemonstrationSample, JointFit, LearningConfig, SampleSelection, angle_pairing, learn,
-    paper_pairing, tilt_pairing,
+    ANGLE_RANGE, JointFit, LearningConfig, SampleSelection, angle_pairing, learn, paper_pairing, tilt_pairing,
 };
-use control::smoothing::ImuSmoother;
-use protocol::{CorrectionPolicy, HipCorrection, HipTerms, PolicyInput, SensorFrame};
+use protocol::{CorrectionPolicy, HipTerms, PolicyInput};
 
 use super::CommandResult;
+
+mod pairing;
 use crate::plot::{ChartLabels, ErrorPoint, ErrorSeries, PlotError, scatter_with_bars};
+pub use pairing::{INPUTS_TOPIC, SENSORS_TOPIC, demonstrations_in_log, pair_and_smooth};
 
 /// Arguments of `station policy`.
 #[derive(Debug, Args)]
@@ -64,6 +65,10 @@ pub enum PolicyAction {
         /// Fit only steps where some joint was corrected, as the paper counted its data points.
         #[arg(long)]
         corrected_only: bool,
+        /// Pair each correction with the reading this many milliseconds before it, the operator's reaction
+        /// time (0: in sync, as the paper recorded).
+        #[arg(long, default_value_t = 0)]
+        reaction_lag_ms: u64,
     },
     /// Print a policy and plot it.
     Show {
@@ -85,6 +90,7 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             pairing,
             interval,
             corrected_only,
+            reaction_lag_ms,
         } => {
             let defaults = LearningConfig::default();
             let (minimum, maximum) = match pairing {
@@ -105,6 +111,7 @@ pub fn run(args: PolicyArgs) -> CommandResult {
                 } else {
                     SampleSelection::All
                 },
+                reaction_lag: Duration::from_millis(reaction_lag_ms),
                 ..defaults
             };
             learn_command(&logs, &out, config)
@@ -114,61 +121,6 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             show_command(&policy, &plot)
         }
     }
-}
-
-/// The fields of a `/station/inputs` record that learning needs; the rest of the record is ignored so the
-/// station may add fields without breaking old logs.
-#[derive(Debug, serde::Deserialize)]
-struct InputFields {
-    sensor_sequence: Option<u64>,
-    demonstration: Option<HipCorrection>,
-}
-
-const SENSORS_TOPIC: &str = "/robot/sensors";
-const INPUTS_TOPIC: &str = "/station/inputs";
-
-/// The demonstration samples in one log, in frame order.
-pub fn demonstrations_in_log(path: &Path) -> Result<Vec<DemonstrationSample>, logs::LogsError> {
-    let mut index = logs::LogIndex::open(path)?;
-    let mut frames: BTreeMap<u64, SensorFrame> = BTreeMap::new();
-    for message in index.topic_between(SENSORS_TOPIC, 0, u64::MAX)? {
-        let frame: SensorFrame = message.decode()?;
-        frames.insert(frame.sequence, frame);
-    }
-    let mut corrections: BTreeMap<u64, HipCorrection> = BTreeMap::new();
-    for message in index.topic_between(INPUTS_TOPIC, 0, u64::MAX)? {
-        let input: InputFields = message.decode()?;
-        if let (Some(sequence), Some(correction)) = (input.sensor_sequence, input.demonstration) {
-            corrections.insert(sequence, correction);
-        }
-    }
-    Ok(pair_and_smooth(&frames, &corrections))
-}
-
-/// Smooth every frame's IMU in sequence order (as the agent's executor does) and pair the smoothed reading
-/// with the correction given at that frame.
-pub fn pair_and_smooth(
-    frames: &BTreeMap<u64, SensorFrame>,
-    corrections: &BTreeMap<u64, HipCorrection>,
-) -> Vec<DemonstrationSample> {
-    let mut smoother = ImuSmoother::default();
-    let mut samples = Vec::new();
-    let mut previous: Option<u64> = None;
-    for (sequence, frame) in frames {
-        if previous.is_some_and(|last| sequence - last > 1) {
-            // Lost frames break the window; start afresh like an executor that restarted.
-            smoother.clear();
-        }
-        previous = Some(*sequence);
-        let imu = smoother.push(&frame.imu);
-        if let Some(correction) = corrections.get(sequence) {
-            samples.push(DemonstrationSample {
-                imu,
-                correction: *correction,
-            });
-        }
-    }
-    samples
 }
 
 fn mcap_files(directory: &Path) -> Result<Vec<PathBuf>, String> {
@@ -191,7 +143,7 @@ fn learn_command(directory: &Path, out: &Path, config: LearningConfig) -> Comman
     let mut samples = Vec::new();
     let mut used_files = Vec::new();
     for path in &files {
-        match demonstrations_in_log(path) {
+        match demonstrations_in_log(path, config.reaction_lag) {
             Ok(found) if found.is_empty() => {
                 eprintln!("{}: no demonstration samples, skipped", path.display())
             }
@@ -363,68 +315,8 @@ fn print_binned(policy: &CorrectionPolicy, fits: &HipTerms<JointFit>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn pairs_corrections_with_the_smoothed_frame_of_the_same_sequence() {
-        let mut frames = BTreeMap::new();
-        for sequence in 0..10_u64 {
-            let mut frame = SensorFrame {
-                sequence,
-                ..SensorFrame::default()
-            };
-            frame.imu.accelerometer.x = sequence as f32;
-            frames.insert(sequence, frame);
-        }
-        let correction = HipCorrection {
-            left_roll: 0.02,
-            ..HipCorrection::default()
-        };
-        let corrections = BTreeMap::from([(6_u64, correction), (42, correction)]);
-        let samples = pair_and_smooth(&frames, &corrections);
-        assert_eq!(samples.len(), 1);
-        // Mean of 5 over x = 2..=6.
-        assert_eq!(samples[0].imu.accelerometer.x, 4.0);
-        assert_eq!(samples[0].correction, correction);
-    }
-
-    #[test]
-    fn reads_demonstrations_back_from_a_recorded_log() {
-        use logs::{Recorder, RecorderOptions, SessionInfo, Topic, VirtualClock};
-
-        let directory = std::env::temp_dir().join(format!("policy-log-{}", std::process::id()));
-        std::fs::create_dir_all(&directory).unwrap();
-        let path = directory.join("demonstration.mcap");
-        let session = SessionInfo::new("lockstep", "sim");
-        let recorder =
-            Recorder::create(&path, &session, RecorderOptions::default(), VirtualClock::new()).unwrap();
-        let sensors = Topic::<SensorFrame>::new(SENSORS_TOPIC);
-        let inputs = Topic::<crate::topics::StepInputRecord>::new(INPUTS_TOPIC);
-        for sequence in 0..20_u64 {
-            let mut frame = SensorFrame {
-                sequence,
-                ..SensorFrame::default()
-            };
-            frame.imu.accelerometer.y = 1.0;
-            recorder.try_record(&sensors, &frame);
-            let demonstration = (sequence >= 10).then_some(HipCorrection {
-                right_pitch: 0.03,
-                ..HipCorrection::default()
-            });
-            let input = crate::topics::StepInputRecord {
-                time_ns: sequence * 12_000_000,
-                sensor_sequence: Some(sequence),
-                demonstration,
-                events: Vec::new(),
-            };
-            recorder.try_record(&inputs, &input);
-        }
-        recorder.finish().unwrap();
-        let samples = demonstrations_in_log(&path).unwrap();
-        std::fs::remove_dir_all(&directory).unwrap();
-        assert_eq!(samples.len(), 10);
-        assert!(samples.iter().all(|sample| sample.correction.right_pitch == 0.03));
-        assert!(samples.iter().all(|sample| sample.imu.accelerometer.y == 1.0));
-    }
+    use control::policy::DemonstrationSample;
+    use protocol::HipCorrection;
 
     #[test]
     fn the_fig7_png_is_drawn_from_a_learned_fit() {
