@@ -82,6 +82,11 @@ impl BlockingStationLink {
         runtime.block_on(link.command(command))
     }
 
+    /// See [`StationLink::robot`].
+    pub fn robot(&self) -> Option<protocol::RobotIdentity> {
+        self.link().ok().and_then(|link| link.robot())
+    }
+
     /// See [`StationLink::send_datagram`].
     pub fn send_datagram(&self, datagram: &StationDatagram) -> Result<(), LinkError> {
         self.link()?.send_datagram(datagram)

@@ -12,8 +12,8 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use protocol::{
-    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, Hello, Reply, SensorFrame,
-    StationDatagram, StationMessage,
+    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, Hello, Reply, RobotIdentity,
+    SensorFrame, StationDatagram, StationMessage,
 };
 use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
@@ -114,6 +114,7 @@ struct Shared {
     heartbeats_sent: AtomicU64,
     last_error: Mutex<Option<String>>,
     stopping: AtomicBool,
+    robot: Mutex<Option<RobotIdentity>>,
 }
 
 impl Shared {
@@ -181,6 +182,7 @@ impl StationLink {
             heartbeats_sent: AtomicU64::new(0),
             last_error: Mutex::new(None),
             stopping: AtomicBool::new(false),
+            robot: Mutex::new(None),
         });
         let command_timeout = settings.command_timeout;
         let task = runtime.spawn(run(endpoint, settings, Arc::clone(&shared)));
@@ -213,6 +215,11 @@ impl StationLink {
             .lock()
             .map(|control| control.clone())
             .unwrap_or_default()
+    }
+
+    /// Which robot the agent drives, as it said after the last handshake (`None` before it has).
+    pub fn robot(&self) -> Option<RobotIdentity> {
+        self.shared.robot.lock().ok().and_then(|robot| robot.clone())
     }
 
     /// A statistics snapshot. Never blocks for long (a few short locks).
@@ -529,6 +536,11 @@ async fn replies(mut reader: MessageReader<AgentMessage>, shared: Arc<Shared>) {
             }
             AgentMessage::Event(event) => {
                 let _ = shared.events.send(event);
+            }
+            AgentMessage::Robot(identity) => {
+                if let Ok(mut robot) = shared.robot.lock() {
+                    *robot = Some(identity);
+                }
             }
             AgentMessage::Hello(_) => {}
         }

@@ -35,7 +35,7 @@ pub struct BodySensors {
 }
 
 /// Identification strings LoLA sends in `RobotConfig`.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RobotConfig {
     /// Body ID.
     pub body_id: String,
@@ -45,6 +45,26 @@ pub struct RobotConfig {
     pub head_id: String,
     /// Head version.
     pub head_version: String,
+}
+
+/// What kind of body an agent drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub enum BodyKind {
+    /// A real NAO through LoLA.
+    Nao,
+    /// The rigid-body simulator.
+    Simulator,
+    /// The physics-free stand-in used by tests.
+    StandIn,
+}
+
+/// Which robot an agent drives, sent once per connection after the agent's `Hello`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct RobotIdentity {
+    /// Real, simulated or stand-in.
+    pub kind: BodyKind,
+    /// The identification strings (LoLA's, or made up by the simulator).
+    pub config: RobotConfig,
 }
 
 /// One cycle of actuation: joint targets and stiffness, already limited by the agent.

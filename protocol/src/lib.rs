@@ -15,7 +15,7 @@ pub mod sensors;
 pub mod state;
 pub mod wire;
 
-pub use body::{Actuation, BodySensors, RobotConfig};
+pub use body::{Actuation, BodyKind, BodySensors, RobotConfig, RobotIdentity};
 pub use joints::{Arm, JOINT_COUNT, JointId, Joints, Leg, LegJoints, Side};
 pub use messages::*;
 pub use program::*;

@@ -4,6 +4,7 @@
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use crate::body::RobotIdentity;
 use crate::program::{CorrectionPolicy, GaitParameters, GaitTag, HipCorrection, WalkProgram};
 use crate::sensors::SensorFrame;
 
@@ -147,6 +148,8 @@ pub enum AgentMessage {
     Reply(Reply),
     /// An event.
     Event(AgentEvent),
+    /// Which robot this agent drives; sent after the `Hello` once the body has identified itself.
+    Robot(RobotIdentity),
 }
 
 /// Station → agent on the reliable stream.

@@ -134,7 +134,11 @@ fn killing_the_agent_shows_link_lost_and_the_recording_goes_on() {
     let tmux = Tmux::start("nao-agent-killed", 120, 40, &command).expect("tmux session");
     let (linked, _, screen) = tmux.wait_for(Duration::from_secs(30), |screen| screen.contains("LINK OK"));
     assert!(linked, "the link did not come up within 30 s:\n{screen}");
+    let (identified, _, screen) = tmux.wait_for(Duration::from_secs(5), |screen| screen.contains("STAND-IN"));
+    assert!(identified, "the stand-in body's ID is not shown:\n{screen}");
 
+    // Past the first periodic link record, so one "up" record carries a round trip.
+    std::thread::sleep(Duration::from_millis(1_200));
     let size_before_kill = std::fs::metadata(&recording).map(|meta| meta.len()).unwrap_or(0);
     let killed_at = unix_ns_now();
     agent_process.0.kill().expect("SIGKILL the agent");

@@ -38,6 +38,11 @@ fn operator_arms_walks_stops_and_quits_in_a_real_terminal() {
     assert!(linked, "the link did not come up within 30 s:\n{screen}");
     assert!(screen.contains("SIMULATOR"), "{screen}");
     assert!(screen.contains("DISARMED"), "{screen}");
+    // The agent says which robot it drives right after the handshake.
+    let (identified, _, screen) = tmux.wait_for(Duration::from_secs(5), |screen| {
+        screen.contains("SIM") && !screen.contains("(no body ID)")
+    });
+    assert!(identified, "no body ID shown:\n{screen}");
 
     tmux.keys(&["a"]).expect("send keys");
     let (armed, _, screen) = tmux.wait_for(Duration::from_secs(5), |screen| {

@@ -172,6 +172,13 @@ impl Body for LolaBody {
         "lola"
     }
 
+    fn identity(&self) -> Option<protocol::RobotIdentity> {
+        self.robot.clone().map(|config| protocol::RobotIdentity {
+            kind: protocol::BodyKind::Nao,
+            config,
+        })
+    }
+
     fn missed_cycles(&self) -> u64 {
         self.skipped
     }

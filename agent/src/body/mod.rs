@@ -45,6 +45,19 @@ pub enum BodyError {
     Simulator(String),
 }
 
+/// The identity of a body that is not a NAO: a body ID that says so, and this build's version.
+pub fn made_up_identity(kind: protocol::BodyKind, body_id: &str) -> protocol::RobotIdentity {
+    protocol::RobotIdentity {
+        kind,
+        config: protocol::RobotConfig {
+            body_id: body_id.to_owned(),
+            body_version: env!("CARGO_PKG_VERSION").to_owned(),
+            head_id: body_id.to_owned(),
+            head_version: env!("CARGO_PKG_VERSION").to_owned(),
+        },
+    }
+}
+
 /// A robot body, read and written once per cycle.
 pub trait Body: Send {
     /// The sensors of the next cycle.
@@ -59,4 +72,6 @@ pub trait Body: Send {
     fn missed_cycles(&self) -> u64 {
         0
     }
+    /// Which robot this is, once the body knows (LoLA says so in its first message).
+    fn identity(&self) -> Option<protocol::RobotIdentity>;
 }

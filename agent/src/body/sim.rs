@@ -11,7 +11,7 @@ use std::time::Duration;
 use protocol::{Actuation, BodySensors};
 use sim::{Course, GroundTruth, SimConfig, SimError, Simulation};
 
-use super::{Body, BodyError, Pacing};
+use super::{Body, BodyError, Pacing, made_up_identity};
 
 /// Something to do to the simulation before its next cycle.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,5 +122,9 @@ impl Body for SimBody {
 
     fn name(&self) -> &'static str {
         "simulator"
+    }
+
+    fn identity(&self) -> Option<protocol::RobotIdentity> {
+        Some(made_up_identity(protocol::BodyKind::Simulator, "SIM"))
     }
 }

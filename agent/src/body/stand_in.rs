@@ -78,4 +78,8 @@ impl Body for StandInBody {
     fn name(&self) -> &'static str {
         "stand-in"
     }
+
+    fn identity(&self) -> Option<protocol::RobotIdentity> {
+        Some(super::made_up_identity(protocol::BodyKind::StandIn, "STAND-IN"))
+    }
 }

@@ -3,7 +3,7 @@
 //! executor through a mutex held for microseconds, and frames leave through a watch channel.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 use protocol::{AgentEvent, BodySensors, SensorFrame};
@@ -46,6 +46,8 @@ pub struct LoopShared {
     pub counters: Arc<LoopCounters>,
     /// Set to stop the loop.
     pub stop: Arc<AtomicBool>,
+    /// Which robot the body is, set once it says so.
+    pub identity: Arc<OnceLock<protocol::RobotIdentity>>,
 }
 
 /// Run the loop on the current thread until `shared.stop` is set.
@@ -65,6 +67,11 @@ pub fn run(mut body: Box<dyn Body>, shared: LoopShared) {
             Ok(sensors) => {
                 last_sensors = sensors;
                 have_sensors = true;
+                if shared.identity.get().is_none()
+                    && let Some(identity) = body.identity()
+                {
+                    let _ = shared.identity.set(identity);
+                }
                 true
             }
             Err(error) => {

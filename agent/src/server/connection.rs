@@ -3,12 +3,12 @@
 //! back); every new frame from the body loop leaves as a datagram. When the connection ends, the tasks
 //! end with it and the executor carries on alone, which is exactly when the watchdog matters.
 
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
 use link::channel::{receive_datagram, send_datagram};
 use link::{AgentConnection, DropCounters};
-use protocol::{AgentDatagram, AgentEvent, AgentMessage, SensorFrame, StationDatagram};
+use protocol::{AgentDatagram, AgentEvent, AgentMessage, RobotIdentity, SensorFrame, StationDatagram};
 use tokio::sync::{broadcast, mpsc, watch};
 
 use crate::executor::Executor;
@@ -26,6 +26,8 @@ pub struct ConnectionContext {
     pub events: broadcast::Sender<AgentEvent>,
     /// Where bad input is counted.
     pub counters: Arc<DropCounters>,
+    /// Which robot the body is, once it has said so.
+    pub identity: Arc<OnceLock<RobotIdentity>>,
 }
 
 /// Serve one connection until it closes.
@@ -75,7 +77,18 @@ async fn stream_task(connection: AgentConnection, context: ConnectionContext) {
             Ok(mut executor) => executor.handle_message(now, message),
             Err(_) => break,
         };
+        let answered_hello = matches!(reply, AgentMessage::Hello(_));
         if outgoing.send(reply).await.is_err() {
+            break;
+        }
+        // The station learns which robot it talks to right after the handshake.
+        if answered_hello
+            && let Some(identity) = context.identity.get()
+            && outgoing
+                .send(AgentMessage::Robot(identity.clone()))
+                .await
+                .is_err()
+        {
             break;
         }
     }

@@ -118,7 +118,9 @@ impl RunningAgent {
         let stop = Arc::new(AtomicBool::new(false));
         let counters = Arc::new(LoopCounters::default());
         let start = Instant::now();
+        let identity = Arc::new(OnceLock::new());
         let shared = LoopShared {
+            identity: Arc::clone(&identity),
             executor: Arc::clone(&executor),
             start,
             frames,
@@ -146,6 +148,7 @@ impl RunningAgent {
             frames: frame_receiver.clone(),
             events,
             counters: Arc::clone(&link_counters),
+            identity,
         };
         let connections = Arc::new(std::sync::atomic::AtomicU64::new(0));
         runtime.spawn(accept_loop(listener, context, Arc::clone(&connections)));

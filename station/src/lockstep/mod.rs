@@ -151,7 +151,7 @@ impl Lockstep {
             {
                 AgentMessage::Reply(reply) => self.replies.push(reply),
                 AgentMessage::Event(event) => self.agent_events.push(event),
-                AgentMessage::Hello(_) => {}
+                AgentMessage::Hello(_) | AgentMessage::Robot(_) => {}
             }
         }
         for datagram in self.output.datagrams.iter().copied() {

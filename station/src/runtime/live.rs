@@ -111,6 +111,7 @@ impl LiveLoop {
         let mut events = Vec::new();
         let mut next = Instant::now();
         let mut next_link_record = Duration::ZERO;
+        let mut recorded_link_state = None;
         while !self.stop.load(Ordering::Relaxed) {
             let now = started.elapsed();
             let frame = self
@@ -153,7 +154,8 @@ impl LiveLoop {
             for (command, outcome) in outcomes.try_iter() {
                 self.report_outcome(&command, &outcome, now);
             }
-            self.publish(frame.as_ref(), &output, now, &pad);
+            let statistics = self.link.statistics();
+            self.publish(frame.as_ref(), &output, now, &pad, &statistics);
             if let Some(recorder) = self.recorder.as_mut() {
                 recorder.record_step(frame.as_ref(), &tick, &output);
                 // Every step while a pad is connected; once a second otherwise, so the log shows none.
@@ -161,9 +163,11 @@ impl LiveLoop {
                     recorder.record_pad(now, &pad_step);
                     next_pad_record = now + LINK_RECORD_PERIOD;
                 }
-                if now >= next_link_record {
-                    recorder.record_link(&self.link.statistics());
+                // Once a second, and at once whenever the link goes up, is lost or comes back.
+                if now >= next_link_record || Some(statistics.health.state) != recorded_link_state {
+                    recorder.record_link(&statistics);
                     next_link_record = now + LINK_RECORD_PERIOD;
+                    recorded_link_state = Some(statistics.health.state);
                 }
             }
             next += LOOP_PERIOD;
@@ -285,14 +289,21 @@ impl LiveLoop {
             .update(|snapshot| push_event(snapshot, now, Severity::Info, text));
     }
 
-    fn publish(&self, frame: Option<&SensorFrame>, output: &StepOutput, now: Duration, pad: &LivePad) {
-        let statistics = self.link.statistics();
+    fn publish(
+        &self,
+        frame: Option<&SensorFrame>,
+        output: &StepOutput,
+        now: Duration,
+        pad: &LivePad,
+        statistics: &link::LinkStatistics,
+    ) {
         let pad_status = pad.status();
+        let robot = self.link.robot();
         let recording = self.recorder.as_ref().map(super::record::LiveRecorder::status);
         let truth = self.simulator.as_ref().and_then(SimHandle::ground_truth);
         self.snapshot.update(|snapshot| {
             snapshot.session_time = now;
-            apply_link(snapshot, &statistics);
+            apply_link(snapshot, statistics);
             if let Some(frame) = frame
                 && snapshot.apply_frame(frame).is_err()
             {
@@ -313,6 +324,9 @@ impl LiveLoop {
             }
             snapshot.recording = recording.unwrap_or_default();
             snapshot.pad = pad_status;
+            if let Some(robot) = robot {
+                snapshot.robot.body_id = robot.config.body_id;
+            }
         });
     }
 }

@@ -77,6 +77,10 @@ impl Body for RecordingBody {
     fn name(&self) -> &'static str {
         "recording stand-in"
     }
+
+    fn identity(&self) -> Option<protocol::RobotIdentity> {
+        self.inner.identity()
+    }
 }
 
 /// An agent behind a fault proxy, with a station connected through the proxy.
