@@ -5,6 +5,7 @@
 //! started in this process and reached over QUIC on 127.0.0.1, the same path as a real robot.
 
 pub mod connect;
+pub mod headless;
 pub mod live;
 pub mod live_pad;
 pub mod record;

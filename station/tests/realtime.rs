@@ -1,0 +1,41 @@
+//! `station run --realtime` as a library call: 4 s on the wall clock through the real loopback link, the
+//! live control loop and the recorder, with a scripted operator. The robot must walk forward without
+//! falling, the agent must keep its cycle, and the recording must be finished and hold the walk.
+
+use std::time::Duration;
+
+use station::runtime::headless::{RealtimeRun, run_realtime};
+
+#[test]
+fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
+    let directory = std::env::temp_dir().join(format!("station-realtime-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).expect("scratch directory");
+    let path = directory.join("realtime.mcap");
+    let report = run_realtime(&RealtimeRun {
+        course: sim::Course::flat(),
+        seed: 3,
+        duration: Duration::from_secs(4),
+        record_path: Some(path.clone()),
+        record: true,
+    })
+    .expect("realtime run");
+    eprintln!("{report:?}");
+    assert!(report.realtime);
+    assert!(report.duration_s >= 4.0, "{report:?}");
+    assert!(!report.fell, "{report:?}");
+    assert!(report.distance_m > 0.05, "the robot did not walk: {report:?}");
+    // 4.7 s of agent life at 83 Hz; a starved loop would miss a large share.
+    assert!(report.agent_cycles > 300, "{report:?}");
+    assert!(report.missed_cycles * 10 < report.agent_cycles, "{report:?}");
+    assert_eq!(report.log.as_deref(), Some(path.as_path()));
+    assert!(logs::is_finished(&path));
+    let info = logs::info(&path).expect("info");
+    let sensors = info
+        .topics
+        .iter()
+        .find(|topic| topic.topic == "/robot/sensors")
+        .map_or(0, |topic| topic.messages);
+    assert!(sensors > 250, "{sensors} sensor frames recorded: {info:?}");
+    let _ = std::fs::remove_dir_all(&directory);
+}
