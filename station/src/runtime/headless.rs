@@ -5,7 +5,6 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use agent::body::sim::SimBody;
@@ -85,25 +84,16 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
         None
     };
     let log = recorder.as_ref().map(|recorder| recorder.path().to_owned());
-    let (actions, received) = std::sync::mpsc::channel();
-    let stop = Arc::new(AtomicBool::new(false));
-    let control_loop = LiveLoop {
-        link: Arc::clone(&link),
+    let running = LiveLoop::spawn(
+        Arc::clone(&link),
         station,
-        snapshot: snapshot.clone(),
-        actions: received,
-        stop: Arc::clone(&stop),
+        snapshot.clone(),
         recorder,
         robot_name,
-        simulator: Some(simulator.clone()),
-    };
-    let control_thread = std::thread::Builder::new()
-        .name("station-control".into())
-        .spawn(move || control_loop.run())?;
-
-    let outcome = operate(&link, &actions, run.duration);
-    stop.store(true, Ordering::Relaxed);
-    let loop_result = control_thread.join().map_err(|_| "the control loop panicked")?;
+        Some(simulator.clone()),
+    )?;
+    let outcome = operate(&link, &running.actions, run.duration);
+    let loop_result = running.stop();
     let agent_statistics = connection
         .loopback_agent
         .as_ref()

@@ -91,7 +91,57 @@ pub struct LiveLoop {
     pub simulator: Option<SimHandle>,
 }
 
+/// A control loop on its own thread, and the handles that drive and stop it.
+pub struct RunningLoop {
+    /// Operator actions for the loop.
+    pub actions: Sender<OperatorAction>,
+    stop: Arc<AtomicBool>,
+    thread: std::thread::JoinHandle<std::io::Result<()>>,
+}
+
+impl RunningLoop {
+    /// Stop the loop (it finishes its recording) and wait for it.
+    pub fn stop(self) -> Result<(), String> {
+        self.stop.store(true, Ordering::Relaxed);
+        match self.thread.join() {
+            Ok(result) => result.map_err(|error| format!("the control loop failed: {error}")),
+            Err(_) => Err("the control loop panicked".to_owned()),
+        }
+    }
+}
+
 impl LiveLoop {
+    /// Start the loop on its own thread (`station-control`).
+    pub fn spawn(
+        link: Arc<BlockingStationLink>,
+        station: Station,
+        snapshot: SharedSnapshot,
+        recorder: Option<super::record::LiveRecorder>,
+        robot_name: String,
+        simulator: Option<SimHandle>,
+    ) -> std::io::Result<RunningLoop> {
+        let (actions, received) = std::sync::mpsc::channel();
+        let stop = Arc::new(AtomicBool::new(false));
+        let control_loop = LiveLoop {
+            link,
+            station,
+            snapshot,
+            actions: received,
+            stop: Arc::clone(&stop),
+            recorder,
+            robot_name,
+            simulator,
+        };
+        let thread = std::thread::Builder::new()
+            .name("station-control".into())
+            .spawn(move || control_loop.run())?;
+        Ok(RunningLoop {
+            actions,
+            stop,
+            thread,
+        })
+    }
+
     /// Run until `stop` is set.
     pub fn run(mut self) -> std::io::Result<()> {
         let (outcome_sender, outcomes) = std::sync::mpsc::channel();

@@ -15,7 +15,6 @@ pub mod snapshot_update;
 
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use agent::body::sim::SimBody;
 use control::station::Station;
@@ -59,25 +58,17 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
         }
     };
     signals::finish_on_signal(recorder.as_ref().map(record::LiveRecorder::finish_handle))?;
-    let (actions, received) = std::sync::mpsc::channel();
-    let stop = Arc::new(AtomicBool::new(false));
-    let control_loop = live::LiveLoop {
-        link: Arc::clone(&link),
+    let running = live::LiveLoop::spawn(
+        Arc::clone(&link),
         station,
-        snapshot: snapshot.clone(),
-        actions: received,
-        stop: Arc::clone(&stop),
+        snapshot.clone(),
         recorder,
         robot_name,
         simulator,
-    };
-    let control_thread = std::thread::Builder::new()
-        .name("station-control".into())
-        .spawn(move || control_loop.run())?;
+    )?;
     let bindings = crate::ui::load_bindings_or_default(crate::ui::default_config_path().as_deref());
-    let ui_result = crate::ui::run(snapshot, actions, bindings);
-    stop.store(true, Ordering::Relaxed);
-    let loop_result = control_thread.join().map_err(|_| "the control loop panicked")?;
+    let ui_result = crate::ui::run(snapshot, running.actions.clone(), bindings);
+    let loop_result = running.stop();
     drop(connection.loopback_agent);
     ui_result?;
     loop_result?;
