@@ -84,15 +84,23 @@ fn step(criterion: &mut Criterion) {
     // The tail: time each of 100,000 steps (20 minutes of robot time, 3,000 phase boundaries).
     let (mut station, mut output) = walking_station();
     let mut samples = Vec::with_capacity(100_000);
+    let (mut classified, mut walking) = (0_u32, true);
     for n in 1..=100_000_u64 {
         let started = Instant::now();
         step_at(&mut station, &mut output, n);
         samples.push(started.elapsed());
+        classified += u32::from(output.telemetry.terrain.is_some());
+        walking &= output.telemetry.walking;
     }
+    // Otherwise the figure would be of an idle core.
+    assert!(
+        walking && classified > 2_500,
+        "walking {walking}, {classified} classifications"
+    );
     samples.sort_unstable();
     let at = |quantile: f64| samples[((samples.len() - 1) as f64 * quantile) as usize];
     println!(
-        "station_step over 100,000 steps: p50 {:?}, p99 {:?}, p99.9 {:?}, max {:?}",
+        "station_step over 100,000 steps ({classified} phase classifications): p50 {:?}, p99 {:?}, p99.9 {:?}, max {:?}",
         at(0.5),
         at(0.99),
         at(0.999),
