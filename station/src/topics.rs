@@ -216,6 +216,18 @@ impl LinkStatisticsRecord {
     }
 }
 
+/// The station core's configuration as a loaded file: exactly what the session decides with (the gait
+/// database entries, the terrain model's weights, the decider), kept whole as an attachment and by its
+/// SHA-256 in the `loaded_file` metadata, whichever files it was assembled from.
+pub fn config_as_loaded_file(config: &control::station::StationConfig) -> Option<logs::LoadedFile> {
+    serde_json::to_vec(config).ok().map(|bytes| logs::LoadedFile {
+        kind: "station_config".to_owned(),
+        name: "station_config.json".to_owned(),
+        media_type: "application/json".to_owned(),
+        bytes,
+    })
+}
+
 impl StepOutputRecord {
     /// The record of the core's `output` for the step at `time_ns`: what every mode logs and what replay
     /// recomputes and compares.

@@ -37,5 +37,18 @@ fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
         .find(|topic| topic.topic == "/robot/sensors")
         .map_or(0, |topic| topic.messages);
     assert!(sensors > 250, "{sensors} sensor frames recorded: {info:?}");
+    // What the core decided with is attached whole, and named by its hash in the metadata.
+    let attachment = info
+        .attachments
+        .iter()
+        .find(|attachment| attachment.name == "station_config/station_config.json")
+        .expect("the station configuration is attached");
+    let loaded = info
+        .metadata
+        .iter()
+        .find(|entry| entry.name == "loaded_file")
+        .expect("loaded_file metadata");
+    assert_eq!(loaded.values.get("bytes"), Some(&attachment.bytes.to_string()));
+    assert_eq!(loaded.values.get("sha256").map(String::len), Some(64));
     let _ = std::fs::remove_dir_all(&directory);
 }

@@ -58,6 +58,9 @@ impl LockstepRecorder {
         let recorder = Recorder::create(path, session, RecorderOptions::default(), clock.clone())?;
         let topics = Topics::default();
         let outcome = recorder.record_waiting(&topics.config, config, MessageTime::at(FIXED_EPOCH_UNIX_NS));
+        if let Some(file) = crate::topics::config_as_loaded_file(config) {
+            recorder.record_loaded_file(&file)?;
+        }
         crate::runtime::signals::set_current_recording(Some(recorder.finish_handle()));
         let mut this = LockstepRecorder {
             recorder,

@@ -38,6 +38,9 @@ impl LiveRecorder {
         let recorder = Recorder::create(&path, &session, RecorderOptions::default(), MonotonicClock::new())?;
         let topics = Topics::default();
         recorder.try_record(&topics.config, config);
+        if let Some(file) = crate::topics::config_as_loaded_file(config) {
+            recorder.record_loaded_file(&file)?;
+        }
         super::signals::set_current_recording(Some(recorder.finish_handle()));
         Ok(LiveRecorder {
             recorder,
