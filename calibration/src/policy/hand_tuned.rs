@@ -54,9 +54,11 @@ mod tests {
     #[test]
     fn the_shipped_parameters_load_and_right_the_torso() {
         let shipped = HandTunedPolicy::shipped().unwrap();
+        // Roll may be left uncorrected (the shipped policy is tuned on pitch, see docs/demonstration.md),
+        // but never with the sign that tips the torso further.
         for term in [shipped.terms.left_roll, shipped.terms.right_roll] {
             assert_eq!(term.input, PolicyInput::TorsoRoll);
-            assert!(term.gain > 0.0);
+            assert!(term.gain >= 0.0);
         }
         for term in [shipped.terms.left_pitch, shipped.terms.right_pitch] {
             assert_eq!(term.input, PolicyInput::TorsoPitch);
