@@ -10,7 +10,11 @@
 //! - It sees the torso's fused roll and pitch (`Imu::angles`) as they were `reaction_delay` ago (250 ms by
 //!   default, a human visual reaction time), so its corrections lag the way a human's do.
 //! - Tilts smaller than `dead_zone` are ignored: an operator does not chase every wobble.
-//! - It pushes both handles against the tilt, proportionally: handle = −gain · tilt, saturating at ±1.
+//! - It pushes both handles against the pitch, proportionally: handle pitch = −`pitch_gain` · pitch,
+//!   saturating at ±1. It leaves roll alone by default (`roll_gain` = 0), because roll feedback does not
+//!   prevent this simulator's push falls (see "The gain").
+//! - With `perception_time_constant` above zero it sees the tilt through a first-order low-pass (the lean
+//!   rather than each step's wobble). It is off by default, because it did not help.
 //! - Its hand adds Gaussian noise (`noise`, in handle units, seeded) and moves with a first-order lag of
 //!   `hand_time_constant`, so corrections are smooth like a real wrist.
 //!
@@ -27,9 +31,12 @@
 //! robot is mostly on one foot, where the hip term rights the torso directly.
 //!
 //! # The gain
-//! The reference's rapier prototype found gain 0.5 on the hips to stop falls. Here the default is 2 handle
-//! units per radian, times γ = 0.1: 0.2 rad of hip per rad of tilt, which with the 250 ms delay walked a
-//! 60 s demonstration session with pushes without falling (5.6 m, seed 1).
+//! Measured in the frozen simulator on seeds that no benchmark uses (docs/demonstration.md, steps 1 and 2).
+//! Undelayed hip-pitch feedback of 0.5–1.0 rad/rad on torso pitch lets 9 of 10 pushed 120 s walks finish.
+//! Roll feedback of either sign makes falls more frequent. With the 250 ms delay, 0.75 and 1.0 rad/rad pump
+//! the step wobble and fall in every session. The default pitch gain of 5 handle units per rad, times
+//! γ = 0.1, gives 0.5 rad/rad. It fell in 4 of 10 sessions, against 9 of 10 for open-loop on the same
+//! seeds.
 
 mod model;
 mod noise;
