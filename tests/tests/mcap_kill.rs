@@ -1,5 +1,5 @@
 //! Real process kills: a child process records at a steady rate (200 Hz counter, 83 Hz sensor frames) on a
-//! live monotonic clock and is killed with SIGKILL at several points. Each file must then be found and
+//! live monotonic clock and is killed with SIGKILL at several points, three fixed and two random. Each file must then be found and
 //! recovered by the start-up pass on its own, lose at most about a second, and have no hole inside.
 //!
 //! The child is this same test executable, re-run on the ignored test `child_records_until_killed` with
@@ -99,12 +99,33 @@ fn record_and_kill(directory: &Path, run: Duration) -> (u64, u64) {
     (started_at, killed_at)
 }
 
+/// Two kill times between 0.2 and 4 s from `seed` (SplitMix64: no dependency for two numbers).
+fn random_kill_points(seed: u64) -> [u64; 2] {
+    let mut state = seed;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut mixed = state;
+        mixed = (mixed ^ (mixed >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        mixed = (mixed ^ (mixed >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        200 + (mixed ^ (mixed >> 31)) % 3_800
+    };
+    [next(), next()]
+}
+
 #[test]
 fn kill_minus_nine_loses_at_most_about_a_second_and_start_up_recovers_it() {
     let root = TempDir(std::env::temp_dir().join(format!("mcap-kill-{}", std::process::id())));
     let _ = std::fs::remove_dir_all(&root.0);
-    // Several points: before the first fsync, between flushes, after a few fsyncs.
-    for (round, run_ms) in [350_u64, 1_300, 3_700].into_iter().enumerate() {
+    // Three fixed points (before the first fsync, between flushes, after a few fsyncs) and two random
+    // ones, from a seed printed here and taken from MCAP_KILL_SEED when set, so a failure can be re-run.
+    let seed = std::env::var("MCAP_KILL_SEED")
+        .ok()
+        .and_then(|seed| seed.parse::<u64>().ok())
+        .unwrap_or_else(|| unix_ns_now() % 1_000_000);
+    let random_points = random_kill_points(seed);
+    eprintln!("kill points: fixed 350, 1300, 3700 ms; random {random_points:?} ms (MCAP_KILL_SEED={seed})");
+    let points = [350_u64, 1_300, 3_700].into_iter().chain(random_points);
+    for (round, run_ms) in points.enumerate() {
         let directory = root.0.join(format!("round{round}"));
         std::fs::create_dir_all(&directory).expect("dir");
         let (started_at, killed_at) = record_and_kill(&directory, Duration::from_millis(run_ms));
