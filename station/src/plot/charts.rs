@@ -5,6 +5,7 @@ use std::ops::Range;
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::font::{FAMILY, ensure_font};
@@ -165,6 +166,48 @@ pub fn line_panels(path: &Path, title: &str, panels: &[Panel], columns: usize) -
     root.present().map_err(drawing(path))
 }
 
+/// A chart with one slot per category name along x (at 0, 1, 2, ...), its mesh and labels drawn.
+fn categorical_chart<'area, 'backend>(
+    root: &'area DrawingArea<BitMapBackend<'backend>, Shift>,
+    path: &Path,
+    labels: &ChartLabels,
+    names: &[&str],
+    y_range: Range<f64>,
+) -> Result<
+    ChartContext<'area, BitMapBackend<'backend>, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    PlotError,
+> {
+    let count = names.len();
+    let mut chart = ChartBuilder::on(root)
+        .caption(&labels.title, (FAMILY, 22))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..count as f64 - 0.5, y_range)
+        .map_err(drawing(path))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(count)
+        .x_label_formatter(&|x| {
+            let index = x.round();
+            if (x - index).abs() < 1e-6 && index >= 0.0 {
+                names
+                    .get(index as usize)
+                    .map(|name| (*name).to_owned())
+                    .unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .x_desc(labels.x_axis.as_str())
+        .y_desc(labels.y_axis.as_str())
+        .label_style((FAMILY, 14))
+        .draw()
+        .map_err(drawing(path))?;
+    Ok(chart)
+}
+
 /// One bar per category, from zero.
 pub fn bar_chart(path: &Path, labels: &ChartLabels, bars: &[Bar]) -> Result<(), PlotError> {
     if bars.is_empty() {
@@ -178,32 +221,8 @@ pub fn bar_chart(path: &Path, labels: &ChartLabels, bars: &[Bar]) -> Result<(), 
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(drawing(path))?;
     let y_range = padded(bars.iter().map(|b| b.value), true);
-    let count = bars.len();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&labels.title, (FAMILY, 22))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..count as f64 - 0.5, y_range)
-        .map_err(drawing(path))?;
-    let names: Vec<String> = bars.iter().map(|b| b.label.clone()).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(count)
-        .x_label_formatter(&|x| {
-            let index = x.round();
-            if (x - index).abs() < 1e-6 && index >= 0.0 {
-                names.get(index as usize).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
-        .x_desc(labels.x_axis.as_str())
-        .y_desc(labels.y_axis.as_str())
-        .label_style((FAMILY, 14))
-        .draw()
-        .map_err(drawing(path))?;
+    let names: Vec<&str> = bars.iter().map(|b| b.label.as_str()).collect();
+    let mut chart = categorical_chart(&root, path, labels, &names, y_range)?;
     chart
         .draw_series(bars.iter().enumerate().map(|(index, bar)| {
             let x = index as f64;
@@ -252,32 +271,8 @@ pub fn box_plot(path: &Path, labels: &ChartLabels, groups: &[BoxGroup]) -> Resul
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(drawing(path))?;
     let y_range = padded(groups.iter().flat_map(|g| g.values.iter().copied()), false);
-    let count = groups.len();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&labels.title, (FAMILY, 22))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..count as f64 - 0.5, y_range)
-        .map_err(drawing(path))?;
-    let names: Vec<String> = groups.iter().map(|g| g.label.clone()).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(count)
-        .x_label_formatter(&|x| {
-            let index = x.round();
-            if (x - index).abs() < 1e-6 && index >= 0.0 {
-                names.get(index as usize).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
-        .x_desc(labels.x_axis.as_str())
-        .y_desc(labels.y_axis.as_str())
-        .label_style((FAMILY, 14))
-        .draw()
-        .map_err(drawing(path))?;
+    let names: Vec<&str> = groups.iter().map(|g| g.label.as_str()).collect();
+    let mut chart = categorical_chart(&root, path, labels, &names, y_range)?;
     for (index, group) in groups.iter().enumerate() {
         let mut sorted = group.values.clone();
         sorted.sort_by(f64::total_cmp);
