@@ -62,7 +62,8 @@ fn the_agent_answers_the_simulators_lola_server() {
     let answered = statistic(&report, "messages_received");
     // This checks the conversation, not real-time performance: a debug-build simulator on a loaded
     // machine serves fewer than 83 frames a second and the agent may drain or reconnect (seen: 74 answers
-    // to 142 frames at load average 8; 188 of 208 on a quieter machine). The answered share is printed.
+    // to 142 frames at load average 8 before the agent's body thread ran SCHED_FIFO; 306 of 307 with it,
+    // at load average 4). The answered share is printed.
     println!("the agent answered {answered} of {sent} frames");
     assert!(sent >= 50 && answered >= 40, "{report}");
     std::fs::remove_dir_all(directory).unwrap();
