@@ -6,7 +6,27 @@ use station::cli::{self, Command};
 use station::commands::{self, CommandResult};
 use station::runtime::signals::Terminal;
 
+/// Rust ignores SIGPIPE, so `println!` into a closed pipe (`station logs info F | head`) panics. A reader
+/// that stopped reading is not an error of ours: leave quietly with the shell's status for SIGPIPE (141),
+/// as a C tool killed by the signal would. Any other panic keeps the default report.
+fn exit_quietly_on_broken_pipe() {
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or_default();
+        if message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    exit_quietly_on_broken_pipe();
     let cli = cli::parse();
     let batch = matches!(
         cli.command,
