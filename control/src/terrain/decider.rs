@@ -28,12 +28,14 @@ pub struct DeciderConfig {
 }
 
 impl Default for DeciderConfig {
-    /// Two confident phases in a row switch (0.8 s at the paper's timing); one never does.
+    /// Two confident phases in a row switch (0.8 s at the paper's timing); one never does. The dwell is
+    /// one period (32 phases): the agent only changes gait at a period boundary, so a shorter dwell only
+    /// lets the decision flap while the feet straddle a slope's edge (8 phases did, in the simulator).
     fn default() -> Self {
         DeciderConfig {
             evidence_threshold: 8.0,
             evidence_cap: 5.0,
-            dwell_phases: 8,
+            dwell_phases: 32,
             probability_floor: 1e-4,
             initial: Terrain::Flat,
         }
@@ -203,6 +205,15 @@ mod tests {
             }
         }
         assert_eq!(switched_at, Some(6));
+    }
+
+    #[test]
+    fn the_default_holds_a_decision_for_a_period() {
+        let mut decider = TerrainDecider::new(DeciderConfig::default()).unwrap();
+        decider.observe(&sure(Terrain::Uphill));
+        assert_eq!(decider.observe(&sure(Terrain::Uphill)), Some(Terrain::Uphill));
+        let switched_back = (1..=40).find(|_| decider.observe(&sure(Terrain::Flat)).is_some());
+        assert_eq!(switched_back, Some(32));
     }
 
     #[test]

@@ -37,6 +37,36 @@ pub struct OnlineScore {
     pub missed: u64,
 }
 
+/// Ground truth as the scorer uses it: runs of fewer than `minimum_run` phases on one terrain, between
+/// two phases of another, take the terrain around them. The torso sways back and forth across a slope's
+/// edge for a while before it is over the new slope for good; those flickers are not terrain changes the
+/// decision could or should follow, and counting them would inflate both the changes and the false
+/// switches. The first phase of the lasting run is where the change is counted.
+pub fn debounce_truth(phases: &mut [OnlinePhase], minimum_run: usize) {
+    let mut start = 0;
+    while start < phases.len() {
+        let terrain = phases[start].actual;
+        let end = phases[start..]
+            .iter()
+            .position(|phase| phase.actual != terrain)
+            .map_or(phases.len(), |offset| start + offset);
+        let short = end - start < minimum_run;
+        if short && start > 0 && end < phases.len() && phases[start - 1].actual == phases[end].actual {
+            let around = phases[start - 1].actual;
+            for phase in &mut phases[start..end] {
+                phase.actual = around;
+            }
+            // The merged run continues the one before; look at it again from its start.
+            start = phases[..start]
+                .iter()
+                .rposition(|phase| phase.actual != around)
+                .map_or(0, |index| index + 1);
+        } else {
+            start = end;
+        }
+    }
+}
+
 impl OnlineScore {
     /// Score a run.
     pub fn of(phases: &[OnlinePhase]) -> OnlineScore {
@@ -99,6 +129,34 @@ mod tests {
             estimate,
             decision,
         }
+    }
+
+    #[test]
+    fn short_flickers_of_the_truth_take_the_terrain_around_them() {
+        use Terrain::{Flat, Uphill};
+        let actual = [
+            Flat, Flat, Uphill, Flat, Uphill, Uphill, Flat, Uphill, Uphill, Uphill, Uphill,
+        ];
+        let mut run: Vec<OnlinePhase> = actual
+            .iter()
+            .map(|&terrain| phase(terrain, terrain, terrain))
+            .collect();
+        debounce_truth(&mut run, 3);
+        let debounced: Vec<Terrain> = run.iter().map(|phase| phase.actual).collect();
+        assert_eq!(
+            debounced,
+            [
+                Flat, Flat, Flat, Flat, Flat, Flat, Flat, Uphill, Uphill, Uphill, Uphill
+            ]
+        );
+        // A short run at either end is kept: nothing says it was a flicker.
+        let mut edges = vec![
+            phase(Uphill, Uphill, Uphill),
+            phase(Flat, Flat, Flat),
+            phase(Flat, Flat, Flat),
+        ];
+        debounce_truth(&mut edges, 3);
+        assert_eq!(edges[0].actual, Uphill);
     }
 
     #[test]

@@ -11,5 +11,5 @@ mod recognizer;
 
 pub use crate::tdsm::Terrain;
 pub use decider::{DeciderConfig, DeciderConfigError, TerrainDecider};
-pub use metrics::{OnlinePhase, OnlineScore};
+pub use metrics::{OnlinePhase, OnlineScore, debounce_truth};
 pub use recognizer::{PhaseResult, RecognitionCounts, RecognitionError, RecognitionEvent, TerrainRecognizer};

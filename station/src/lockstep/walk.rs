@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use control::station::OperatorEvent;
 use control::tdsm::Terrain;
-use control::terrain::{OnlinePhase, OnlineScore};
+use control::terrain::{OnlinePhase, OnlineScore, debounce_truth};
 use protocol::{GaitTag, HipCorrection};
 use serde::Serialize;
 
@@ -40,6 +40,10 @@ pub struct WalkSummary {
     /// The seed.
     pub seed: u64,
 }
+
+/// Truth runs shorter than this many phases (3.2 s at the paper's timing) between two phases of another
+/// terrain are the torso swaying across a slope's edge, not terrain changes (`debounce_truth`).
+pub const TRUTH_MINIMUM_RUN: usize = 8;
 
 /// One change of the terrain decision during a walk.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -176,6 +180,7 @@ pub fn run_walk(
         demonstration = corrector.correction(report.frame);
     }
     let log = recorder.map(LockstepRecorder::finish).transpose()?;
+    debounce_truth(&mut online, TRUTH_MINIMUM_RUN);
     Ok(WalkSummary {
         duration_s: lockstep.now().as_secs_f64(),
         distance_m: last_distance,
