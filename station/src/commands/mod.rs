@@ -15,9 +15,3 @@ use std::process::ExitCode;
 
 /// What a subcommand returns: an exit code, or an error for `main` to print.
 pub type CommandResult = Result<ExitCode, Box<dyn std::error::Error + Send + Sync>>;
-
-/// Say that a subcommand is not built yet, and fail: scripts must never mistake this for a result.
-pub fn not_available(name: &str) -> CommandResult {
-    eprintln!("station {name}: not available yet");
-    Ok(ExitCode::from(3))
-}

@@ -6,7 +6,7 @@ use std::time::{Duration, SystemTime};
 
 use clap::Args;
 
-use super::{CommandResult, not_available};
+use super::CommandResult;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::setup::{WalkChoice, station_config};
@@ -68,17 +68,66 @@ pub enum Timing {
     Paper,
 }
 
+/// `station run --realtime`: the live loop on the wall clock against the loopback simulator
+/// (`runtime::headless`), with the shipped ordinary gait.
+fn realtime(args: &RunArgs) -> CommandResult {
+    let lockstep_only = [
+        (args.walk != "gait", "--walk playback:FILE"),
+        (args.timing != Timing::Ordinary, "--timing paper"),
+        (args.model.is_some(), "--model"),
+        (args.gait_database.is_some(), "--gait-database"),
+        (
+            args.decider_threshold.is_some() || args.decider_cap.is_some() || args.decider_dwell.is_some(),
+            "--decider-*",
+        ),
+    ];
+    if let Some((_, option)) = lockstep_only.iter().find(|(given, _)| *given) {
+        return Err(format!(
+            "{option} is a lockstep option; --realtime walks the shipped ordinary gait on the loopback simulator"
+        )
+        .into());
+    }
+    let report = crate::runtime::headless::run_realtime(&crate::runtime::headless::RealtimeRun {
+        course: sim::Course::parse(&args.terrain)?,
+        seed: args.seed,
+        duration: Duration::from_secs_f64(args.duration),
+        record_path: args.record.clone(),
+        record: !args.no_record,
+    })?;
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!(
+            "walked {:.2} m in {:.1} s of wall-clock time{}; {} gait switches; agent {} cycles, {} missed; RTT p99 {}; log {}",
+            report.distance_m,
+            report.duration_s,
+            if report.fell { ", fell" } else { "" },
+            report.gait_switches,
+            report.agent_cycles,
+            report.missed_cycles,
+            report
+                .round_trip_p99_ms
+                .map_or("unknown".to_owned(), |ms| format!("{ms:.2} ms")),
+            report
+                .log
+                .as_ref()
+                .map_or("not recorded".into(), |path| path.display().to_string()),
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Run `station run`.
 pub fn run(args: RunArgs) -> CommandResult {
-    if args.realtime {
-        return not_available("run --realtime");
-    }
     if !(args.duration.is_finite() && args.duration > 0.0) {
         return Err(format!(
             "--duration {} must be a positive number of seconds",
             args.duration
         )
         .into());
+    }
+    if args.realtime {
+        return realtime(&args);
     }
     let walk = WalkChoice::parse(&args.walk)?;
     let course = sim::Course::parse(&args.terrain)?;
