@@ -100,6 +100,10 @@ impl RunningAgent {
         let runtime = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(2)
             .thread_name("agent-network")
+            // Refused without the privilege, like the body thread's; then they simply stay normal.
+            .on_thread_start(|| {
+                let _ = realtime::promote_current_thread_to(realtime::NETWORK_THREAD_PRIORITY);
+            })
             .enable_all()
             .build()
             .map_err(|source| AgentError::Start {

@@ -13,6 +13,11 @@ use thread_priority::{
 /// (99), so the loop can never starve interrupt threads on the robot.
 pub const BODY_THREAD_PRIORITY: u8 = 40;
 
+/// SCHED_FIFO priority of the network threads, below the body thread. They briefly lock the executor the
+/// body thread needs every cycle; at normal priority one preempted while holding that lock made the body
+/// thread wait behind other processes (priority inversion: 19.8 ms once in 10 minutes).
+pub const NETWORK_THREAD_PRIORITY: u8 = 30;
+
 /// How the body thread is scheduled.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum BodyScheduling {
@@ -41,7 +46,12 @@ impl std::fmt::Display for BodyScheduling {
 
 /// Ask for SCHED_FIFO at [`BODY_THREAD_PRIORITY`] for the calling thread.
 pub fn promote_current_thread() -> BodyScheduling {
-    let priority = match ThreadPriorityValue::try_from(BODY_THREAD_PRIORITY) {
+    promote_current_thread_to(BODY_THREAD_PRIORITY)
+}
+
+/// Ask for SCHED_FIFO at `fifo_priority` (1..=99) for the calling thread.
+pub fn promote_current_thread_to(fifo_priority: u8) -> BodyScheduling {
+    let priority = match ThreadPriorityValue::try_from(fifo_priority) {
         Ok(value) => ThreadPriority::Crossplatform(value),
         Err(reason) => {
             return BodyScheduling::Normal {
@@ -52,7 +62,7 @@ pub fn promote_current_thread() -> BodyScheduling {
     let policy = ThreadSchedulePolicy::Realtime(RealtimeThreadSchedulePolicy::Fifo);
     match set_thread_priority_and_policy(thread_native_id(), priority, policy) {
         Ok(()) => BodyScheduling::RealTime {
-            priority: BODY_THREAD_PRIORITY,
+            priority: fifo_priority,
         },
         Err(error) => BodyScheduling::Normal {
             reason: format!("{error:?}"),
