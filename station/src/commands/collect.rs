@@ -142,16 +142,7 @@ fn collect_one(
     let mut station = station_config(&WalkChoice::Gait)?;
     station.gaits = paper.clone();
     let period = station.gaits.flat.period_seconds();
-    let sim = sim::SimConfig {
-        course: sim::Course::parse(terrain)?,
-        seed,
-        ..sim::SimConfig::default()
-    };
-    let config = LockstepConfig {
-        sim,
-        executor: Default::default(),
-        station,
-    };
+    let config = LockstepConfig::with_simulator(sim::Course::parse(terrain)?, seed, station);
     let mut session = logs::SessionInfo::new("lockstep-collect", "sim").with_seed(seed);
     session.extra.insert("terrain".into(), terrain.into());
     session.extra.insert("gait".into(), gait_name(gait).into());

@@ -70,15 +70,7 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
     for session_index in 0..args.sessions.max(1) {
         let seed = args.seed + u64::from(session_index);
         let station = station_config(&walk)?;
-        let sim = sim::SimConfig {
-            seed,
-            ..sim::SimConfig::default()
-        };
-        let config = LockstepConfig {
-            sim,
-            executor: Default::default(),
-            station,
-        };
+        let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station);
         let mut session = logs::SessionInfo::new("lockstep-demonstration", "sim").with_seed(seed);
         session.extra.insert("demonstrator".into(), "scripted".into());
         session.extra.insert("walk".into(), args.walk.clone());

@@ -127,15 +127,7 @@ pub fn trials(
         let seed = args.seed + u64::from(run);
         let mut station = station_config(&WalkChoice::Playback(args.walk_cycle.clone()))?;
         station.policy = policy.clone();
-        let sim = sim::SimConfig {
-            seed,
-            ..sim::SimConfig::default()
-        };
-        let config = LockstepConfig {
-            sim,
-            executor: Default::default(),
-            station,
-        };
+        let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station);
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.limit));
         let summary = run_walk(config, &plan, None, &mut NoCorrection)?;
         falls += u32::from(summary.fell);

@@ -33,6 +33,22 @@ pub struct LockstepConfig {
     pub station: StationConfig,
 }
 
+impl LockstepConfig {
+    /// The default simulator (noise, bias, pushes) on `course` with `seed`, the default executor, and
+    /// `station`: what every batch tool runs.
+    pub fn with_simulator(course: sim::Course, seed: u64, station: StationConfig) -> LockstepConfig {
+        LockstepConfig {
+            sim: SimConfig {
+                course,
+                seed,
+                ..SimConfig::default()
+            },
+            executor: ExecutorConfig::default(),
+            station,
+        }
+    }
+}
+
 /// What one cycle produced, for callers that record, score or display it.
 #[derive(Debug)]
 pub struct CycleReport<'a> {
