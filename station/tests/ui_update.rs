@@ -279,3 +279,21 @@ fn next_signal_key_cycles_the_chart() {
     }
     assert_eq!(state.signal(), first);
 }
+
+#[test]
+fn the_label_key_steps_through_the_terrains_and_back_to_none_on_a_real_robot_too() {
+    let mut state = state_with(Observation {
+        robot: RobotKind::Real,
+        ground_truth: None,
+        ..live(ArmState::Armed)
+    });
+    let expected = [
+        Some(TerrainClass::Flat),
+        Some(TerrainClass::Uphill),
+        Some(TerrainClass::Downhill),
+        None,
+    ];
+    for label in expected {
+        assert_eq!(press(&mut state, 'l'), vec![OperatorAction::LabelTerrain(label)]);
+    }
+}

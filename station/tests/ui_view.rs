@@ -215,3 +215,20 @@ fn an_empty_snapshot_draws_without_data() {
     assert!(find(buffer, "CONNECTING").is_some());
     assert!(find(buffer, "no IMU data yet").is_some());
 }
+
+#[test]
+fn the_operators_terrain_label_shows_beside_the_truth_or_in_its_place() {
+    use station::ui::snapshot::RobotKind;
+    use station::ui::telemetry::TerrainClass;
+    let mut snapshot = walking_snapshot();
+    snapshot.terrain.operator_label = Some(TerrainClass::Downhill);
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    assert!(find(terminal.backend().buffer(), "✓ label downhill").is_some());
+
+    snapshot.robot.kind = RobotKind::Real;
+    snapshot.terrain.ground_truth = None;
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert!(find(buffer, "label    downhill").is_some());
+    assert!(find(buffer, "(real robot)").is_none());
+}

@@ -5,6 +5,8 @@ use std::time::Duration;
 use protocol::{Command, GaitTag, HipCorrection, SensorFrame, StationDatagram};
 use serde::{Deserialize, Serialize};
 
+use crate::tdsm::Terrain;
+
 /// Something the operator asked for (a key in the UI, a pad button, a scripted session).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub enum OperatorEvent {
@@ -26,6 +28,11 @@ pub enum OperatorEvent {
     ForceGait(GaitTag),
     /// Let terrain recognition choose the gait again.
     AutomaticGait,
+    /// The operator's label for the ground under the robot from now on; `None` clears it. It changes no
+    /// decision. It exists so that logs recorded on a real robot, which has no simulator ground truth, carry
+    /// the terrain they were walked on: it is recorded with the step's inputs, and `station tdsm train`
+    /// labels the frames after it.
+    LabelTerrain(Option<Terrain>),
 }
 
 /// The inputs of one step.
@@ -54,6 +61,8 @@ pub struct Telemetry {
     pub gait_switch: Option<(GaitTag, SwitchCause)>,
     /// The phase terrain recognition classified this step, if one ended.
     pub terrain: Option<super::terrain::TerrainEstimate>,
+    /// The operator's terrain label in force (see [`OperatorEvent::LabelTerrain`]).
+    pub terrain_label: Option<Terrain>,
 }
 
 /// Why the station switched gait.

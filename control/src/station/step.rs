@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::io::{OperatorEvent, StepOutput, SwitchCause, Tick};
 use super::terrain::{Recognition, TerrainSetup, gait_for};
+use crate::tdsm::Terrain;
 
 /// The gait database entries the station chooses between.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -107,6 +108,7 @@ pub struct Station {
     correction_sequence: u64,
     next_correction: Duration,
     recognition: Recognition,
+    terrain_label: Option<Terrain>,
 }
 
 impl Station {
@@ -125,6 +127,7 @@ impl Station {
             next_heartbeat: Duration::ZERO,
             correction_sequence: 0,
             next_correction: Duration::ZERO,
+            terrain_label: None,
         }
     }
 
@@ -172,6 +175,7 @@ impl Station {
         out.telemetry.walking = self.walking;
         out.telemetry.gait = self.gait;
         out.telemetry.automatic = self.mode == GaitMode::Automatic;
+        out.telemetry.terrain_label = self.terrain_label;
     }
 
     /// Ask for a gait chosen by terrain recognition; ignored while the operator forces one.
@@ -219,6 +223,7 @@ impl Station {
                 self.switch_gait(tag, SwitchCause::Operator, out);
             }
             OperatorEvent::AutomaticGait => self.mode = GaitMode::Automatic,
+            OperatorEvent::LabelTerrain(label) => self.terrain_label = label,
         }
     }
 

@@ -147,3 +147,19 @@ fn forced_gait_wins_over_recognition_until_automatic() {
         Some((GaitTag::Downhill, SwitchCause::TerrainRecognised))
     );
 }
+
+#[test]
+fn a_terrain_label_is_reported_until_cleared_and_decides_nothing() {
+    let mut labelled = station();
+    let mut unlabelled = station();
+    let label = [OperatorEvent::LabelTerrain(Some(crate::tdsm::Terrain::Uphill))];
+    let first = step(&mut labelled, 0, &label);
+    let reference = step(&mut unlabelled, 0, &[]);
+    assert_eq!(first.telemetry.terrain_label, Some(crate::tdsm::Terrain::Uphill));
+    assert_eq!(first.commands, reference.commands);
+    assert_eq!(first.datagrams, reference.datagrams);
+    let later = step(&mut labelled, 100, &[]);
+    assert_eq!(later.telemetry.terrain_label, Some(crate::tdsm::Terrain::Uphill));
+    let cleared = step(&mut labelled, 200, &[OperatorEvent::LabelTerrain(None)]);
+    assert_eq!(cleared.telemetry.terrain_label, None);
+}

@@ -67,6 +67,9 @@ pub fn operator_event(action: &OperatorAction) -> Option<OperatorEvent> {
         OperatorAction::Stand => OperatorEvent::Stand,
         OperatorAction::ForceGait(tag) => OperatorEvent::ForceGait(*tag),
         OperatorAction::AutomaticGait => OperatorEvent::AutomaticGait,
+        OperatorAction::LabelTerrain(label) => {
+            OperatorEvent::LabelTerrain(label.map(crate::runtime::snapshot_update::terrain_of))
+        }
         _ => return None,
     })
 }

@@ -71,6 +71,7 @@ pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration)
         });
     }
     snapshot.gait.entry = telemetry.gait;
+    snapshot.terrain.operator_label = telemetry.terrain_label.map(class_of);
     if let Some(estimate) = &telemetry.terrain {
         snapshot.terrain.estimate = Some(TerrainEstimate {
             class: class_of(estimate.decision),
@@ -81,6 +82,15 @@ pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration)
             estimate: class_of(estimate.terrain),
             ground_truth,
         });
+    }
+}
+
+/// The core's word for a UI terrain class.
+pub fn terrain_of(class: TerrainClass) -> control::tdsm::Terrain {
+    match class {
+        TerrainClass::Uphill => control::tdsm::Terrain::Uphill,
+        TerrainClass::Flat => control::tdsm::Terrain::Flat,
+        TerrainClass::Downhill => control::tdsm::Terrain::Downhill,
     }
 }
 

@@ -69,6 +69,8 @@ pub enum OperatorAction {
     ChangeTerrain(TerrainClass),
     /// Simulator only: push the robot.
     Push,
+    /// Label the ground under the robot from now on (`None` clears the label); recorded for training.
+    LabelTerrain(Option<TerrainClass>),
     /// Leave the station (confirmed by the operator if the robot was not disarmed).
     Quit,
     /// The calibration wizard opened: the runtime should stop sending pad corrections until it ends.

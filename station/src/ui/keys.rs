@@ -206,6 +206,8 @@ bindings! {
     change_terrain = KeyPress::char('t'),
     /// Simulator only: push the robot.
     push = KeyPress::char('p'),
+    /// Label the ground under the robot for terrain training: flat, uphill, downhill, none in turn.
+    label_terrain = KeyPress::char('l'),
     /// Show or hide help.
     help = KeyPress::char('?'),
     /// Quit (asks first unless the robot is disarmed).
@@ -232,7 +234,7 @@ bindings! {
     faster = KeyPress::char(']'),
 }
 
-const LIVE: [&str; 14] = [
+const LIVE: [&str; 15] = [
     "emergency_stop",
     "arm",
     "disarm",
@@ -244,6 +246,7 @@ const LIVE: [&str; 14] = [
     "calibration_wizard",
     "change_terrain",
     "push",
+    "label_terrain",
     "help",
     "quit",
     "next_signal",
@@ -314,7 +317,7 @@ mod tests {
         assert_eq!(keys.validate(), Ok(()));
         assert_eq!(keys.emergency_stop, KeyPress::char(' '));
         assert_eq!(keys.automatic_gait, KeyPress::char('G'));
-        assert_eq!(keys.fields().len(), 23);
+        assert_eq!(keys.fields().len(), 24);
     }
 
     #[test]

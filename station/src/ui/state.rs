@@ -32,6 +32,8 @@ pub struct Observation {
     pub ground_truth: Option<TerrainClass>,
     /// Whether this is review mode (a replayed log, no robot).
     pub review: bool,
+    /// The operator's terrain label in force, so the label key can step to the next one.
+    pub terrain_label: Option<TerrainClass>,
 }
 
 impl Observation {
@@ -44,6 +46,7 @@ impl Observation {
             pad_raw: snapshot.pad.raw,
             ground_truth: snapshot.terrain.ground_truth,
             review: snapshot.review.is_some(),
+            terrain_label: snapshot.terrain.operator_label,
         }
     }
 }

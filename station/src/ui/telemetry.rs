@@ -82,6 +82,8 @@ pub struct TerrainStatus {
     pub ground_truth: Option<TerrainClass>,
     /// Recent per-phase decisions, oldest first.
     pub phases: Ring<PhaseDecision, PHASE_STRIP_CAPACITY>,
+    /// The operator's label for the ground, in force since the operator gave it.
+    pub operator_label: Option<TerrainClass>,
 }
 
 /// How the active gait is chosen.

@@ -176,6 +176,17 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         state.overlay = Overlay::Wizard(CalibrationWizard::new());
         return vec![OperatorAction::CalibrationStarted];
     }
+    if press == keys.label_terrain {
+        let next = match state.observation.terrain_label {
+            None => Some(TerrainClass::Flat),
+            Some(TerrainClass::Flat) => Some(TerrainClass::Uphill),
+            Some(TerrainClass::Uphill) => Some(TerrainClass::Downhill),
+            Some(TerrainClass::Downhill) => None,
+        };
+        // Show the new label at once; the snapshot confirms it on the next frame.
+        state.observation.terrain_label = next;
+        return vec![OperatorAction::LabelTerrain(next)];
+    }
     if press == keys.change_terrain || press == keys.push {
         if !simulator {
             return refuse(state, format!("{press} works only in the simulator."));

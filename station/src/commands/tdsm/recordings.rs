@@ -1,7 +1,9 @@
 //! Reading `station tdsm`'s input: every MCAP log of a directory as one labelled data set.
 //!
-//! Frames come from the sensor topic; labels from the simulator's ground truth joined by frame sequence,
-//! or from `--label` for logs recorded on a real robot.
+//! Frames come from the sensor topic. Labels come, in this order of precedence, from `--label` (one terrain
+//! for the whole log), from the simulator's ground truth joined by frame sequence, or from the operator's
+//! terrain labels (`OperatorEvent::LabelTerrain`, the UI's label key), which hold from the frame after the
+//! step that carried them until the next label; frames under no label are left out.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -10,7 +12,9 @@ use control::tdsm::{Dataset, FeatureSpec, Terrain};
 use protocol::SensorFrame;
 
 use super::TerrainArgument;
-use crate::topics::{GroundTruthRecord, TerrainLabel, Topics};
+use control::station::OperatorEvent;
+
+use crate::topics::{GroundTruthRecord, StepInputRecord, TerrainLabel, Topics};
 
 /// An error for the command's caller to print.
 type BoxError = Box<dyn std::error::Error + Send + Sync>;
@@ -62,6 +66,7 @@ fn read_labelled_frames(
     let mut index = logs::reader::LogIndex::open(path)?;
     let mut frames = Vec::new();
     let mut truth: HashMap<u64, Terrain> = HashMap::new();
+    let mut operator_labels = OperatorLabels::default();
     for message in index.replay() {
         let message = message?;
         if *message.topic == *topics.sensors.name() {
@@ -69,6 +74,8 @@ fn read_labelled_frames(
         } else if label.is_none() && *message.topic == *topics.ground_truth.name() {
             let record: GroundTruthRecord = message.decode()?;
             truth.insert(record.sequence, terrain_of_label(record.terrain));
+        } else if label.is_none() && *message.topic == *topics.inputs.name() {
+            operator_labels.observe(&message.decode::<StepInputRecord>()?);
         }
     }
     let fixed = label.map(|label| match label {
@@ -76,25 +83,62 @@ fn read_labelled_frames(
         TerrainArgument::Flat => Terrain::Flat,
         TerrainArgument::Downhill => Terrain::Downhill,
     });
-    if fixed.is_none() && truth.is_empty() {
+    if let Some(terrain) = fixed {
+        return Ok(frames.into_iter().map(|frame| (frame, terrain)).collect());
+    }
+    if !truth.is_empty() {
+        let mut current = None;
+        let mut labelled = Vec::with_capacity(frames.len());
+        for frame in frames {
+            current = truth.get(&frame.sequence).copied().or(current);
+            if let Some(terrain) = current {
+                labelled.push((frame, terrain));
+            }
+        }
+        return Ok(labelled);
+    }
+    if operator_labels.changes.is_empty() {
         return Err(format!(
-            "{}: no `{}` messages to label the frames; give --label for logs without ground truth",
+            "{}: nothing labels the frames: no `{}` messages and no operator terrain labels on `{}`; label \
+             the ground with the UI's label key while recording, or give --label",
             path.display(),
-            topics.ground_truth.name()
+            topics.ground_truth.name(),
+            topics.inputs.name()
         )
         .into());
     }
-    let mut current = fixed;
-    let mut labelled = Vec::with_capacity(frames.len());
-    for frame in frames {
-        if fixed.is_none() {
-            current = truth.get(&frame.sequence).copied().or(current);
-        }
-        if let Some(terrain) = current {
-            labelled.push((frame, terrain));
+    Ok(frames
+        .into_iter()
+        .filter_map(|frame| operator_labels.at(frame.sequence).map(|terrain| (frame, terrain)))
+        .collect())
+}
+
+/// The operator's terrain labels of one log, as the sensor sequence each took effect after.
+#[derive(Debug, Default)]
+struct OperatorLabels {
+    /// (last frame sequence the step had seen, the label from the next frame on), in log order.
+    changes: Vec<(Option<u64>, Option<Terrain>)>,
+    last_sequence: Option<u64>,
+}
+
+impl OperatorLabels {
+    fn observe(&mut self, inputs: &StepInputRecord) {
+        self.last_sequence = inputs.sensor_sequence.or(self.last_sequence);
+        for event in &inputs.events {
+            if let OperatorEvent::LabelTerrain(label) = event {
+                self.changes.push((self.last_sequence, *label));
+            }
         }
     }
-    Ok(labelled)
+
+    /// The label in force for a frame: the newest change made after a step that had seen an earlier frame.
+    fn at(&self, sequence: u64) -> Option<Terrain> {
+        self.changes
+            .iter()
+            .rev()
+            .find(|(seen, _)| seen.is_none_or(|seen| seen < sequence))
+            .and_then(|(_, label)| *label)
+    }
 }
 
 fn terrain_of_label(label: TerrainLabel) -> Terrain {
@@ -102,5 +146,51 @@ fn terrain_of_label(label: TerrainLabel) -> Terrain {
         TerrainLabel::Uphill => Terrain::Uphill,
         TerrainLabel::Flat => Terrain::Flat,
         TerrainLabel::Downhill => Terrain::Downhill,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs(sensor_sequence: Option<u64>, events: Vec<OperatorEvent>) -> StepInputRecord {
+        StepInputRecord {
+            time_ns: 0,
+            sensor_sequence,
+            demonstration: None,
+            events,
+        }
+    }
+
+    #[test]
+    fn operator_labels_hold_from_the_next_frame_until_changed_or_cleared() {
+        let mut labels = OperatorLabels::default();
+        labels.observe(&inputs(None, vec![OperatorEvent::Arm]));
+        labels.observe(&inputs(Some(3), vec![]));
+        labels.observe(&inputs(
+            None,
+            vec![OperatorEvent::LabelTerrain(Some(Terrain::Uphill))],
+        ));
+        labels.observe(&inputs(
+            Some(9),
+            vec![OperatorEvent::LabelTerrain(Some(Terrain::Flat))],
+        ));
+        labels.observe(&inputs(Some(20), vec![OperatorEvent::LabelTerrain(None)]));
+        assert_eq!(labels.at(3), None, "before any label");
+        assert_eq!(labels.at(4), Some(Terrain::Uphill));
+        assert_eq!(labels.at(9), Some(Terrain::Uphill));
+        assert_eq!(labels.at(10), Some(Terrain::Flat));
+        assert_eq!(labels.at(20), Some(Terrain::Flat));
+        assert_eq!(labels.at(21), None, "cleared");
+    }
+
+    #[test]
+    fn a_label_before_the_first_frame_covers_it() {
+        let mut labels = OperatorLabels::default();
+        labels.observe(&inputs(
+            None,
+            vec![OperatorEvent::LabelTerrain(Some(Terrain::Downhill))],
+        ));
+        assert_eq!(labels.at(0), Some(Terrain::Downhill));
     }
 }

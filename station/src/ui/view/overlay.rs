@@ -74,6 +74,10 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
             (keys.calibration_wizard, "gamepad calibration wizard"),
             (keys.change_terrain, "simulator: change the terrain"),
             (keys.push, "simulator: push the robot"),
+            (
+                keys.label_terrain,
+                "label the ground (for training): flat, up, down, none",
+            ),
             (keys.next_signal, "chart the next IMU signal"),
             (keys.help, "close this help"),
             (keys.quit, "quit (asks unless disarmed; Ctrl-C too)"),

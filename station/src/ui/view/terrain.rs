@@ -1,5 +1,5 @@
-//! The terrain panel: the classifier's estimate with its confidence, the simulator's ground truth next to
-//! it, and a strip of the recent per-phase decisions (newest on the right) over the truth.
+//! The terrain panel: the classifier's estimate with its confidence, the simulator's ground truth (or the
+//! operator's terrain label) next to it, and a strip of the recent per-phase decisions (newest on the right) over the truth.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -35,20 +35,38 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
         ]),
         _ => Line::from(vec![Span::styled("estimate ", DIM_STYLE), Span::raw("none yet")]),
     };
-    let truth = match terrain.ground_truth {
-        Some(class) => {
-            let verdict = match terrain.estimate {
-                Some(estimate) if estimate.class == class => "  ✓ agrees",
-                Some(_) => "  ✗ differs",
-                None => "",
-            };
-            Line::from(vec![
+    // The estimate against a reference: its mark, and the mark with a word where there is room.
+    let verdict = |class: TerrainClass, room: bool| match (terrain.estimate, room) {
+        (Some(estimate), true) if estimate.class == class => "  ✓ agrees",
+        (Some(estimate), false) if estimate.class == class => " ✓",
+        (Some(_), true) => "  ✗ differs",
+        (Some(_), false) => " ✗",
+        (None, _) => "",
+    };
+    let truth = match (terrain.ground_truth, terrain.operator_label) {
+        (Some(class), label) => {
+            let mut spans = vec![
                 Span::styled("truth    ", DIM_STYLE),
                 class_span(class, class.label().to_string()),
-                Span::raw(verdict),
-            ])
+            ];
+            match label {
+                // Both on one line of a narrow panel: the verdict shrinks to its mark.
+                Some(label) => {
+                    spans.push(Span::raw(verdict(class, false)));
+                    spans.push(Span::styled(" label ", DIM_STYLE));
+                    spans.push(class_span(label, label.label().to_string()));
+                }
+                None => spans.push(Span::raw(verdict(class, true))),
+            }
+            Line::from(spans)
         }
-        None => Line::from(Span::styled("truth    – (real robot)", DIM_STYLE)),
+        // On a real robot the operator's label is the only truth there is; it is what training will use.
+        (None, Some(label)) => Line::from(vec![
+            Span::styled("label    ", DIM_STYLE),
+            class_span(label, label.label().to_string()),
+            Span::raw(verdict(label, true)),
+        ]),
+        (None, None) => Line::from(Span::styled("truth    – (real robot)", DIM_STYLE)),
     };
 
     let prefix = 5;
