@@ -4,7 +4,7 @@
 //! The gradient of every softmax output with respect to every parameter is written out by hand
 //! ([`output_gradient`]) and checked against finite differences.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DMatrixView, DVector};
 
 use super::network::Mlp;
 use super::terrain_class::Terrain;
@@ -80,6 +80,79 @@ fn output_gradient(
     }
 }
 
+/// Rows per sample in the reduced Jacobian (three softmax residuals carry two degrees of freedom).
+const REDUCED_ROWS: usize = 2;
+/// L of the Cholesky factor L·Lᵀ = [[2, 1], [1, 2]]: L = [[√2, 0], [1/√2, √(3/2)]].
+const L_00: f64 = std::f64::consts::SQRT_2;
+const L_10: f64 = std::f64::consts::FRAC_1_SQRT_2;
+const L_11: f64 = 1.224_744_871_391_589;
+
+/// Jᵀ·J and Jᵀ·r of the softmax residuals, in buffers reused across iterations.
+///
+/// The softmax outputs sum to one, so per sample the third residual and its gradient are minus the sum
+/// of the other two: Σ_c g_c g_cᵀ = [g₀ g₁]·M·[g₀ g₁]ᵀ with M = [[2, 1], [1, 2]] = L·Lᵀ. Two weighted
+/// rows per sample (the columns of [g₀ g₁]·L) give exactly the same Jᵀ·J and Jᵀ·r with a third less
+/// work. They are stored as the columns of Jᵀ, so each is written contiguously, and Jᵀ·J goes through
+/// `gemm` (blocked matrixmultiply) rather than `gemm_tr` (one dot product per entry).
+struct NormalEquations {
+    jacobian_transposed: DMatrix<f64>,
+    residuals: DVector<f64>,
+    normal: DMatrix<f64>,
+    gradient: DVector<f64>,
+    first_row: Vec<f64>,
+    second_row: Vec<f64>,
+}
+
+impl NormalEquations {
+    fn new(parameter_count: usize, sample_count: usize) -> NormalEquations {
+        let reduced_count = sample_count * REDUCED_ROWS;
+        NormalEquations {
+            jacobian_transposed: DMatrix::zeros(parameter_count, reduced_count),
+            residuals: DVector::zeros(reduced_count),
+            normal: DMatrix::zeros(parameter_count, parameter_count),
+            gradient: DVector::zeros(parameter_count),
+            first_row: vec![0.0; parameter_count],
+            second_row: vec![0.0; parameter_count],
+        }
+    }
+
+    fn compute(&mut self, network: &Mlp, problem: &Problem) {
+        let (parameter_count, reduced_count) = self.jacobian_transposed.shape();
+        for (sample, (inputs, label)) in problem.rows().enumerate() {
+            let trace = network.forward(inputs);
+            let residual = |class| trace.probabilities[class] - target(label, class);
+            let (first, second) = (residual(0), residual(1));
+            for (class, row) in [(0, &mut self.first_row), (1, &mut self.second_row)] {
+                output_gradient(network, inputs, &trace.hidden, &trace.probabilities, class, row);
+            }
+            let column = sample * REDUCED_ROWS;
+            self.residuals[column] = L_00 * first + L_10 * second;
+            self.residuals[column + 1] = L_11 * second;
+            let storage = self.jacobian_transposed.as_mut_slice();
+            let (upper, lower) = storage[column * parameter_count..(column + REDUCED_ROWS) * parameter_count]
+                .split_at_mut(parameter_count);
+            for ((upper, lower), (g0, g1)) in upper
+                .iter_mut()
+                .zip(lower.iter_mut())
+                .zip(self.first_row.iter().zip(&self.second_row))
+            {
+                *upper = L_00 * g0 + L_10 * g1;
+                *lower = L_11 * g1;
+            }
+        }
+        let jacobian = DMatrixView::from_slice_with_strides(
+            self.jacobian_transposed.as_slice(),
+            reduced_count,
+            parameter_count,
+            parameter_count,
+            1,
+        );
+        self.normal.gemm(1.0, &self.jacobian_transposed, &jacobian, 0.0);
+        self.gradient
+            .gemv(1.0, &self.jacobian_transposed, &self.residuals, 0.0);
+    }
+}
+
 pub(super) fn levenberg_marquardt(
     network: &mut Mlp,
     problem: &Problem,
@@ -98,35 +171,12 @@ pub(super) fn levenberg_marquardt(
     // Minimised: Σr² + decay·Σθ²; reported and compared with the target: the data MSE alone.
     let mut data_error = mean_squared_error(network, problem);
     let mut current = data_error * residual_scale + penalty(&parameters);
-    let mut jacobian = DMatrix::<f64>::zeros(residual_count, parameter_count);
-    let mut normal = DMatrix::<f64>::zeros(parameter_count, parameter_count);
-    let mut gradient = DVector::<f64>::zeros(parameter_count);
-    let mut residuals = DVector::<f64>::zeros(residual_count);
-    let mut row = vec![0.0; parameter_count];
+    let mut equations = NormalEquations::new(parameter_count, problem.labels.len());
     let mut iterations = 0;
     while iterations < config.max_iterations && data_error > config.target_mse {
         iterations += 1;
-        for (sample, (inputs, label)) in problem.rows().enumerate() {
-            let trace = network.forward(inputs);
-            for class in 0..Terrain::COUNT {
-                let index = sample * Terrain::COUNT + class;
-                residuals[index] = trace.probabilities[class] - target(label, class);
-                output_gradient(
-                    network,
-                    inputs,
-                    &trace.hidden,
-                    &trace.probabilities,
-                    class,
-                    &mut row,
-                );
-                for (entry, value) in jacobian.row_mut(index).iter_mut().zip(&row) {
-                    *entry = *value;
-                }
-            }
-        }
-        // Jᵀ·J and Jᵀ·r into buffers reused across iterations.
-        normal.gemm_tr(1.0, &jacobian, &jacobian, 0.0);
-        gradient.gemv_tr(1.0, &jacobian, &residuals, 0.0);
+        equations.compute(network, problem);
+        let (normal, gradient) = (&equations.normal, &mut equations.gradient);
         for (entry, parameter) in gradient.iter_mut().zip(&parameters) {
             *entry += decay * parameter;
         }
@@ -140,7 +190,7 @@ pub(super) fn levenberg_marquardt(
                 damping *= 10.0;
                 continue;
             };
-            let step = factor.solve(&gradient);
+            let step = factor.solve(gradient);
             let trial: Vec<f64> = parameters.iter().zip(step.iter()).map(|(p, s)| p - s).collect();
             candidate.set_parameters(&trial);
             let trial_data_error = mean_squared_error(&candidate, problem);
@@ -260,5 +310,50 @@ mod tests {
                 row[index]
             );
         }
+    }
+    #[test]
+    fn the_reduced_normal_equations_equal_the_full_three_row_ones() {
+        let mut random = SeededRandom::new(11);
+        let network = Mlp::initialised(3, 4, &mut random);
+        let labels = [Terrain::Uphill, Terrain::Flat, Terrain::Downhill, Terrain::Flat];
+        let inputs: Vec<f64> = (0..labels.len() * 3).map(|_| random.normal()).collect();
+        let problem = Problem {
+            input_count: 3,
+            inputs,
+            labels: labels.to_vec(),
+        };
+        let parameter_count = network.parameter_count();
+        let mut full = DMatrix::<f64>::zeros(problem.residual_count(), parameter_count);
+        let mut full_residuals = DVector::<f64>::zeros(problem.residual_count());
+        let mut row = vec![0.0; parameter_count];
+        for (sample, (inputs, label)) in problem.rows().enumerate() {
+            let trace = network.forward(inputs);
+            for class in 0..Terrain::COUNT {
+                output_gradient(
+                    &network,
+                    inputs,
+                    &trace.hidden,
+                    &trace.probabilities,
+                    class,
+                    &mut row,
+                );
+                full.row_mut(sample * 3 + class).copy_from_slice(&row);
+                full_residuals[sample * 3 + class] = trace.probabilities[class] - target(label, class);
+            }
+        }
+        let mut equations = NormalEquations::new(parameter_count, labels.len());
+        equations.compute(&network, &problem);
+        let expected_normal = full.transpose() * &full;
+        let expected_gradient = full.transpose() * &full_residuals;
+        assert!(
+            (&equations.normal - &expected_normal).amax() < 1e-12,
+            "{}",
+            equations.normal
+        );
+        assert!((&equations.gradient - &expected_gradient).amax() < 1e-12);
+        assert!(
+            expected_normal.amax() > 1e-3,
+            "the test needs a non-trivial Jacobian"
+        );
     }
 }
