@@ -31,6 +31,11 @@ pub struct Cli {
     /// Seed of the loopback simulator's noise and disturbances.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Gait timing of the operator session: `ordinary` (the 0.8 s walk) or `paper` (the TDSM paper's
+    /// 12.8 s period in 32 phases of 0.4 s, the timing the shipped terrain model classifies, so terrain
+    /// recognition switches gaits live).
+    #[arg(long, value_enum, default_value_t = crate::setup::GaitTiming::Ordinary)]
+    pub timing: crate::setup::GaitTiming,
     /// What to do; omit for the operator UI.
     #[command(subcommand)]
     pub command: Option<Command>,

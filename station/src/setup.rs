@@ -84,6 +84,26 @@ pub fn terrain_setup(path: &std::path::Path) -> Result<Option<TerrainSetup>, Set
     }))
 }
 
+/// Which gait database entries a session walks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum GaitTiming {
+    /// `flat`, `uphill`, `downhill`: the 0.8 s walk. Its 25 ms phases are shorter than the shipped terrain
+    /// model's delay window, so recognition skips them and the operator picks gaits.
+    Ordinary,
+    /// `flat-paper`, `uphill-paper`, `downhill-paper`: the TDSM paper's 12.8 s period, which the shipped
+    /// terrain model was trained at.
+    Paper,
+}
+
+/// The station core's configuration for a walk choice at a gait timing.
+pub fn station_config_at(walk: &WalkChoice, timing: GaitTiming) -> Result<StationConfig, SetupError> {
+    let mut config = station_config(walk)?;
+    if timing == GaitTiming::Paper {
+        config.gaits = paper_gait_choices()?;
+    }
+    Ok(config)
+}
+
 /// The station core's configuration for a walk choice.
 pub fn station_config(walk: &WalkChoice) -> Result<StationConfig, SetupError> {
     let mut config = StationConfig::new(gait_choices()?);
@@ -102,5 +122,39 @@ pub fn gait_tag(text: &str) -> Result<protocol::GaitTag, SetupError> {
         "uphill" => Ok(protocol::GaitTag::Uphill),
         "downhill" => Ok(protocol::GaitTag::Downhill),
         other => Err(format!("gait {other:?}: expected flat, uphill or downhill").into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped model must be able to classify the phases of the paper-timed session, and must skip
+    /// the ordinary walk's (which is why `--timing paper` exists).
+    #[test]
+    fn paper_timing_gives_phases_the_shipped_model_can_classify() {
+        let window = |config: &StationConfig| {
+            let spec = &config.terrain.as_ref().unwrap().model.spec;
+            let length = spec.sample_period.as_secs_f64() * (spec.delays as f64 - 1.0);
+            (spec.phase_count, length)
+        };
+        let paper = station_config_at(&WalkChoice::Gait, GaitTiming::Paper).unwrap();
+        let (phase_count, window_seconds) = window(&paper);
+        for tag in [
+            protocol::GaitTag::Flat,
+            protocol::GaitTag::Uphill,
+            protocol::GaitTag::Downhill,
+        ] {
+            let gait = paper.gaits.get(tag).unwrap();
+            assert_eq!(gait.phase_count, phase_count, "{tag:?}");
+            let phase_seconds = gait.period_seconds() / f64::from(gait.phase_count);
+            assert!(
+                phase_seconds >= window_seconds,
+                "{tag:?}: {phase_seconds} s phases"
+            );
+        }
+        let ordinary = station_config_at(&WalkChoice::Gait, GaitTiming::Ordinary).unwrap();
+        let flat = ordinary.gaits.get(protocol::GaitTag::Flat).unwrap();
+        assert!(flat.period_seconds() / f64::from(flat.phase_count) < window_seconds);
     }
 }

@@ -14,7 +14,7 @@ use link::ControlState;
 use protocol::{Command, Reply, SensorFrame, StationDatagram};
 
 use super::live_pad::LivePad;
-use super::snapshot_update::{apply_link, apply_step, push_event};
+use super::snapshot_update::{apply_link, apply_step, entry_detail, push_event};
 use agent::body::sim::{SimHandle, SimRequest};
 use sim::Course;
 
@@ -367,7 +367,11 @@ impl LiveLoop {
                     "a sensor frame with a non-finite IMU value was ignored",
                 );
             }
+            let entry_before = snapshot.gait.entry;
             apply_step(snapshot, output, now);
+            if snapshot.gait.entry != entry_before || snapshot.gait.entry_detail.is_empty() {
+                snapshot.gait.entry_detail = entry_detail(&self.station.config().gaits, snapshot.gait.entry);
+            }
             if let Some(truth) = truth {
                 snapshot.terrain.ground_truth = Some(match truth.segment_kind {
                     sim::SegmentKind::Flat => TerrainClass::Flat,

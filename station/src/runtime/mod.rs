@@ -21,7 +21,7 @@ use control::station::Station;
 
 use crate::cli::Cli;
 use crate::commands::CommandResult;
-use crate::setup::{WalkChoice, station_config};
+use crate::setup::{WalkChoice, station_config_at};
 use crate::ui::{SharedSnapshot, UiSnapshot};
 
 /// Open the operator UI for a live (or loopback) session, or review mode with `--replay`.
@@ -47,7 +47,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     let mut initial = UiSnapshot::default();
     initial.robot.kind = connection.kind;
     let snapshot = SharedSnapshot::new(initial);
-    let station = Station::new(station_config(&WalkChoice::Gait)?);
+    let station = Station::new(station_config_at(&WalkChoice::Gait, cli.timing)?);
     // Recordings are named after the robot: its address, or the loopback simulator.
     let robot_name = cli.robot.clone().unwrap_or_else(|| "loopback-sim".to_owned());
     let recorder = match record::LiveRecorder::start(cli.record.as_deref(), &robot_name, station.config()) {

@@ -25,8 +25,8 @@ use crate::ui::events::{EVENT_LOG_CAPACITY, EventEntry, Severity};
 use crate::ui::review::{ReviewStatus, TimelineEvent, TimelineKind};
 use crate::ui::snapshot::{LinkState, RobotKind};
 use crate::ui::telemetry::{
-    GAIT_SWITCH_CAPACITY, GaitSelection, GaitSwitch, PHASE_STRIP_CAPACITY, PhaseDecision, SwitchReason,
-    TerrainClass, TerrainEstimate,
+    GAIT_SWITCH_CAPACITY, GaitSelection, GaitSwitch, PHASE_STRIP_CAPACITY, PhaseDecision, TerrainClass,
+    TerrainEstimate,
 };
 use crate::ui::{OperatorAction, Seek, SharedSnapshot, UiSnapshot};
 
@@ -368,10 +368,7 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64) -> Result<Overview, LogsErro
             let mut selection = gait.1;
             if let Some(switch) = &output.gait_switch {
                 overview.timeline.push(mark(at, TimelineKind::GaitSwitch));
-                let reason = match switch.reason {
-                    SwitchCause::Operator => SwitchReason::Operator,
-                    SwitchCause::TerrainRecognised => SwitchReason::Automatic,
-                };
+                let reason = super::snapshot_update::switch_reason(switch.reason, output.terrain.as_ref());
                 let text = format!("gait {:?} → {:?} ({:?})", gait.0, switch.gait, switch.reason);
                 overview.events.push(entry(at, Severity::Info, text));
                 overview.switches.push(GaitSwitch {

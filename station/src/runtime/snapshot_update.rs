@@ -58,11 +58,8 @@ pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration)
     } else {
         GaitSelection::Forced(telemetry.gait)
     };
-    if let Some((to, reason)) = telemetry.gait_switch {
-        let reason = match reason {
-            SwitchCause::Operator => SwitchReason::Operator,
-            SwitchCause::TerrainRecognised => SwitchReason::Automatic,
-        };
+    if let Some((to, cause)) = telemetry.gait_switch {
+        let reason = switch_reason(cause, telemetry.terrain.as_ref());
         snapshot.gait.switches.push(GaitSwitch {
             at: now,
             from,
@@ -82,6 +79,37 @@ pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration)
             estimate: class_of(estimate.terrain),
             ground_truth,
         });
+    }
+}
+
+/// The gait panel's line about a database entry: its timing and step, which tell the ordinary walk from
+/// the paper's at a glance.
+pub fn entry_detail(gaits: &control::station::GaitChoices, tag: protocol::GaitTag) -> String {
+    match gaits.get(tag) {
+        Some(parameters) => format!(
+            "{:.1} s period, ±{:.0} mm steps",
+            parameters.period_seconds(),
+            parameters.step_half_length * 1000.0
+        ),
+        None => "no database entry".to_owned(),
+    }
+}
+
+/// Why a switch happened, as the gait panel words it: a recognised switch names the decision and the
+/// confidence of the phase that made it.
+pub fn switch_reason(
+    cause: SwitchCause,
+    estimate: Option<&control::station::TerrainEstimate>,
+) -> SwitchReason {
+    match (cause, estimate) {
+        (SwitchCause::Operator, _) => SwitchReason::Operator,
+        (SwitchCause::TerrainRecognised, Some(estimate)) => SwitchReason::Terrain {
+            estimate: class_of(estimate.decision),
+            confidence: estimate.confidence as f32,
+        },
+        // A recognised switch comes from the phase classified in the same step; without it, say only
+        // that recognition chose.
+        (SwitchCause::TerrainRecognised, None) => SwitchReason::Automatic,
     }
 }
 

@@ -109,7 +109,7 @@ pub enum SwitchReason {
         /// Its confidence, 0..1.
         confidence: f32,
     },
-    /// Back to automatic selection.
+    /// Terrain recognition chose it, and the deciding phase is not known.
     Automatic,
 }
 

@@ -73,7 +73,7 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
     for switch in gait.switches.iter().rev().take(room.saturating_sub(1)) {
         let reason = match switch.reason {
             SwitchReason::Operator => "operator".to_string(),
-            SwitchReason::Automatic => "back to automatic".to_string(),
+            SwitchReason::Automatic => "terrain recognition".to_string(),
             SwitchReason::Terrain { estimate, confidence } => {
                 format!(
                     "terrain {} {:.0}%",
