@@ -2,12 +2,13 @@
 //!
 //! Frames are sampled every `sample_period` of robot time; the last N samples of the K signals form the
 //! window handed to the network when the walk phase changes (the paper classifies at the end of every
-//! 0.4 s phase with the samples at t−2, t−1 and t). Every buffer is allocated when the line is built, so
-//! pushing frames allocates nothing.
+//! 0.4 s phase with the samples at t−2, t−1 and t). A sample is either the frame at the sample instant or,
+//! with [`Sampling::BinMean`], the mean of the frames since the previous sample. Every buffer is allocated
+//! when the line is built, so pushing frames allocates nothing.
 
 use protocol::{GaitTag, SensorFrame};
 
-use super::features::{FeatureSpec, FeatureSpecError, Signal};
+use super::features::{FeatureSpec, FeatureSpecError, Sampling, Signal};
 
 /// Why a phase produced no feature vector.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -76,6 +77,10 @@ pub struct DelayLine {
     signals: Vec<Signal>,
     delays: usize,
     sample_period_ns: u64,
+    sampling: Sampling,
+    /// Per signal, the sum of the frames since the last sample ([`Sampling::BinMean`]).
+    bin_sum: Vec<f64>,
+    bin_frames: u32,
     phase_count: u16,
     /// Ring of the last `delays` samples, each `signals.len()` wide.
     ring: Vec<f64>,
@@ -100,6 +105,9 @@ impl DelayLine {
             signals: spec.signals.clone(),
             delays: spec.delays,
             sample_period_ns,
+            sampling: spec.sampling,
+            bin_sum: vec![0.0; spec.signals.len()],
+            bin_frames: 0,
             phase_count: spec.phase_count,
             ring: vec![0.0; inputs],
             ring_head: 0,
@@ -122,6 +130,8 @@ impl DelayLine {
         self.ring_filled = 0;
         self.next_sample_ns = None;
         self.phase = None;
+        self.bin_sum.iter_mut().for_each(|sum| *sum = 0.0);
+        self.bin_frames = 0;
     }
 
     /// Feed one frame. Returns the window of the phase that ended just before this frame, if one did.
@@ -212,17 +222,34 @@ impl DelayLine {
     /// Take a sample if the sample clock says so.
     fn sample(&mut self, frame: &SensorFrame) {
         let now = frame.robot_time_ns;
+        if self.sampling == Sampling::BinMean {
+            // Every frame counts towards the next sample; a NaN makes that sample NaN, so its phase skips.
+            for (sum, signal) in self.bin_sum.iter_mut().zip(&self.signals) {
+                *sum += signal.read(frame);
+            }
+            self.bin_frames = self.bin_frames.saturating_add(1);
+        }
         let due = self.next_sample_ns.is_none_or(|next| now >= next);
         if !due {
             return;
         }
         let width = self.signals.len();
         let slot = self.ring_head;
-        for (value, signal) in self.ring[slot * width..(slot + 1) * width]
-            .iter_mut()
-            .zip(&self.signals)
-        {
-            *value = signal.read(frame);
+        let target = &mut self.ring[slot * width..(slot + 1) * width];
+        match self.sampling {
+            Sampling::Instant => {
+                for (value, signal) in target.iter_mut().zip(&self.signals) {
+                    *value = signal.read(frame);
+                }
+            }
+            Sampling::BinMean => {
+                let frames = f64::from(self.bin_frames.max(1));
+                for (value, sum) in target.iter_mut().zip(self.bin_sum.iter_mut()) {
+                    *value = *sum / frames;
+                    *sum = 0.0;
+                }
+                self.bin_frames = 0;
+            }
         }
         self.ring_head = (self.ring_head + 1) % self.delays;
         self.ring_filled = (self.ring_filled + 1).min(self.delays);
@@ -253,6 +280,7 @@ mod tests {
             delays: 3,
             sample_period: Duration::from_millis(100),
             phase_count: 4,
+            sampling: Sampling::Instant,
         }
     }
 
@@ -372,5 +400,73 @@ mod tests {
             )),
             "{reasons:?}"
         );
+    }
+    #[test]
+    fn bin_mean_samples_average_the_frames_since_the_previous_sample() {
+        let spec = FeatureSpec {
+            sampling: Sampling::BinMean,
+            ..spec()
+        };
+        let mut line = DelayLine::new(&spec).unwrap();
+        let mut instant = DelayLine::new(&super::tests::spec()).unwrap();
+        let mut windows = Vec::new();
+        let mut instant_windows = Vec::new();
+        for step in 0..120 {
+            // The pitch ramps with time (as in `frame`) plus an alternating ±1 that the mean must cancel.
+            let mut frame = frame(step, 4);
+            let jitter = if step % 2 == 0 { 1.0 } else { -1.0 };
+            frame.imu.angles.pitch += jitter;
+            if let Some(window) = line.push(&frame)
+                && let WindowContent::Features(values) = window.content
+            {
+                windows.push(values.to_vec());
+            }
+            if let Some(window) = instant.push(&frame)
+                && let WindowContent::Features(values) = window.content
+            {
+                instant_windows.push(values.to_vec());
+            }
+        }
+        // Phase 1 (0.4-0.8 s): samples at the frames of 0.504, 0.600 and 0.708 s (frames every 12 ms),
+        // each the mean of the 8, 8 and 9 frames since the previous sample: the ramp's mean lags the
+        // instant by half a bin, and the ±1 cancels to 0, 0 and 1/9.
+        let values = &windows[1];
+        let expected = [0.462, 0.558, 0.660];
+        for (value, expected) in values.iter().zip(expected) {
+            assert!((value - expected).abs() < 0.112, "{values:?}");
+        }
+        assert!((values[0] - expected[0]).abs() < 1e-6, "{values:?}");
+        // The instant samples carry the full ±1.
+        assert!(
+            instant_windows[1]
+                .iter()
+                .zip(expected)
+                .all(|(value, expected)| (value - expected).abs() > 0.8),
+            "{:?}",
+            instant_windows[1]
+        );
+    }
+
+    #[test]
+    fn a_nan_frame_between_bin_mean_samples_skips_its_phase() {
+        let spec = FeatureSpec {
+            sampling: Sampling::BinMean,
+            ..spec()
+        };
+        let mut line = DelayLine::new(&spec).unwrap();
+        let mut outcomes = Vec::new();
+        for step in 0..140 {
+            let mut frame = frame(step, 4);
+            // One NaN frame at 0.6 s + 12 ms, between the sample instants of phase 1.
+            if step == 51 {
+                frame.imu.angles.pitch = f32::NAN;
+            }
+            if let Some(window) = line.push(&frame) {
+                outcomes.push(matches!(window.content, WindowContent::Features(_)));
+            }
+        }
+        assert_eq!(line.skipped_not_finite(), 1, "{outcomes:?}");
+        assert_eq!(outcomes.get(1), Some(&false), "{outcomes:?}");
+        assert!(outcomes.iter().skip(2).all(|ok| *ok), "{outcomes:?}");
     }
 }

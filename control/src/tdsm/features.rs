@@ -144,6 +144,18 @@ pub enum FeatureSpecError {
     PhaseCount,
 }
 
+/// How one delayed sample is taken from the frames of its `sample_period`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sampling {
+    /// The one frame at the sample instant (the paper's taps; what model files without the field mean).
+    #[default]
+    Instant,
+    /// The mean of every frame since the previous sample (about 8 at 83 Hz and 0.1 s): an anti-aliasing
+    /// box filter that divides white sensor noise by about √8 and keeps the gait's slow signature.
+    BinMean,
+}
+
 /// The inputs of every network in a model: K signals × N delays, sampled every `sample_period`, one
 /// network per phase of a `phase_count`-phase walk period.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -157,16 +169,20 @@ pub struct FeatureSpec {
     pub sample_period: Duration,
     /// Phases per walk period, one network each.
     pub phase_count: u16,
+    /// How each sample is taken from the frames of its period.
+    #[serde(default)]
+    pub sampling: Sampling,
 }
 
 impl Default for FeatureSpec {
-    /// The paper's spec: 7 IMU signals, 3 delays, 0.1 s, 32 phases.
+    /// The paper's spec: 7 IMU signals, 3 delays, 0.1 s, 32 phases, instant samples.
     fn default() -> Self {
         FeatureSpec {
             signals: Signal::PAPER.to_vec(),
             delays: 3,
             sample_period: Duration::from_millis(100),
             phase_count: 32,
+            sampling: Sampling::Instant,
         }
     }
 }
@@ -266,5 +282,17 @@ mod tests {
         assert_eq!(ankle.read(&frame), -0.5);
         assert_eq!(Signal::ActiveGait(GaitTag::Uphill).read(&frame), 1.0);
         assert_eq!(Signal::ActiveGait(GaitTag::Flat).read(&frame), 0.0);
+    }
+    #[test]
+    fn a_spec_without_sampling_reads_as_instant_samples() {
+        let mut value = serde_json::to_value(FeatureSpec {
+            sampling: Sampling::BinMean,
+            ..FeatureSpec::default()
+        })
+        .unwrap();
+        assert_eq!(value["sampling"], "bin_mean");
+        value.as_object_mut().unwrap().remove("sampling");
+        let spec: FeatureSpec = serde_json::from_value(value).unwrap();
+        assert_eq!(spec.sampling, Sampling::Instant);
     }
 }

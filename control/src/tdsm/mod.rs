@@ -22,7 +22,7 @@ mod training;
 pub use dataset::{Dataset, LabelledWindow, Normalisation, SkipCounts, Split};
 pub use delay_line::{DelayLine, PhaseWindow, SkipReason, WindowContent};
 pub use evaluation::{ConfusionMatrix, Evaluation, PhaseRate, evaluate};
-pub use features::{FeatureSpec, FeatureSpecError, LegJoint, MAX_DELAYS, MAX_INPUTS, Signal};
+pub use features::{FeatureSpec, FeatureSpecError, LegJoint, MAX_DELAYS, MAX_INPUTS, Sampling, Signal};
 pub use model::{ClassifyError, ModelInvalid, PhaseClassifier, TdsmModel};
 pub use network::{Classification, Layer, MAX_HIDDEN, Mlp};
 pub use random::SeededRandom;

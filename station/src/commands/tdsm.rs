@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use calibration::tdsm_model::{self, OfflineMetrics, TdsmModelFile, TrainingData};
 use clap::{Args, Subcommand, ValueEnum};
 use control::tdsm::{
-    Dataset, Evaluation, FeatureSpec, LabelledWindow, Optimizer, Signal, Split, TdsmModel, Terrain,
+    Dataset, Evaluation, FeatureSpec, LabelledWindow, Optimizer, Sampling, Signal, Split, TdsmModel, Terrain,
     TrainingConfig, TrainingReport, evaluate, train_phase,
 };
 use protocol::GaitTag;
@@ -37,6 +37,15 @@ pub enum TerrainArgument {
     Uphill,
     Flat,
     Downhill,
+}
+
+/// How delayed samples are taken, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SamplingArgument {
+    /// The mean of the frames in each sample period (anti-aliased).
+    Mean,
+    /// The one frame at each sample instant (the paper's taps).
+    Instant,
 }
 
 /// The optimiser, on the command line.
@@ -73,6 +82,9 @@ pub struct TrainArgs {
     /// indicators), `ankles` (measured ankle pitches), or single names such as `angle_y`.
     #[arg(long, default_value = "paper,active_gait")]
     pub signals: String,
+    /// How each delayed sample is taken: `mean` of the frames in its 0.1 s, or the `instant` frame.
+    #[arg(long, value_enum, default_value_t = SamplingArgument::Mean)]
+    pub sampling: SamplingArgument,
     /// Hidden units per network.
     #[arg(long, default_value_t = 10)]
     pub hidden: usize,
@@ -147,6 +159,10 @@ pub fn run(args: TdsmArgs) -> CommandResult {
             let spec = FeatureSpec {
                 signals: parse_signals(&train.signals)?,
                 delays: train.delays,
+                sampling: match train.sampling {
+                    SamplingArgument::Mean => Sampling::BinMean,
+                    SamplingArgument::Instant => Sampling::Instant,
+                },
                 ..FeatureSpec::default()
             };
             let split = parse_split(&train.split)?.ok_or("--split all is only for eval")?;
