@@ -136,6 +136,10 @@ pub enum PolicyInput {
     AccelerometerX,
     AccelerometerY,
     AccelerometerZ,
+    /// Angular rate about the torso's X axis (roll rate), rad/s.
+    GyroscopeX,
+    /// Angular rate about the torso's Y axis (pitch rate), rad/s.
+    GyroscopeY,
 }
 
 /// One term per corrected hip joint.

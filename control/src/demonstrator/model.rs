@@ -51,6 +51,14 @@ pub struct DemonstratorConfig {
     pub pitch_gain: f32,
     /// Tilts smaller than this (rad) get no answer.
     pub dead_zone: f32,
+    /// Pitch beyond which a lean counts as real and is answered harder (rad): a person lets the walk's own
+    /// wobble go and pushes against a real topple.
+    pub push_threshold: f32,
+    /// Extra handle units per radian of pitch beyond `push_threshold` (0: the answer stays proportional).
+    pub push_gain: f32,
+    /// Handle units per rad/s of torso pitch rate (the gyroscope's Y axis), seen with the same delay: a
+    /// person sees the robot start to topple, not only how far it leans (0: angle only).
+    pub pitch_rate_gain: f32,
     /// Standard deviation of the hand's noise, handle units.
     pub noise: f32,
     /// Time constant of the hand's first-order lag.
@@ -71,6 +79,9 @@ impl Default for DemonstratorConfig {
             roll_gain: 0.0,
             pitch_gain: PITCH_GAIN,
             dead_zone: 0.01,
+            push_threshold: 0.0,
+            push_gain: 0.0,
+            pitch_rate_gain: 0.0,
             noise: 0.03,
             hand_time_constant: Duration::from_millis(80),
             perception_time_constant: PERCEPTION_TIME_CONSTANT,
@@ -113,6 +124,21 @@ impl DemonstratorConfig {
                 return error(field, gain.to_string(), "must be finite and not negative");
             }
         }
+        for (field, value) in [
+            ("push_threshold", self.push_threshold),
+            ("push_gain", self.push_gain),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return error(field, value.to_string(), "must be finite and not negative");
+            }
+        }
+        if !self.pitch_rate_gain.is_finite() {
+            return error(
+                "pitch_rate_gain",
+                self.pitch_rate_gain.to_string(),
+                "must be finite",
+            );
+        }
         if !(self.dead_zone.is_finite() && self.dead_zone >= 0.0) {
             return error(
                 "dead_zone",
@@ -138,6 +164,7 @@ impl DemonstratorConfig {
 struct Observation {
     time: Duration,
     angles: TorsoAngles,
+    pitch_rate: f32,
 }
 
 /// The scripted demonstrator. Feed it every sensor reading with its time; it answers with handle tilts.
@@ -186,7 +213,17 @@ impl Demonstrator {
         };
         if in_order && imu.angles.roll.is_finite() && imu.angles.pitch.is_finite() {
             let angles = self.perceive(imu.angles, elapsed);
-            self.history[self.next] = Observation { time, angles };
+            // A gyroscope glitch must not hide the lean, so it only drops the rate term.
+            let pitch_rate = if imu.gyroscope.y.is_finite() {
+                imu.gyroscope.y
+            } else {
+                0.0
+            };
+            self.history[self.next] = Observation {
+                time,
+                angles,
+                pitch_rate,
+            };
             self.next = (self.next + 1) % HISTORY;
             self.stored = (self.stored + 1).min(HISTORY);
         }
@@ -194,7 +231,7 @@ impl Demonstrator {
             self.last_time = Some(time);
         }
         let aim = match self.seen_at(time.saturating_sub(self.config.reaction_delay)) {
-            Some(angles) => self.answer(angles),
+            Some(observation) => self.answer(observation),
             None => HandleTilts::default(),
         };
         self.move_hand(aim, elapsed)
@@ -220,30 +257,41 @@ impl Demonstrator {
 
     /// The newest observation no later than `time`; the oldest one kept if the history does not reach back
     /// that far; nothing before the first observation old enough.
-    fn seen_at(&self, time: Duration) -> Option<TorsoAngles> {
+    fn seen_at(&self, time: Duration) -> Option<Observation> {
         let mut oldest = None;
         for back in 1..=self.stored {
             let observation = self.history[(self.next + HISTORY - back) % HISTORY];
             if observation.time <= time {
-                return Some(observation.angles);
+                return Some(observation);
             }
-            oldest = Some(observation.angles);
+            oldest = Some(observation);
         }
         if self.stored == HISTORY { oldest } else { None }
     }
 
-    fn respond(&self, tilt: f32, gain: f32) -> f32 {
-        let beyond = tilt.abs() - self.config.dead_zone;
-        if beyond <= 0.0 {
-            return 0.0;
-        }
-        (-gain * beyond * tilt.signum()).clamp(-1.0, 1.0)
+    /// How hard to answer `tilt` (before the sign): `gain` beyond the dead zone, plus `push_gain` beyond
+    /// `push_threshold`.
+    fn lean_answer(tilt: f32, gain: f32, dead_zone: f32, push_gain: f32, push_threshold: f32) -> f32 {
+        let magnitude = tilt.abs();
+        gain * (magnitude - dead_zone).max(0.0) + push_gain * (magnitude - push_threshold).max(0.0)
     }
 
-    fn answer(&self, angles: TorsoAngles) -> HandleTilts {
+    fn answer(&self, observation: Observation) -> HandleTilts {
+        let config = &self.config;
+        let roll = observation.angles.roll;
+        let pitch = observation.angles.pitch;
+        let roll_answer = Self::lean_answer(roll, config.roll_gain, config.dead_zone, 0.0, 0.0);
+        let pitch_answer = Self::lean_answer(
+            pitch,
+            config.pitch_gain,
+            config.dead_zone,
+            config.push_gain,
+            config.push_threshold,
+        );
         let handle = HandleTilt {
-            roll: self.respond(angles.roll, self.config.roll_gain),
-            pitch: self.respond(angles.pitch, self.config.pitch_gain),
+            roll: (-roll_answer * roll.signum()).clamp(-1.0, 1.0),
+            pitch: (-pitch_answer * pitch.signum() - config.pitch_rate_gain * observation.pitch_rate)
+                .clamp(-1.0, 1.0),
         };
         HandleTilts {
             left: handle,

@@ -158,3 +158,59 @@ fn a_slow_perception_sees_the_lean_and_not_the_wobble() {
     // Seen raw the answer would swing up to 3·0.15 = 0.45; through the low-pass it stays near 3·0.05.
     assert!(largest > 0.1 && largest < 0.25, "{largest}");
 }
+
+#[test]
+fn a_real_lean_is_pushed_harder_than_the_wobble() {
+    let config = DemonstratorConfig {
+        push_threshold: 0.1,
+        push_gain: 10.0,
+        reaction_delay: Duration::ZERO,
+        ..quiet()
+    };
+    let answer_to = |pitch: f32| {
+        let mut demonstrator = Demonstrator::new(config).unwrap();
+        demonstrator.observe(at(0), &leaning(0.0, pitch));
+        demonstrator.observe(at(10), &leaning(0.0, pitch)).left.pitch
+    };
+    // Inside the threshold only the proportional part: 3·(0.05 − 0.01).
+    assert!((answer_to(0.05) - -0.12).abs() < 1e-5);
+    // Beyond it the push adds 10·(0.12 − 0.1) = 0.2 to 3·0.11 = 0.33.
+    assert!((answer_to(-0.12) - 0.53).abs() < 1e-5, "{}", answer_to(-0.12));
+    let bad = DemonstratorConfig {
+        push_gain: -1.0,
+        ..DemonstratorConfig::default()
+    };
+    assert!(
+        Demonstrator::new(bad)
+            .unwrap_err()
+            .to_string()
+            .contains("`push_gain`")
+    );
+}
+
+#[test]
+fn the_pitch_rate_is_answered_with_the_same_delay() {
+    let config = DemonstratorConfig {
+        pitch_gain: 0.0,
+        pitch_rate_gain: 0.5,
+        ..quiet()
+    };
+    let mut demonstrator = Demonstrator::new(config).unwrap();
+    let mut toppling = leaning(0.0, 0.0);
+    toppling.gyroscope.y = 0.4;
+    let mut first_reaction = None;
+    for step in 0..=50 {
+        let imu = if step >= 10 { toppling } else { leaning(0.0, 0.0) };
+        let tilts = demonstrator.observe(at(step * 10), &imu);
+        if first_reaction.is_none() && tilts.left.pitch != 0.0 {
+            first_reaction = Some((step * 10, tilts.left.pitch));
+        }
+    }
+    let (time, pitch) = first_reaction.unwrap();
+    assert_eq!(time, 350);
+    assert!((pitch - -0.2).abs() < 1e-5, "{pitch}");
+    toppling.gyroscope.y = f32::NAN;
+    demonstrator.observe(at(600), &toppling);
+    let rate_lost = demonstrator.observe(at(900), &toppling);
+    assert_eq!(rate_lost.left.pitch, 0.0);
+}

@@ -36,7 +36,7 @@ pub fn evaluate(policy: &CorrectionPolicy, imu: &Imu, cycle: u64) -> HipCorrecti
     }
 }
 
-/// The reading of one policy input, in its SI unit (rad for angles, m/s² for the accelerometer).
+/// The reading of one policy input, in its SI unit (rad for angles, m/s² for the accelerometer, rad/s for the gyroscope).
 pub fn input_value(input: PolicyInput, imu: &Imu) -> f32 {
     match input {
         PolicyInput::TorsoRoll => imu.angles.roll,
@@ -44,6 +44,8 @@ pub fn input_value(input: PolicyInput, imu: &Imu) -> f32 {
         PolicyInput::AccelerometerX => imu.accelerometer.x,
         PolicyInput::AccelerometerY => imu.accelerometer.y,
         PolicyInput::AccelerometerZ => imu.accelerometer.z,
+        PolicyInput::GyroscopeX => imu.gyroscope.x,
+        PolicyInput::GyroscopeY => imu.gyroscope.y,
     }
 }
 
@@ -134,6 +136,14 @@ mod tests {
         assert_eq!(evaluate(&policy, &imu, 7), HipCorrection::default());
         assert_eq!(evaluate(&policy, &imu, 8), HipCorrection::default());
         assert_ne!(evaluate(&policy, &imu, 9), HipCorrection::default());
+    }
+
+    #[test]
+    fn gyroscope_inputs_read_the_angular_rate() {
+        let mut imu = tilted(0.2, -0.4);
+        imu.gyroscope = protocol::Vector3::new(0.3, -0.7, 5.0);
+        assert_eq!(input_value(PolicyInput::GyroscopeX, &imu), 0.3);
+        assert_eq!(input_value(PolicyInput::GyroscopeY, &imu), -0.7);
     }
 
     #[test]

@@ -49,6 +49,15 @@ pub struct DemonstrateArgs {
     /// Handle units per radian of torso pitch.
     #[arg(long, default_value_t = control::demonstrator::PITCH_GAIN)]
     pub pitch_gain: f32,
+    /// Torso pitch, rad, beyond which the demonstrator pushes harder (with `--push-gain`).
+    #[arg(long, default_value_t = DemonstratorConfig::default().push_threshold)]
+    pub push_threshold: f32,
+    /// Extra handle units per radian of torso pitch beyond `--push-threshold`.
+    #[arg(long, default_value_t = DemonstratorConfig::default().push_gain)]
+    pub push_gain: f32,
+    /// Handle units per rad/s of torso pitch rate.
+    #[arg(long, default_value_t = DemonstratorConfig::default().pitch_rate_gain)]
+    pub pitch_rate_gain: f32,
 }
 
 /// Run `station demonstrate`.
@@ -82,6 +91,9 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
             roll_gain: args.roll_gain,
             pitch_gain: args.pitch_gain,
             perception_time_constant: Duration::from_millis(args.perception_ms),
+            push_threshold: args.push_threshold,
+            push_gain: args.push_gain,
+            pitch_rate_gain: args.pitch_rate_gain,
             ..DemonstratorConfig::default()
         })?;
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.duration));
