@@ -215,6 +215,16 @@ fn killing_the_agent_shows_link_lost_and_the_recording_goes_on() {
     assert!(!pad_records.is_empty(), "no /pad/samples recorded");
     let first: serde_json::Value = pad_records[0].decode().expect("pad sample json");
     assert_eq!(first["connected"], serde_json::Value::Bool(false), "{first}");
+    // What the operator was shown is in the log too (`foxglove.Log` on `/events`), the loss of the link
+    // after the kill among it.
+    let shown: Vec<String> = index
+        .topic_between("/events", killed_at, index.end_unix_ns() + 1)
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|message| message.decode::<serde_json::Value>().ok())
+        .filter_map(|event| event["message"].as_str().map(str::to_owned))
+        .collect();
+    assert!(shown.iter().any(|text| text == "link lost"), "{shown:?}");
     // And a second implementation reads it and validates every message against its schema.
     let (ok, text) = tests::python_mcap_check(&[&recording]);
     assert!(ok, "{text}");

@@ -11,10 +11,10 @@ use std::time::{Duration, Instant};
 use control::station::{OperatorEvent, Station, StepOutput, Tick};
 use link::BlockingStationLink;
 use link::ControlState;
-use protocol::{Command, Reply, SensorFrame, StationDatagram};
+use protocol::{AgentEvent, Command, Reply, SensorFrame, StationDatagram};
 
 use super::live_pad::LivePad;
-use super::snapshot_update::{apply_link, apply_step, entry_detail, push_event};
+use super::snapshot_update::{apply_link, apply_step, describe_agent_event, entry_detail, push_event};
 use agent::body::sim::{SimHandle, SimRequest};
 use sim::Course;
 
@@ -165,6 +165,8 @@ impl LiveLoop {
         let mut next = Instant::now();
         let mut next_link_record = Duration::ZERO;
         let mut recorded_link_state = None;
+        let mut agent_events = self.link.inner().map(link::StationLink::subscribe_events);
+        let mut recorded_events = 0;
         while !self.stop.load(Ordering::Relaxed) {
             let now = started.elapsed();
             let frame = self
@@ -207,10 +209,19 @@ impl LiveLoop {
             for (command, outcome) in outcomes.try_iter() {
                 self.report_outcome(&command, &outcome, now);
             }
+            if let Some(receiver) = agent_events.as_mut() {
+                self.take_agent_events(receiver, now);
+            }
             let statistics = self.link.statistics();
             self.publish(frame.as_ref(), &output, now, &pad, &statistics);
+            recorded_events = self.record_new_events(recorded_events);
             if let Some(recorder) = self.recorder.as_mut() {
                 recorder.record_step(frame.as_ref(), &tick, &output);
+                if let (Some(frame), Some(truth)) =
+                    (&frame, self.simulator.as_ref().and_then(SimHandle::ground_truth))
+                {
+                    recorder.record_truth(&truth, frame.sequence);
+                }
                 // Every step while a pad is connected; once a second otherwise, so the log shows none.
                 if pad_step.sample.connected || now >= next_pad_record {
                     recorder.record_pad(now, &pad_step);
@@ -236,6 +247,45 @@ impl LiveLoop {
             recorder.finish();
         }
         Ok(())
+    }
+
+    /// Show and record what the agent reported since the last step. Never blocks.
+    fn take_agent_events(
+        &mut self,
+        receiver: &mut tokio::sync::broadcast::Receiver<AgentEvent>,
+        now: Duration,
+    ) {
+        use tokio::sync::broadcast::error::TryRecvError;
+        loop {
+            let (severity, text) = match receiver.try_recv() {
+                Ok(event) => {
+                    if let Some(recorder) = self.recorder.as_mut() {
+                        recorder.record_agent_event(&event);
+                    }
+                    describe_agent_event(&event)
+                }
+                Err(TryRecvError::Lagged(missed)) => (
+                    Severity::Warning,
+                    format!("{missed} agent events were missed (the station fell behind)"),
+                ),
+                Err(TryRecvError::Empty | TryRecvError::Closed) => return,
+            };
+            self.snapshot
+                .update(|snapshot| push_event(snapshot, now, severity, text));
+        }
+    }
+
+    /// Record on `/events` every event the operator was shown since `seen`; returns the new count.
+    fn record_new_events(&mut self, seen: u64) -> u64 {
+        let Some(recorder) = self.recorder.as_mut() else {
+            return self.snapshot.read(|snapshot| snapshot.events.total());
+        };
+        self.snapshot.read(|snapshot| {
+            for entry in snapshot.events.since(seen) {
+                recorder.record_event(entry.severity, &entry.text);
+            }
+            snapshot.events.total()
+        })
     }
 
     fn send(&mut self, output: &StepOutput, commands: &Sender<Command>, now: Duration) {

@@ -125,6 +125,29 @@ impl LiveRecorder {
         self.recorder.try_record(&self.topics.pad, &record);
     }
 
+    /// Record an event the operator was shown, on `/events` (`foxglove.Log`), so Foxglove's Log panel and
+    /// `logs info` list what the operator saw.
+    pub fn record_event(&mut self, severity: crate::ui::events::Severity, text: &str) {
+        let level = match severity {
+            crate::ui::events::Severity::Info => logs::LogLevel::Info,
+            crate::ui::events::Severity::Warning => logs::LogLevel::Warning,
+            crate::ui::events::Severity::Critical => logs::LogLevel::Error,
+        };
+        self.recorder.try_log(level, "station", text);
+    }
+
+    /// Record an event the agent reported (fall, watchdog, clamps, LoLA faults, gait switches).
+    pub fn record_agent_event(&mut self, event: &protocol::AgentEvent) {
+        self.recorder.try_record(&self.topics.agent_events, event);
+    }
+
+    /// Record the loopback simulator's ground truth beside the frame the step saw. The truth is the
+    /// simulator's newest, which can be one 12 ms cycle ahead of that frame.
+    pub fn record_truth(&mut self, truth: &sim::GroundTruth, sequence: u64) {
+        let record = crate::lockstep::truth_record(truth, sequence);
+        self.recorder.try_record(&self.topics.ground_truth, &record);
+    }
+
     /// Record an ack or nack.
     pub fn record_reply(&mut self, reply: &Reply) {
         self.recorder.try_record(&self.topics.replies, reply);

@@ -82,6 +82,33 @@ pub fn apply_step(snapshot: &mut UiSnapshot, output: &StepOutput, now: Duration)
     }
 }
 
+/// How an agent event reads in the events panel and on `/events`.
+pub fn describe_agent_event(event: &protocol::AgentEvent) -> (Severity, String) {
+    use protocol::AgentEvent;
+    match event {
+        AgentEvent::Fall => (Severity::Critical, "agent: the robot fell".to_owned()),
+        AgentEvent::Watchdog(protocol::WatchdogState::Nominal) => {
+            (Severity::Info, "agent: watchdog nominal again".to_owned())
+        }
+        AgentEvent::Watchdog(state) => (Severity::Warning, format!("agent: watchdog {state:?}")),
+        AgentEvent::LimitClamps { count } => (
+            Severity::Info,
+            format!("agent: {count} joint targets clamped to the limits"),
+        ),
+        AgentEvent::LolaFault(fault) => (Severity::Critical, format!("agent: LoLA fault: {fault}")),
+        AgentEvent::GaitSwitched(tag) => (
+            Severity::Info,
+            format!(
+                "agent: now walking the {} gait",
+                crate::ui::telemetry::gait_label(*tag)
+            ),
+        ),
+        AgentEvent::CorrectionRejected(reason) => {
+            (Severity::Warning, format!("agent: correction rejected: {reason}"))
+        }
+    }
+}
+
 /// The gait panel's line about a database entry: its timing and step, which tell the ordinary walk from
 /// the paper's at a glance.
 pub fn entry_detail(gaits: &control::station::GaitChoices, tag: protocol::GaitTag) -> String {

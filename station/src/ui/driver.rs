@@ -65,6 +65,12 @@ impl SharedSnapshot {
         change(&mut published.snapshot);
         published.generation = published.generation.wrapping_add(1);
     }
+
+    /// Look at the snapshot without changing it (the UI is not woken).
+    pub fn read<R>(&self, look: impl FnOnce(&UiSnapshot) -> R) -> R {
+        let published = self.inner.lock().unwrap_or_else(PoisonError::into_inner);
+        look(&published.snapshot)
+    }
 }
 
 impl SnapshotSource for SharedSnapshot {

@@ -34,6 +34,8 @@ pub struct EventEntry {
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct EventLog {
     entries: VecDeque<EventEntry>,
+    /// Events ever pushed, including those dropped since, so a reader can ask for what is new.
+    total: u64,
 }
 
 impl EventLog {
@@ -47,6 +49,21 @@ impl EventLog {
             severity,
             text: text.into(),
         });
+        self.total += 1;
+    }
+
+    /// How many events were ever pushed.
+    pub fn total(&self) -> u64 {
+        self.total
+    }
+
+    /// The events pushed after the first `seen` that are still held, oldest first: what a reader that
+    /// had seen `seen` events has not seen yet (less any that were dropped in between).
+    pub fn since(&self, seen: u64) -> impl Iterator<Item = &EventEntry> {
+        let unseen = usize::try_from(self.total.saturating_sub(seen)).unwrap_or(usize::MAX);
+        self.entries
+            .iter()
+            .skip(self.entries.len().saturating_sub(unseen))
     }
 
     /// Events from oldest to newest.
@@ -85,5 +102,26 @@ mod tests {
             log.iter().next_back().map(|e| e.text.clone()),
             Some(format!("event {}", EVENT_LOG_CAPACITY + 2))
         );
+    }
+
+    #[test]
+    fn since_gives_what_a_reader_has_not_seen() {
+        let mut log = EventLog::default();
+        log.push(Duration::ZERO, Severity::Info, "first");
+        let seen = log.total();
+        assert_eq!(log.since(seen).count(), 0);
+        log.push(Duration::ZERO, Severity::Warning, "second");
+        log.push(Duration::ZERO, Severity::Critical, "third");
+        let new: Vec<&str> = log.since(seen).map(|entry| entry.text.as_str()).collect();
+        assert_eq!(new, ["second", "third"]);
+        for index in 0..EVENT_LOG_CAPACITY * 2 {
+            log.push(Duration::ZERO, Severity::Info, format!("flood {index}"));
+        }
+        assert_eq!(
+            log.since(seen).count(),
+            EVENT_LOG_CAPACITY,
+            "only what is still held"
+        );
+        assert_eq!(log.since(log.total()).count(), 0);
     }
 }
