@@ -9,7 +9,7 @@
 #![allow(clippy::unwrap_used, clippy::panic)]
 
 use control::tdsm::synthetic::{SyntheticSettings, SyntheticWalker};
-use control::tdsm::{Dataset, FeatureSpec, Signal, TdsmModel, Terrain, TrainingConfig, train};
+use control::tdsm::{Dataset, FeatureSpec, Sampling, Signal, TdsmModel, Terrain, TrainingConfig, train};
 use control::terrain::{
     DeciderConfig, OnlinePhase, OnlineScore, RecognitionError, RecognitionEvent, TerrainRecognizer,
 };
@@ -227,24 +227,31 @@ fn nan_frames_skip_their_phase_and_a_mismatched_stream_disables_recognition() {
 
 #[test]
 fn inference_allocates_nothing() {
-    let model = trained(FeatureSpec::default(), &[GaitTag::Flat], 1, 4);
-    let mut recognizer = TerrainRecognizer::new(model.clone(), DeciderConfig::default()).unwrap();
-    let mut walker = SyntheticWalker::new(SyntheticSettings::default(), 8);
-    let frames = walker.record(3, SLOPE, GaitTag::Flat);
-    let (warm_up, measured) = frames.split_at(frames.len() / 3);
-    for frame in warm_up {
-        recognizer.observe(frame);
+    // Both sampling modes: the bin means accumulate in buffers allocated with the delay line.
+    for sampling in [Sampling::Instant, Sampling::BinMean] {
+        let spec = FeatureSpec {
+            sampling,
+            ..FeatureSpec::default()
+        };
+        let model = trained(spec, &[GaitTag::Flat], 1, 4);
+        let mut recognizer = TerrainRecognizer::new(model.clone(), DeciderConfig::default()).unwrap();
+        let mut walker = SyntheticWalker::new(SyntheticSettings::default(), 8);
+        let frames = walker.record(3, SLOPE, GaitTag::Flat);
+        let (warm_up, measured) = frames.split_at(frames.len() / 3);
+        for frame in warm_up {
+            recognizer.observe(frame);
+        }
+        let before = recognizer.counts().classified;
+        let window = vec![0.1; model.spec.input_count()];
+        let info = allocation_counter::measure(|| {
+            for frame in measured {
+                std::hint::black_box(recognizer.observe(frame));
+            }
+            for phase in 0..32 {
+                std::hint::black_box(model.classify(phase, &window).ok());
+            }
+        });
+        assert!(recognizer.counts().classified - before >= 60, "{sampling:?}");
+        assert_eq!(info.count_total, 0, "{sampling:?}: {info:?}");
     }
-    let before = recognizer.counts().classified;
-    let window = vec![0.1; model.spec.input_count()];
-    let info = allocation_counter::measure(|| {
-        for frame in measured {
-            std::hint::black_box(recognizer.observe(frame));
-        }
-        for phase in 0..32 {
-            std::hint::black_box(model.classify(phase, &window).ok());
-        }
-    });
-    assert!(recognizer.counts().classified - before >= 60);
-    assert_eq!(info.count_total, 0, "{info:?}");
 }

@@ -55,6 +55,9 @@ pub struct PhaseWindow<'a> {
     pub gait: GaitTag,
     /// Robot time of the last frame of the phase, ns.
     pub end_time_ns: u64,
+    /// The largest angular rate about the horizontal axes seen in any frame of the phase, √(GyrX² +
+    /// GyrY²) in rad/s: a push or a stumble shows up here, whatever the feature spec reads.
+    pub peak_angular_rate: f64,
     /// The features, or why there are none.
     pub content: WindowContent<'a>,
 }
@@ -69,6 +72,7 @@ struct PhaseInProgress {
     first_time_ns: u64,
     last_time_ns: u64,
     gait: GaitTag,
+    peak_angular_rate: f64,
 }
 
 /// Samples a frame stream and emits one [`PhaseWindow`] per finished phase.
@@ -162,6 +166,13 @@ impl DelayLine {
             (Some(_), Some(_)) => true,
             (Some(phase), None) => phase.seen_from_start,
         };
+        let gyroscope = &frame.imu.gyroscope;
+        let angular_rate = f64::from(gyroscope.x).hypot(f64::from(gyroscope.y));
+        // f64::max ignores a NaN reading: the phase's features decide whether a NaN skips it.
+        let peak_angular_rate = match (self.phase, finished) {
+            (Some(phase), None) => phase.peak_angular_rate.max(angular_rate),
+            _ => 0.0_f64.max(angular_rate),
+        };
         self.phase = Some(PhaseInProgress {
             cycle: walk.cycle,
             index: walk.index,
@@ -170,6 +181,7 @@ impl DelayLine {
             first_time_ns,
             last_time_ns: frame.robot_time_ns,
             gait: frame.agent.gait,
+            peak_angular_rate,
         });
         self.sample(frame);
         let (phase, content) = (finished?, content?);
@@ -182,6 +194,7 @@ impl DelayLine {
             phase: phase.index,
             gait: phase.gait,
             end_time_ns: phase.last_time_ns,
+            peak_angular_rate: phase.peak_angular_rate,
             content,
         })
     }
@@ -468,5 +481,28 @@ mod tests {
         assert_eq!(line.skipped_not_finite(), 1, "{outcomes:?}");
         assert_eq!(outcomes.get(1), Some(&false), "{outcomes:?}");
         assert!(outcomes.iter().skip(2).all(|ok| *ok), "{outcomes:?}");
+    }
+    #[test]
+    fn the_peak_angular_rate_is_that_of_the_phase_s_own_frames() {
+        let mut line = DelayLine::new(&spec()).unwrap();
+        let mut peaks = Vec::new();
+        for step in 0..140 {
+            let mut frame = frame(step, 4);
+            // A 3-4-5 spike in phase 1 (0.4-0.8 s), a small steady rate elsewhere.
+            if step == 50 {
+                frame.imu.gyroscope.x = 3.0;
+                frame.imu.gyroscope.y = -4.0;
+            } else {
+                frame.imu.gyroscope.x = 0.1;
+            }
+            if let Some(window) = line.push(&frame) {
+                peaks.push(window.peak_angular_rate);
+            }
+        }
+        assert_eq!(peaks.len(), 4, "{peaks:?}");
+        assert!((peaks[1] - 5.0).abs() < 1e-6, "{peaks:?}");
+        for peak in [peaks[0], peaks[2], peaks[3]] {
+            assert!((peak - 0.1).abs() < 1e-6, "{peaks:?}");
+        }
     }
 }

@@ -6,10 +6,21 @@
 //! switches when a candidate's evidence reaches `evidence_threshold` and at least `dwell_phases` phases
 //! have passed since the last switch. Because the cap is below the threshold, a single misclassified
 //! phase, however confident, can never switch the gait.
+//!
+//! A push shows in the robot's own gyroscope, and the networks are confidently wrong in the phases it
+//! shakes (in the simulator every misclassified phase on flat ground had a peak horizontal angular rate
+//! above 0.3 rad/s, against a median of 0.2 for the right ones). So a phase whose peak rate is above
+//! `disturbance_rate_limit`, and the `disturbance_hold_phases` after it, add no evidence: the decision
+//! waits for calm phases instead of following the shaken ones.
 
 use serde::{Deserialize, Serialize};
 
 use crate::tdsm::{Classification, PerTerrain, Terrain};
+
+/// The default gate: peak √(GyrX² + GyrY²) above which a phase counts as disturbed, rad/s.
+pub const DEFAULT_DISTURBANCE_RATE_LIMIT: f64 = 0.5;
+/// The default number of phases after a disturbed one that are held too.
+pub const DEFAULT_DISTURBANCE_HOLD_PHASES: u32 = 1;
 
 /// Tuning of the decision.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -25,6 +36,13 @@ pub struct DeciderConfig {
     pub probability_floor: f64,
     /// The decision before any phase has been seen (the gait the robot starts with).
     pub initial: Terrain,
+    /// A phase whose peak horizontal angular rate (rad/s) is above this adds no evidence; `None` turns
+    /// the gate off.
+    #[serde(default)]
+    pub disturbance_rate_limit: Option<f64>,
+    /// Phases after a disturbed one that add no evidence either (the body is still swaying).
+    #[serde(default)]
+    pub disturbance_hold_phases: u32,
 }
 
 impl Default for DeciderConfig {
@@ -38,6 +56,8 @@ impl Default for DeciderConfig {
             dwell_phases: 32,
             probability_floor: 1e-4,
             initial: Terrain::Flat,
+            disturbance_rate_limit: Some(DEFAULT_DISTURBANCE_RATE_LIMIT),
+            disturbance_hold_phases: DEFAULT_DISTURBANCE_HOLD_PHASES,
         }
     }
 }
@@ -61,6 +81,12 @@ pub enum DeciderConfigError {
         /// The floor.
         floor: f64,
     },
+    /// The disturbance limit is not a positive finite rate.
+    #[error("decider `disturbance_rate_limit` is {limit}, expected a finite rate > 0 rad/s (or none)")]
+    DisturbanceLimit {
+        /// The limit.
+        limit: f64,
+    },
 }
 
 impl DeciderConfig {
@@ -73,6 +99,11 @@ impl DeciderConfig {
         let floor = self.probability_floor;
         if !(floor > 0.0 && floor < 1.0) {
             return Err(DeciderConfigError::Floor { floor });
+        }
+        if let Some(limit) = self.disturbance_rate_limit
+            && !(limit.is_finite() && limit > 0.0)
+        {
+            return Err(DeciderConfigError::DisturbanceLimit { limit });
         }
         Ok(())
     }
@@ -87,6 +118,9 @@ pub struct TerrainDecider {
     phases_since_switch: u32,
     switches: u64,
     skipped: u64,
+    disturbed: u64,
+    /// Phases still to hold after the last disturbed one.
+    hold_remaining: u32,
 }
 
 impl TerrainDecider {
@@ -101,6 +135,8 @@ impl TerrainDecider {
             phases_since_switch: config.dwell_phases,
             switches: 0,
             skipped: 0,
+            disturbed: 0,
+            hold_remaining: 0,
         })
     }
 
@@ -122,6 +158,37 @@ impl TerrainDecider {
     /// Phases skipped so far (no classification, e.g. a NaN in the window).
     pub fn skipped(&self) -> u64 {
         self.skipped
+    }
+
+    /// Phases whose classification added no evidence because the phase, or one shortly before it, was
+    /// disturbed.
+    pub fn disturbed(&self) -> u64 {
+        self.disturbed
+    }
+
+    /// Take one phase's classification and the peak horizontal angular rate of its frames (rad/s): a
+    /// disturbed phase, or one of the `disturbance_hold_phases` after it, only counts towards the dwell.
+    /// Returns the new terrain if the decision switched.
+    pub fn observe_gated(
+        &mut self,
+        classification: &Classification,
+        peak_angular_rate: f64,
+    ) -> Option<Terrain> {
+        let disturbed = self
+            .config
+            .disturbance_rate_limit
+            // A NaN rate is no evidence of calm: it counts as disturbed.
+            .is_some_and(|limit| peak_angular_rate.is_nan() || peak_angular_rate > limit);
+        if disturbed {
+            self.hold_remaining = self.config.disturbance_hold_phases;
+        } else if self.hold_remaining > 0 {
+            self.hold_remaining -= 1;
+        } else {
+            return self.observe(classification);
+        }
+        self.disturbed += 1;
+        self.phases_since_switch = self.phases_since_switch.saturating_add(1);
+        None
     }
 
     /// Count a phase without a classification; the evidence is left as it was.
@@ -237,6 +304,50 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("one phase never switches")
+        );
+    }
+    #[test]
+    fn disturbed_phases_and_the_hold_after_them_add_no_evidence() {
+        let mut decider = TerrainDecider::new(DeciderConfig::default()).unwrap();
+        let limit = DEFAULT_DISTURBANCE_RATE_LIMIT;
+        // Two confident errors while shaken (and a NaN rate, which counts as shaken) never switch.
+        for _ in 0..10 {
+            assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), 2.0 * limit), None);
+            assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), f64::NAN), None);
+        }
+        // The phase after a disturbed one is held too (default 1), then calm phases count again.
+        assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), 0.5 * limit), None);
+        assert_eq!(decider.disturbed(), 21);
+        assert_eq!(decider.evidence().get(Terrain::Downhill), 0.0);
+        assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), 0.5 * limit), None);
+        assert_eq!(
+            decider.observe_gated(&sure(Terrain::Downhill), 0.5 * limit),
+            Some(Terrain::Downhill)
+        );
+    }
+
+    #[test]
+    fn without_a_limit_every_phase_counts() {
+        let config = DeciderConfig {
+            disturbance_rate_limit: None,
+            ..DeciderConfig::default()
+        };
+        let mut decider = TerrainDecider::new(config).unwrap();
+        assert_eq!(decider.observe_gated(&sure(Terrain::Uphill), 10.0), None);
+        assert_eq!(
+            decider.observe_gated(&sure(Terrain::Uphill), 10.0),
+            Some(Terrain::Uphill)
+        );
+        assert_eq!(decider.disturbed(), 0);
+        let bad = DeciderConfig {
+            disturbance_rate_limit: Some(-1.0),
+            ..DeciderConfig::default()
+        };
+        assert!(
+            TerrainDecider::new(bad)
+                .unwrap_err()
+                .to_string()
+                .contains("disturbance_rate_limit")
         );
     }
 }

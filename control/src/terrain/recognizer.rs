@@ -80,6 +80,8 @@ pub struct RecognitionCounts {
     pub skipped_incomplete: u64,
     /// Decision changes.
     pub switches: u64,
+    /// Phases classified but kept out of the decision because a push shook them (or one just before).
+    pub disturbed: u64,
 }
 
 /// Frames in, decisions out.
@@ -141,6 +143,7 @@ impl TerrainRecognizer {
     pub fn counts(&self) -> RecognitionCounts {
         RecognitionCounts {
             switches: self.decider.switches(),
+            disturbed: self.decider.disturbed(),
             ..self.counts
         }
     }
@@ -151,7 +154,7 @@ impl TerrainRecognizer {
             return None;
         }
         let window = self.delay_line.push(frame)?;
-        let (cycle, phase) = (window.cycle, window.phase);
+        let (cycle, phase, peak_angular_rate) = (window.cycle, window.phase, window.peak_angular_rate);
         let features = match window.content {
             WindowContent::Features(features) => features,
             WindowContent::Skipped(SkipReason::PhaseCountMismatch { stream, model }) => {
@@ -190,7 +193,10 @@ impl TerrainRecognizer {
             *slot = Some(result);
         }
         self.counts.classified += 1;
-        let switched = self.decider.observe(&classification).is_some();
+        let switched = self
+            .decider
+            .observe_gated(&classification, peak_angular_rate)
+            .is_some();
         Some(RecognitionEvent::Classified {
             result,
             decision: self.decider.decision(),

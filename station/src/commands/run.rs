@@ -39,6 +39,13 @@ pub struct RunArgs {
     /// Phases after a switch during which no other switch happens, instead of the default.
     #[arg(long)]
     pub decider_dwell: Option<u32>,
+    /// Peak horizontal angular rate (rad/s) above which a phase adds no evidence, instead of the
+    /// default; 0 turns the gate off.
+    #[arg(long)]
+    pub decider_disturbance_rate: Option<f64>,
+    /// Phases after a disturbed one that are held too, instead of the default.
+    #[arg(long)]
+    pub decider_disturbance_hold: Option<u32>,
     /// Simulated seconds to walk.
     #[arg(long, default_value_t = 60.0)]
     pub duration: f64,
@@ -77,7 +84,11 @@ fn realtime(args: &RunArgs) -> CommandResult {
         (args.model.is_some(), "--model"),
         (args.gait_database.is_some(), "--gait-database"),
         (
-            args.decider_threshold.is_some() || args.decider_cap.is_some() || args.decider_dwell.is_some(),
+            args.decider_threshold.is_some()
+                || args.decider_cap.is_some()
+                || args.decider_dwell.is_some()
+                || args.decider_disturbance_rate.is_some()
+                || args.decider_disturbance_hold.is_some(),
             "--decider-*",
         ),
     ];
@@ -151,6 +162,12 @@ pub fn run(args: RunArgs) -> CommandResult {
         decider.evidence_threshold = args.decider_threshold.unwrap_or(decider.evidence_threshold);
         decider.evidence_cap = args.decider_cap.unwrap_or(decider.evidence_cap);
         decider.dwell_phases = args.decider_dwell.unwrap_or(decider.dwell_phases);
+        if let Some(limit) = args.decider_disturbance_rate {
+            decider.disturbance_rate_limit = (limit != 0.0).then_some(limit);
+        }
+        decider.disturbance_hold_phases = args
+            .decider_disturbance_hold
+            .unwrap_or(decider.disturbance_hold_phases);
         decider
             .validate()
             .map_err(|error| format!("--decider-*: {error}"))?;
