@@ -58,6 +58,16 @@ pub struct DemonstrateArgs {
     /// Handle units per rad/s of torso pitch rate.
     #[arg(long, default_value_t = DemonstratorConfig::default().pitch_rate_gain)]
     pub pitch_rate_gain: f32,
+    /// Tilts smaller than this, rad, get no answer.
+    #[arg(long, default_value_t = DemonstratorConfig::default().dead_zone)]
+    pub dead_zone: f32,
+    /// Standard deviation of the hand's tremor, handle units.
+    #[arg(long, default_value_t = DemonstratorConfig::default().noise)]
+    pub noise: f32,
+    /// Time constant of the hand's lag, milliseconds. With `--reaction-delay-ms 0 --noise 0 --hand-ms 0`
+    /// the demonstrator is an undelayed law on the pad path, a way to try a law before demonstrating it.
+    #[arg(long, default_value_t = DemonstratorConfig::default().hand_time_constant.as_millis() as u64)]
+    pub hand_ms: u64,
 }
 
 /// Run `station demonstrate`.
@@ -94,6 +104,9 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
             push_threshold: args.push_threshold,
             push_gain: args.push_gain,
             pitch_rate_gain: args.pitch_rate_gain,
+            dead_zone: args.dead_zone,
+            noise: args.noise,
+            hand_time_constant: Duration::from_millis(args.hand_ms),
             ..DemonstratorConfig::default()
         })?;
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.duration));
