@@ -107,7 +107,6 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
             dead_zone: args.dead_zone,
             noise: args.noise,
             hand_time_constant: Duration::from_millis(args.hand_ms),
-            ..DemonstratorConfig::default()
         })?;
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.duration));
         let summary = run_walk(config, &plan, Some(recorder), &mut demonstrator)?;
