@@ -32,6 +32,42 @@ fn gait() -> WalkProgram {
     }
 }
 
+/// Time the hypervisor took the machine's CPUs away (`steal` in `/proc/stat`, all CPUs), in 10 ms ticks
+/// (USER_HZ is 100 on Linux builds for x86 and ARM). `None` where there is no such file.
+fn steal_ticks() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/stat").ok()?;
+    let total = stat.lines().next()?;
+    // cpu user nice system idle iowait irq softirq steal …
+    total.split_whitespace().nth(8)?.parse().ok()
+}
+
+/// Missed body cycles set against stolen CPU time, second by second: a miss in a second in which the
+/// hypervisor stole time is one the agent could not have prevented.
+#[derive(Default)]
+struct StealAttribution {
+    seconds: u64,
+    seconds_with_steal: u64,
+    misses_in_seconds_with_steal: u64,
+    misses_in_other_seconds: u64,
+    steal_ms: u64,
+    largest_steal_in_a_second_ms: u64,
+}
+
+impl StealAttribution {
+    fn add_second(&mut self, misses: u64, steal_ticks: u64) {
+        let steal_ms = steal_ticks * 10;
+        self.seconds += 1;
+        self.steal_ms += steal_ms;
+        self.largest_steal_in_a_second_ms = self.largest_steal_in_a_second_ms.max(steal_ms);
+        if steal_ms > 0 {
+            self.seconds_with_steal += 1;
+            self.misses_in_seconds_with_steal += misses;
+        } else {
+            self.misses_in_other_seconds += misses;
+        }
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     if std::env::args().any(|argument| argument == "--list") {
         // `cargo bench -- --list` and `cargo test --benches` probe bench binaries this way.
@@ -69,7 +105,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let before = agent.statistics();
     let started = Instant::now();
     let mut sequence = 0;
+    let mut attribution = StealAttribution::default();
+    let mut second_started = Instant::now();
+    let mut second_missed = before.missed_cycles;
+    let mut second_steal = steal_ticks();
     while started.elapsed() < Duration::from_secs(seconds) {
+        if second_started.elapsed() >= Duration::from_secs(1) {
+            let missed = agent.statistics().missed_cycles;
+            let steal = steal_ticks();
+            if let (Some(now), Some(then)) = (steal, second_steal) {
+                attribution.add_second(missed - second_missed, now.saturating_sub(then));
+            }
+            (second_started, second_missed, second_steal) = (Instant::now(), missed, steal);
+        }
         sequence += 1;
         let correction = StationDatagram::Correction {
             sequence,
@@ -95,13 +143,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         statistics.health.heartbeat_loss_percent,
     );
     println!(
-        "agent: {} body cycles, {} missed, {} late, longest cycle {:.0} us, link drops {}",
+        "agent: {} body cycles, {} missed, {} late, longest cycle {:.0} us (longest wait for the executor \
+         {:.0} us), latest wake-up {:.0} us after a deadline, link drops {}",
         after.cycles - before.cycles,
         after.missed_cycles - before.missed_cycles,
         after.late_cycles - before.late_cycles,
         micros(after.longest_cycle),
+        micros(after.longest_executor_wait),
+        micros(after.longest_oversleep),
         statistics.drops.total(),
     );
+    if attribution.seconds > 0 {
+        println!(
+            "steal: {} ms stolen by the hypervisor in {} of {} seconds (most in one second {} ms); missed \
+             cycles in those seconds {}, in the others {}",
+            attribution.steal_ms,
+            attribution.seconds_with_steal,
+            attribution.seconds,
+            attribution.largest_steal_in_a_second_ms,
+            attribution.misses_in_seconds_with_steal,
+            attribution.misses_in_other_seconds,
+        );
+    }
     drop(station);
     agent.stop();
     Ok(())

@@ -29,6 +29,12 @@ pub struct LoopCounters {
     pub body_errors: AtomicU64,
     /// Longest time spent in one cycle's work, ns.
     pub longest_cycle_ns: AtomicU64,
+    /// Longest wait for the executor's lock (held by a network thread) within one cycle, ns: the part of
+    /// a long cycle that is contention rather than work.
+    pub longest_executor_wait_ns: AtomicU64,
+    /// Longest time the loop woke after the deadline it slept to, ns (clocked bodies): the part of a
+    /// miss that is the operating system's, not the agent's.
+    pub longest_oversleep_ns: AtomicU64,
 }
 
 /// The channels and shared state the loop talks through.
@@ -85,7 +91,14 @@ pub fn run(mut body: Box<dyn Body>, shared: LoopShared) {
         };
         if answer {
             let now = shared.start.elapsed();
-            let output = match shared.executor.lock() {
+            let waiting_since = Instant::now();
+            let executor = shared.executor.lock();
+            let waited = u64::try_from(waiting_since.elapsed().as_nanos()).unwrap_or(u64::MAX);
+            shared
+                .counters
+                .longest_executor_wait_ns
+                .fetch_max(waited, Ordering::Relaxed);
+            let output = match executor {
                 Ok(mut executor) => Some(executor.cycle(now, &last_sensors)),
                 Err(_) => None,
             };
@@ -132,6 +145,12 @@ pub fn run(mut body: Box<dyn Body>, shared: LoopShared) {
                 }
             } else {
                 std::thread::sleep(deadline - now);
+                let overslept = u64::try_from(Instant::now().saturating_duration_since(deadline).as_nanos())
+                    .unwrap_or(u64::MAX);
+                shared
+                    .counters
+                    .longest_oversleep_ns
+                    .fetch_max(overslept, Ordering::Relaxed);
             }
         }
     }

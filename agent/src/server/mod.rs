@@ -63,6 +63,10 @@ pub struct AgentStatistics {
     pub body_errors: u64,
     /// Longest single cycle of work.
     pub longest_cycle: Duration,
+    /// Longest wait for the executor's lock in one cycle (contention with the network threads).
+    pub longest_executor_wait: Duration,
+    /// Longest wake-up after a cycle's deadline (the operating system's share of a late cycle).
+    pub longest_oversleep: Duration,
     /// Bad input dropped on the link (unauthenticated peers included).
     pub link_drops: DropCounts,
     /// Input dropped by the executor.
@@ -202,6 +206,8 @@ impl RunningAgent {
             late_cycles: load(&self.counters.late_cycles),
             body_errors: load(&self.counters.body_errors),
             longest_cycle: Duration::from_nanos(load(&self.counters.longest_cycle_ns)),
+            longest_executor_wait: Duration::from_nanos(load(&self.counters.longest_executor_wait_ns)),
+            longest_oversleep: Duration::from_nanos(load(&self.counters.longest_oversleep_ns)),
             link_drops: self.link_counters.snapshot(),
             executor: self
                 .executor
