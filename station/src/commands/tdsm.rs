@@ -69,9 +69,10 @@ pub enum TdsmAction {
 /// Arguments of `station tdsm train`.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Directory of MCAP logs.
-    #[arg(long)]
-    pub logs: PathBuf,
+    /// Directories of MCAP logs, comma separated (or the option repeated); their sets are numbered on
+    /// in the order given.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub logs: Vec<PathBuf>,
     /// Number of delayed samples per input.
     #[arg(long, default_value_t = 3)]
     pub delays: usize,
@@ -117,9 +118,10 @@ pub struct EvalArgs {
     /// Model file.
     #[arg(long)]
     pub model: PathBuf,
-    /// Directory of MCAP logs.
-    #[arg(long)]
-    pub logs: PathBuf,
+    /// Directories of MCAP logs, comma separated (or the option repeated); their sets are numbered on
+    /// in the order given.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub logs: Vec<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -173,19 +175,19 @@ pub fn run(args: TdsmArgs) -> CommandResult {
 }
 
 fn train_command(
-    logs: &Path,
+    logs: &[PathBuf],
     spec: FeatureSpec,
     config: &TrainingConfig,
     split: Split,
     label: Option<TerrainArgument>,
     out: &Path,
 ) -> CommandResult {
-    let (dataset, sources) = recordings::load_dataset(logs, &spec, label)?;
+    let (dataset, sources) = load_directories(logs, &spec, label)?;
     let (train_set, test_set) = dataset.split(split);
     if train_set.windows.is_empty() || test_set.windows.is_empty() {
         return Err(format!(
             "{}: the split leaves {} training and {} test windows; both must be non-empty",
-            logs.display(),
+            display_directories(logs),
             train_set.windows.len(),
             test_set.windows.len()
         )
@@ -239,13 +241,13 @@ fn train_command(
 fn eval_command(arguments: &EvalArgs) -> CommandResult {
     let (model_path, logs, json, split, label) = (
         arguments.model.as_path(),
-        arguments.logs.as_path(),
+        arguments.logs.as_slice(),
         arguments.json,
         arguments.split.as_str(),
         arguments.label,
     );
     let file = tdsm_model::load(model_path)?;
-    let (dataset, _) = recordings::load_dataset(logs, &file.model.spec, label)?;
+    let (dataset, _) = load_directories(logs, &file.model.spec, label)?;
     let skipped = dataset.skipped;
     let test_set = match split {
         "model" => dataset.split(file.training_data.split).1,
@@ -255,7 +257,11 @@ fn eval_command(arguments: &EvalArgs) -> CommandResult {
         },
     };
     if test_set.windows.is_empty() {
-        return Err(format!("{}: no test windows under split {split:?}", logs.display()).into());
+        return Err(format!(
+            "{}: no test windows under split {split:?}",
+            display_directories(logs)
+        )
+        .into());
     }
     let tdsm_result = evaluate(&file.model, &test_set)?;
     let conventional_result = match &file.conventional {
@@ -289,6 +295,48 @@ fn eval_command(arguments: &EvalArgs) -> CommandResult {
     )?;
     eprintln!("wrote {}", arguments.png.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// Every directory's logs as one dataset: the sets of a later directory are numbered after the earlier
+/// ones', and a source is named `directory/file` once there is more than one directory.
+fn load_directories(
+    directories: &[PathBuf],
+    spec: &FeatureSpec,
+    label: Option<TerrainArgument>,
+) -> Result<(Dataset, Vec<String>), Box<dyn std::error::Error + Send + Sync>> {
+    let mut merged = Dataset::new(spec.clone())?;
+    let mut sources = Vec::new();
+    for directory in directories {
+        let (dataset, names) = recordings::load_dataset(directory, spec, label)?;
+        let offset = u32::try_from(sources.len()).map_err(|_| "too many logs")?;
+        merged
+            .windows
+            .extend(dataset.windows.into_iter().map(|mut window| {
+                window.data_set += offset;
+                window
+            }));
+        merged.skipped.not_finite += dataset.skipped.not_finite;
+        merged.skipped.incomplete += dataset.skipped.incomplete;
+        merged.skipped.phase_count_mismatch += dataset.skipped.phase_count_mismatch;
+        if directories.len() == 1 {
+            sources.extend(names);
+        } else {
+            let prefix = directory.file_name().map_or_else(
+                || directory.display().to_string(),
+                |name| name.to_string_lossy().into_owned(),
+            );
+            sources.extend(names.into_iter().map(|name| format!("{prefix}/{name}")));
+        }
+    }
+    Ok((merged, sources))
+}
+
+fn display_directories(directories: &[PathBuf]) -> String {
+    directories
+        .iter()
+        .map(|directory| directory.display().to_string())
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// Fig. 10: recognition rate per phase, TDSM beside the conventional network.
