@@ -20,7 +20,7 @@ use crate::tdsm::{Classification, PerTerrain, Terrain};
 /// The default gate: peak √(GyrX² + GyrY²) above which a phase counts as disturbed, rad/s.
 pub const DEFAULT_DISTURBANCE_RATE_LIMIT: f64 = 0.5;
 /// The default number of phases after a disturbed one that are held too.
-pub const DEFAULT_DISTURBANCE_HOLD_PHASES: u32 = 1;
+pub const DEFAULT_DISTURBANCE_HOLD_PHASES: u32 = 0;
 
 /// Tuning of the decision.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -46,7 +46,9 @@ pub struct DeciderConfig {
 }
 
 impl Default for DeciderConfig {
-    /// Two confident phases in a row switch (0.8 s at the paper's timing); one never does. The dwell is
+    /// Two confident phases in a row switch (0.8 s at the paper's timing); one never does. (A threshold
+    /// of 6 shortened the simulator's delays but switched falsely twice in the synthetic transition
+    /// test, whose networks are weaker.) The dwell is
     /// one period (32 phases): the agent only changes gait at a period boundary, so a shorter dwell only
     /// lets the decision flap while the feet straddle a slope's edge (8 phases did, in the simulator).
     fn default() -> Self {
@@ -315,10 +317,9 @@ mod tests {
             assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), 2.0 * limit), None);
             assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), f64::NAN), None);
         }
-        // The phase after a disturbed one is held too (default 1), then calm phases count again.
-        assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), 0.5 * limit), None);
-        assert_eq!(decider.disturbed(), 21);
+        assert_eq!(decider.disturbed(), 20);
         assert_eq!(decider.evidence().get(Terrain::Downhill), 0.0);
+        // Calm phases count again at once (no hold by default).
         assert_eq!(decider.observe_gated(&sure(Terrain::Downhill), 0.5 * limit), None);
         assert_eq!(
             decider.observe_gated(&sure(Terrain::Downhill), 0.5 * limit),
@@ -348,6 +349,25 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("disturbance_rate_limit")
+        );
+    }
+    #[test]
+    fn a_hold_keeps_the_phases_after_a_disturbed_one_out_too() {
+        let config = DeciderConfig {
+            disturbance_hold_phases: 2,
+            ..DeciderConfig::default()
+        };
+        let mut decider = TerrainDecider::new(config).unwrap();
+        let limit = DEFAULT_DISTURBANCE_RATE_LIMIT;
+        assert_eq!(decider.observe_gated(&sure(Terrain::Uphill), 2.0 * limit), None);
+        for _ in 0..2 {
+            assert_eq!(decider.observe_gated(&sure(Terrain::Uphill), 0.1 * limit), None);
+        }
+        assert_eq!(decider.disturbed(), 3);
+        assert_eq!(decider.observe_gated(&sure(Terrain::Uphill), 0.1 * limit), None);
+        assert_eq!(
+            decider.observe_gated(&sure(Terrain::Uphill), 0.1 * limit),
+            Some(Terrain::Uphill)
         );
     }
 }
