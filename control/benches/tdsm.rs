@@ -1,5 +1,6 @@
-//! Criterion benchmarks of TDSM: one classification (target ≤ 1 µs; the paper's Python took 6.06 ms),
-//! the recognizer's cost per 83 Hz frame, and training one phase with Levenberg–Marquardt.
+//! Criterion benchmarks of TDSM: one classification (target ≤ 1 µs; the paper's Python took 6.06 ms) with a
+//! synthetic 21-input network and with the shipped model, the recognizer's cost per 83 Hz frame, and
+//! training one phase with Levenberg–Marquardt.
 //!
 //! Two bench commands run outside criterion:
 //! - `cargo bench -p control --bench tdsm -- --train-all` trains all 32 classifiers on a paper-sized
@@ -83,6 +84,25 @@ fn classification(criterion: &mut Criterion) {
         })
     });
 
+    // The shipped model (9 signals × 4 delays = 36 inputs), read straight from its file's JSON because
+    // `calibration` depends on `control`, not the other way round.
+    if let Some(shipped) = shipped_model() {
+        let inputs = shipped.spec.input_count();
+        let mut random = control::tdsm::SeededRandom::new(3);
+        let windows: Vec<Vec<f64>> = (0..64)
+            .map(|_| (0..inputs).map(|_| random.normal()).collect())
+            .collect();
+        let mut next = 0;
+        let name = format!("tdsm classify one phase, shipped model ({inputs} inputs)");
+        criterion.bench_function(&name, |bencher| {
+            bencher.iter(|| {
+                next = (next + 1) % windows.len();
+                let phase = (next % 32) as u16;
+                black_box(shipped.classify(black_box(phase), black_box(&windows[next])).ok())
+            })
+        });
+    }
+
     let Ok(mut recognizer) = TerrainRecognizer::new(model, DeciderConfig::default()) else {
         exit("the trained model was refused");
     };
@@ -95,6 +115,16 @@ fn classification(criterion: &mut Criterion) {
             black_box(recognizer.observe(black_box(&frames[index])).is_some())
         })
     });
+}
+
+/// `calibration/data/tdsm_model.json`'s model, if the file is there and parses.
+fn shipped_model() -> Option<TdsmModel> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../calibration/data/tdsm_model.json");
+    let text = std::fs::read_to_string(&path).ok()?;
+    let document: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let model: TdsmModel = serde_json::from_value(document["content"]["model"].clone()).ok()?;
+    model.validate().ok()?;
+    Some(model)
 }
 
 fn training(criterion: &mut Criterion) {
