@@ -13,6 +13,9 @@
 //! - It pushes both handles against the pitch, proportionally: handle pitch = −`pitch_gain` · pitch,
 //!   saturating at ±1. It leaves roll alone by default (`roll_gain` = 0), because roll feedback does not
 //!   prevent this simulator's push falls (see "The gain").
+//! - `push_gain` beyond `push_threshold` adds a harder push against a real lean, and `pitch_rate_gain`
+//!   answers the pitch rate (gyroscope Y) seen with the same delay. Both are 0 by default: the laws they
+//!   stand for did no better than the linear one on the dev seeds (docs/demonstration.md, "Step 5").
 //! - With `perception_time_constant` above zero it sees the tilt through a first-order low-pass (the lean
 //!   rather than each step's wobble). It is off by default, because it did not help.
 //! - Its hand adds Gaussian noise (`noise`, in handle units, seeded) and moves with a first-order lag of
