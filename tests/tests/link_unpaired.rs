@@ -69,11 +69,12 @@ fn a_station_refuses_an_agent_it_has_not_pinned() {
     let (agent, _) = agent_trusting(TrustStore::with([station.fingerprint()]));
     let impostor_fingerprint = Identity::generate(Role::Agent).expect("identity").fingerprint();
     let link = connect(agent.local_addr(), &station, impostor_fingerprint, false);
-    assert!(wait_until(Duration::from_secs(5), || link
-        .statistics()
-        .drops
-        .unauthenticated
-        >= 1));
+    // The verifier counts the refused certificate during the handshake; the connect attempt records its
+    // error only after the handshake has failed, a moment later. Wait for both.
+    assert!(wait_until(Duration::from_secs(5), || {
+        let statistics = link.statistics();
+        statistics.drops.unauthenticated >= 1 && statistics.last_error.is_some()
+    }));
     assert_eq!(link.control(), ControlState::NotConnected);
     let error = link.statistics().last_error.unwrap_or_default();
     assert!(error.contains("connecting to"), "{error}");
