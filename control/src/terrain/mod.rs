@@ -10,6 +10,9 @@ mod metrics;
 mod recognizer;
 
 pub use crate::tdsm::Terrain;
-pub use decider::{DeciderConfig, DeciderConfigError, TerrainDecider};
+pub use decider::{
+    DEFAULT_DISTURBANCE_HOLD_PHASES, DEFAULT_DISTURBANCE_RATE_LIMIT, DeciderConfig, DeciderConfigError,
+    TerrainDecider,
+};
 pub use metrics::{OnlinePhase, OnlineScore, debounce_truth};
 pub use recognizer::{PhaseResult, RecognitionCounts, RecognitionError, RecognitionEvent, TerrainRecognizer};
