@@ -3,7 +3,6 @@
 use calibration::gait_database::GaitDatabase;
 use calibration::walk_cycle::WalkCycleFile;
 use control::station::{GaitChoices, StationConfig, TerrainSetup, WalkSource};
-use control::terrain::DeciderConfig;
 
 /// Errors while setting a session up, naming the argument or file.
 pub type SetupError = Box<dyn std::error::Error + Send + Sync>;
@@ -80,7 +79,7 @@ pub fn terrain_setup(path: &std::path::Path) -> Result<Option<TerrainSetup>, Set
     let file = calibration::tdsm_model::load(path)?;
     Ok(Some(TerrainSetup {
         model: file.model,
-        decider: DeciderConfig::default(),
+        decider: file.decider.unwrap_or_default(),
     }))
 }
 
@@ -153,6 +152,13 @@ mod tests {
                 "{tag:?}: {phase_seconds} s phases"
             );
         }
+        // The shipped model carries the decider it was tuned with, and the station uses it.
+        let file = calibration::tdsm_model::load(&shipped_terrain_model_path()).unwrap();
+        assert_eq!(
+            Some(paper.terrain.as_ref().unwrap().decider),
+            file.decider,
+            "the station must decide with the model's own settings"
+        );
         let ordinary = station_config_at(&WalkChoice::Gait, GaitTiming::Ordinary).unwrap();
         let flat = ordinary.gaits.get(protocol::GaitTag::Flat).unwrap();
         assert!(flat.period_seconds() / f64::from(flat.phase_count) < window_seconds);

@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use control::tdsm::{Dataset, Evaluation, Split, TdsmModel, TrainingReport};
+use control::terrain::DeciderConfig;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -53,6 +54,10 @@ pub struct TdsmModelFile {
     pub conventional_training: Option<TrainingReport>,
     /// Test-split metrics recorded at training time.
     pub offline: Option<OfflineMetrics>,
+    /// The decider settings chosen for this model, whose phase confidences they depend on; `None` (and a
+    /// file without the field) means `DeciderConfig::default()`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decider: Option<DeciderConfig>,
 }
 
 impl Versioned for TdsmModelFile {
@@ -74,6 +79,11 @@ impl Versioned for TdsmModelFile {
                     "reads other signals or phases than `model.spec`".into(),
                 ));
             }
+        }
+        if let Some(decider) = &self.decider {
+            decider
+                .validate()
+                .map_err(|error| ("decider".to_owned(), error.to_string()))?;
         }
         let hash = &self.training_data.hash;
         if hash.len() != 64 || !hash.bytes().all(|byte| byte.is_ascii_hexdigit()) {

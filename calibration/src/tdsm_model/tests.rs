@@ -48,6 +48,7 @@ fn small_file() -> TdsmModelFile {
         training,
         conventional_training: None,
         offline: None,
+        decider: None,
     }
 }
 
@@ -140,4 +141,30 @@ fn every_shipped_model_loads() {
             );
         }
     }
+}
+
+#[test]
+fn a_stored_decider_round_trips_and_an_invalid_one_is_refused_by_field() {
+    let path = Path::new("calibration/data/tdsm_decider.json");
+    let mut with_decider = small_file();
+    with_decider.decider = Some(control::terrain::DeciderConfig {
+        evidence_threshold: 7.0,
+        ..control::terrain::DeciderConfig::default()
+    });
+    let bytes = file::to_bytes(&with_decider).unwrap();
+    assert_eq!(file::parse::<TdsmModelFile>(path, &bytes).unwrap(), with_decider);
+
+    let mut invalid = with_decider.clone();
+    invalid.decider = Some(control::terrain::DeciderConfig {
+        evidence_threshold: 4.0,
+        ..control::terrain::DeciderConfig::default()
+    });
+    let bytes = file::to_bytes(&invalid).unwrap();
+    let error = file::parse::<TdsmModelFile>(path, &bytes)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("tdsm_decider.json") && error.contains("decider"),
+        "{error}"
+    );
 }

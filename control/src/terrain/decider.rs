@@ -46,9 +46,11 @@ pub struct DeciderConfig {
 }
 
 impl Default for DeciderConfig {
-    /// Two confident phases in a row switch (0.8 s at the paper's timing); one never does. (A threshold
-    /// of 6 shortened the simulator's delays but switched falsely twice in the synthetic transition
-    /// test, whose networks are weaker.) The dwell is
+    /// Two confident phases in a row switch (0.8 s at the paper's timing); one never does. How confident
+    /// a model's phases are depends on its training, so a model file may carry its own decider settings
+    /// (the shipped one does: threshold 7, see docs/tdsm.md); these defaults are for a model that does
+    /// not. (A threshold of 7 or 6 switched falsely in the synthetic transition test, whose networks are
+    /// weaker.) The dwell is
     /// one period (32 phases): the agent only changes gait at a period boundary, so a shorter dwell only
     /// lets the decision flap while the feet straddle a slope's edge (8 phases did, in the simulator).
     fn default() -> Self {

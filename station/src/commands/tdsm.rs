@@ -110,6 +110,10 @@ pub struct TrainArgs {
     /// Label every frame with this terrain instead of reading ground truth (real-robot logs).
     #[arg(long, value_enum)]
     pub label: Option<TerrainArgument>,
+    /// Store this decision threshold with the model (the station's decider then uses it instead of the
+    /// default); for a model whose phases are more or less confident than the default was tuned for.
+    #[arg(long)]
+    pub decider_threshold: Option<f64>,
 }
 
 /// Arguments of `station tdsm eval`.
@@ -168,10 +172,34 @@ pub fn run(args: TdsmArgs) -> CommandResult {
                 ..FeatureSpec::default()
             };
             let split = parse_split(&train.split)?.ok_or("--split all is only for eval")?;
-            train_command(&train.logs, spec, &config, split, train.label, &train.out)
+            // Checked before hours of data are read and trained on.
+            let decider = match train.decider_threshold {
+                Some(threshold) => {
+                    let decider = control::terrain::DeciderConfig {
+                        evidence_threshold: threshold,
+                        ..control::terrain::DeciderConfig::default()
+                    };
+                    decider
+                        .validate()
+                        .map_err(|error| format!("--decider-threshold {threshold}: {error}"))?;
+                    Some(decider)
+                }
+                None => None,
+            };
+            let out = ModelOutput {
+                path: &train.out,
+                decider,
+            };
+            train_command(&train.logs, spec, &config, split, train.label, &out)
         }
         TdsmAction::Eval(eval) => eval_command(&eval),
     }
+}
+
+/// Where a trained model goes, and the decider settings stored with it.
+struct ModelOutput<'a> {
+    path: &'a Path,
+    decider: Option<control::terrain::DeciderConfig>,
 }
 
 fn train_command(
@@ -180,8 +208,9 @@ fn train_command(
     config: &TrainingConfig,
     split: Split,
     label: Option<TerrainArgument>,
-    out: &Path,
+    output: &ModelOutput<'_>,
 ) -> CommandResult {
+    let out = output.path;
     let (dataset, sources) = load_directories(logs, &spec, label)?;
     let (train_set, test_set) = dataset.split(split);
     if train_set.windows.is_empty() || test_set.windows.is_empty() {
@@ -220,6 +249,7 @@ fn train_command(
             tdsm: tdsm_result.clone(),
             conventional: Some(conventional_result.clone()),
         }),
+        decider: output.decider,
     };
     tdsm_model::save(out, &file)?;
     println!(
