@@ -18,6 +18,7 @@ fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
         duration: Duration::from_secs(4),
         record_path: Some(path.clone()),
         record: true,
+        timing: station::setup::GaitTiming::Ordinary,
     })
     .expect("realtime run");
     eprintln!("{report:?}");
@@ -25,6 +26,8 @@ fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
     assert!(report.duration_s >= 4.0, "{report:?}");
     assert!(!report.fell, "{report:?}");
     assert!(report.distance_m > 0.05, "the robot did not walk: {report:?}");
+    // The ordinary walk's 25 ms phases are too short for the shipped model: nothing is classified.
+    assert_eq!(report.terrain_estimate, None, "{report:?}");
     // 4.7 s of agent life at 83 Hz; a starved loop would miss a large share.
     assert!(report.agent_cycles > 300, "{report:?}");
     assert!(report.missed_cycles * 10 < report.agent_cycles, "{report:?}");
@@ -51,4 +54,22 @@ fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
     assert_eq!(loaded.values.get("bytes"), Some(&attachment.bytes.to_string()));
     assert_eq!(loaded.values.get("sha256").map(String::len), Some(64));
     let _ = std::fs::remove_dir_all(&directory);
+}
+
+/// At the paper's timing the live loop classifies the terrain (its 0.4 s phases fit the shipped model's
+/// window), which it never does at the ordinary walk's.
+#[test]
+fn at_the_papers_timing_the_live_loop_classifies_the_terrain() {
+    let report = run_realtime(&RealtimeRun {
+        course: sim::Course::flat(),
+        seed: 3,
+        duration: Duration::from_secs(3),
+        record_path: None,
+        record: false,
+        timing: station::setup::GaitTiming::Paper,
+    })
+    .expect("realtime run");
+    eprintln!("{report:?}");
+    assert_eq!(report.terrain_estimate.as_deref(), Some("flat"), "{report:?}");
+    assert_eq!(report.gait_switches, 0, "{report:?}");
 }

@@ -42,13 +42,10 @@ fn realtime_run_prints_its_summary_and_refuses_lockstep_options() {
     assert!(summary["log"].is_null(), "{summary}");
 
     let refused = Command::new(&station)
-        .args(["run", "--realtime", "--timing", "paper", "--duration", "2"])
+        .args(["run", "--realtime", "--model", "m.json", "--duration", "2"])
         .output()
         .expect("run station");
     assert_eq!(refused.status.code(), Some(1));
     let message = String::from_utf8_lossy(&refused.stderr);
-    assert!(
-        message.contains("--timing paper is a lockstep option"),
-        "{message}"
-    );
+    assert!(message.contains("--model is a lockstep option"), "{message}");
 }

@@ -66,21 +66,14 @@ pub struct RunArgs {
     pub json: bool,
 }
 
-/// Which gait timing `station run` walks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Timing {
-    /// The gait database's ordinary entries (0.8 s period).
-    Ordinary,
-    /// The `-paper` entries (12.8 s period, 32 phases of 0.4 s).
-    Paper,
-}
+/// Which gait timing `station run` walks (the operator session's `--timing` too).
+pub use crate::setup::GaitTiming as Timing;
 
 /// `station run --realtime`: the live loop on the wall clock against the loopback simulator
-/// (`runtime::headless`), with the shipped ordinary gait.
+/// (`runtime::headless`), with the shipped gaits at `--timing`.
 fn realtime(args: &RunArgs) -> CommandResult {
     let lockstep_only = [
         (args.walk != "gait", "--walk playback:FILE"),
-        (args.timing != Timing::Ordinary, "--timing paper"),
         (args.model.is_some(), "--model"),
         (args.gait_database.is_some(), "--gait-database"),
         (
@@ -94,7 +87,7 @@ fn realtime(args: &RunArgs) -> CommandResult {
     ];
     if let Some((_, option)) = lockstep_only.iter().find(|(given, _)| *given) {
         return Err(format!(
-            "{option} is a lockstep option; --realtime walks the shipped ordinary gait on the loopback simulator"
+            "{option} is a lockstep option; --realtime walks the shipped gaits on the loopback simulator"
         )
         .into());
     }
@@ -104,16 +97,18 @@ fn realtime(args: &RunArgs) -> CommandResult {
         duration: Duration::from_secs_f64(args.duration),
         record_path: args.record.clone(),
         record: !args.no_record,
+        timing: args.timing,
     })?;
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
         println!(
-            "walked {:.2} m in {:.1} s of wall-clock time{}; {} gait switches; agent {} cycles, {} missed; RTT p99 {}; log {}",
+            "walked {:.2} m in {:.1} s of wall-clock time{}; {} gait switches; terrain estimate {}; agent {} cycles, {} missed; RTT p99 {}; log {}",
             report.distance_m,
             report.duration_s,
             if report.fell { ", fell" } else { "" },
             report.gait_switches,
+            report.terrain_estimate.as_deref().unwrap_or("none"),
             report.agent_cycles,
             report.missed_cycles,
             report

@@ -14,7 +14,7 @@ use serde::Serialize;
 use super::connect::{ConnectError, connect_loopback};
 use super::live::LiveLoop;
 use super::record::LiveRecorder;
-use crate::setup::{WalkChoice, station_config};
+use crate::setup::{WalkChoice, station_config_at};
 use crate::ui::snapshot::RobotKind;
 use crate::ui::{OperatorAction, SharedSnapshot, SnapshotSource, UiSnapshot};
 
@@ -34,6 +34,8 @@ pub struct RealtimeRun {
     pub record_path: Option<PathBuf>,
     /// Whether to record at all.
     pub record: bool,
+    /// Which gaits to walk: at `Paper` timing the shipped terrain model classifies and switches gaits.
+    pub timing: crate::setup::GaitTiming,
 }
 
 /// What the run measured; the field names match `station run --json` in lockstep where they overlap.
@@ -47,6 +49,8 @@ pub struct RealtimeReport {
     pub fell: bool,
     /// Gait switches the station made.
     pub gait_switches: usize,
+    /// The terrain decision at the end (after the first classified phase), e.g. `uphill`.
+    pub terrain_estimate: Option<String>,
     /// The recording, if any.
     pub log: Option<PathBuf>,
     /// Agent body cycles completed and missed.
@@ -72,7 +76,7 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
     let mut initial = UiSnapshot::default();
     initial.robot.kind = RobotKind::Simulator;
     let snapshot = SharedSnapshot::new(initial);
-    let station = Station::new(station_config(&WalkChoice::Gait)?);
+    let station = Station::new(station_config_at(&WalkChoice::Gait, run.timing)?);
     let robot_name = "loopback-sim".to_owned();
     let recorder = if run.record {
         Some(LiveRecorder::start(
@@ -111,6 +115,10 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
         distance_m: truth.map_or(0.0, |truth| truth.distance),
         fell: truth.is_some_and(|truth| truth.fallen),
         gait_switches: last.gait.switches.len(),
+        terrain_estimate: last
+            .terrain
+            .estimate
+            .map(|estimate| estimate.class.label().to_owned()),
         log: log.filter(|path| Path::new(path).exists()),
         agent_cycles: agent_statistics.map_or(0, |statistics| statistics.cycles),
         missed_cycles: agent_statistics.map_or(0, |statistics| statistics.missed_cycles),
