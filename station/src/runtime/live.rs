@@ -213,14 +213,14 @@ impl LiveLoop {
                 self.take_agent_events(receiver, now);
             }
             let statistics = self.link.statistics();
-            self.publish(frame.as_ref(), &output, now, &pad, &statistics);
+            // Read once: the simulator's truth is shown and recorded from the same value.
+            let truth = self.simulator.as_ref().and_then(SimHandle::ground_truth);
+            self.publish(frame.as_ref(), &output, now, &pad, &statistics, truth.as_ref());
             recorded_events = self.record_new_events(recorded_events);
             if let Some(recorder) = self.recorder.as_mut() {
                 recorder.record_step(frame.as_ref(), &tick, &output);
-                if let (Some(frame), Some(truth)) =
-                    (&frame, self.simulator.as_ref().and_then(SimHandle::ground_truth))
-                {
-                    recorder.record_truth(&truth, frame.sequence);
+                if let (Some(frame), Some(truth)) = (&frame, &truth) {
+                    recorder.record_truth(truth, frame.sequence);
                 }
                 // Every step while a pad is connected; once a second otherwise, so the log shows none.
                 if pad_step.sample.connected || now >= next_pad_record {
@@ -399,11 +399,11 @@ impl LiveLoop {
         now: Duration,
         pad: &LivePad,
         statistics: &link::LinkStatistics,
+        truth: Option<&sim::GroundTruth>,
     ) {
         let pad_status = pad.status();
         let robot = self.link.robot();
         let recording = self.recorder.as_ref().map(super::record::LiveRecorder::status);
-        let truth = self.simulator.as_ref().and_then(SimHandle::ground_truth);
         self.snapshot.update(|snapshot| {
             snapshot.session_time = now;
             apply_link(snapshot, statistics);
