@@ -41,6 +41,7 @@ pub mod truth;
 
 pub use config::{CYCLE, DisturbanceConfig, FallConfig, NoiseConfig, ServoConfig, SimConfig, SimError};
 pub use course::{Course, CourseError, Segment, SegmentKind};
+pub use disturbance::Push;
 pub use heading::HeadingAssist;
 pub use simulation::{Simulation, robot_config, stand_actuation};
 pub use truth::{GroundTruth, TorsoPose};

@@ -408,6 +408,7 @@ impl Simulation {
             torso,
             fallen: self.fallen,
             pushes: self.pushes.count(),
+            last_push: self.pushes.last(),
         }
     }
 

@@ -6,6 +6,7 @@ use rapier3d::math::{Pose, Vector};
 use serde::{Deserialize, Serialize};
 
 use crate::course::SegmentKind;
+use crate::disturbance::Push;
 
 /// The torso's true pose in the world (x along the course, z up).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -64,4 +65,6 @@ pub struct GroundTruth {
     pub fallen: bool,
     /// How many random pushes have started.
     pub pushes: u32,
+    /// The latest random push that started.
+    pub last_push: Option<Push>,
 }

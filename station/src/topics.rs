@@ -32,6 +32,38 @@ pub struct GroundTruthRecord {
     pub fallen: bool,
     /// The sensor frame this truth belongs to.
     pub sequence: u64,
+    /// How many random pushes have started (0 in logs from before pushes were recorded).
+    #[serde(default)]
+    pub pushes: u32,
+    /// The latest random push, so a fall can be set beside the push that caused it.
+    #[serde(default)]
+    pub last_push: Option<PushRecord>,
+}
+
+/// A random push of the simulator, as recorded with the ground truth.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct PushRecord {
+    /// 1 for the run's first push.
+    pub number: u32,
+    /// Simulated time at which it started, s.
+    pub start_s: f64,
+    /// Direction of the force, degrees in the world's horizontal plane: 0 pushes along the course (from
+    /// behind the robot), 90 towards the robot's left at the start heading, 180 from the front.
+    pub direction_deg: f64,
+    /// Impulse, N·s.
+    pub impulse_ns: f64,
+}
+
+impl PushRecord {
+    /// The record of a simulator push.
+    pub fn of(push: &sim::Push) -> PushRecord {
+        PushRecord {
+            number: push.number,
+            start_s: push.start.as_secs_f64(),
+            direction_deg: push.direction.to_degrees(),
+            impulse_ns: push.impulse,
+        }
+    }
 }
 
 /// A terrain label, as data sets and the classifier name them.

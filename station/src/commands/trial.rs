@@ -5,6 +5,8 @@
 //! differ only in the correction policy uploaded to the agent, which runs it itself. `--compare` runs
 //! several methods on the same seeds, and `--plot` draws the distances as one box per method.
 
+mod falls;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Duration;
@@ -18,6 +20,7 @@ use crate::lockstep::LockstepConfig;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
 use crate::setup::{WalkChoice, station_config};
+pub use falls::{FALL_CAUSE_WINDOW, FallCauses, TrialRun, pushes_before, time_after_pushes};
 
 /// Arguments of `station trial`.
 #[derive(Debug, Args)]
@@ -81,6 +84,10 @@ pub struct TrialReport {
     pub max_m: f64,
     /// The seeds, first and last.
     pub seeds: [u64; 2],
+    /// Each run with its fall time and the pushes just before the fall.
+    pub details: Vec<TrialRun>,
+    /// The falls counted by the pushes before them.
+    pub fall_causes: FallCauses,
 }
 
 /// The policy a method names.
@@ -123,6 +130,8 @@ pub fn trials(
     let policy = method_policy(method)?;
     let mut distances = Vec::new();
     let mut falls = 0;
+    let mut details = Vec::new();
+    let (mut walked_s, mut after_pushes_s) = (0.0, 0.0);
     for run in 0..args.runs {
         let seed = args.seed + u64::from(run);
         let mut station = station_config(&WalkChoice::Playback(args.walk_cycle.clone()))?;
@@ -132,7 +141,11 @@ pub fn trials(
         let summary = run_walk(config, &plan, None, &mut NoCorrection)?;
         falls += u32::from(summary.fell);
         distances.push(summary.distance_m.max(0.0));
+        walked_s += summary.duration_s;
+        after_pushes_s += time_after_pushes(&summary.pushes, summary.duration_s, FALL_CAUSE_WINDOW);
+        details.push(TrialRun::of(&summary));
     }
+    let fall_causes = FallCauses::of(&details, walked_s, after_pushes_s);
     let mut sorted = distances.clone();
     sorted.sort_by(f64::total_cmp);
     Ok(TrialReport {
@@ -143,6 +156,8 @@ pub fn trials(
         runs: distances,
         falls,
         seeds: [args.seed, args.seed + u64::from(args.runs) - 1],
+        details,
+        fall_causes,
     })
 }
 
@@ -206,6 +221,16 @@ pub fn run(args: TrialArgs) -> CommandResult {
                 report.min_m,
                 report.median_m,
                 report.max_m
+            );
+            let causes = &report.fall_causes;
+            println!(
+                "  falls within {:.1} s of a push: {} after one, {} after two or more, {} after none \
+                 (a random instant lies that close after a push {:.0} % of the time)",
+                FALL_CAUSE_WINDOW.as_secs_f64(),
+                causes.after_one_push,
+                causes.after_several_pushes,
+                causes.without_push,
+                100.0 * causes.chance_of_a_push_in_the_window
             );
         }
         reports.push(report);
@@ -271,6 +296,8 @@ mod tests {
             max_m: 0.0,
             runs,
             seeds: [1, 3],
+            details: Vec::new(),
+            fall_causes: FallCauses::default(),
         };
         let path = std::env::temp_dir().join(format!("trial-box-{}.png", std::process::id()));
         let reports = [

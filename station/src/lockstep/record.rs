@@ -11,7 +11,7 @@ use sim::{GroundTruth, SegmentKind};
 use control::station::OperatorEvent;
 
 use super::CycleReport;
-use crate::topics::{GroundTruthRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics};
+use crate::topics::{GroundTruthRecord, PushRecord, StepInputRecord, StepOutputRecord, TerrainLabel, Topics};
 
 /// The terrain label of a course segment kind.
 pub fn terrain_label(kind: SegmentKind) -> TerrainLabel {
@@ -34,6 +34,8 @@ pub fn truth_record(truth: &GroundTruth, sequence: u64) -> GroundTruthRecord {
         torso_pitch: truth.torso.pitch,
         fallen: truth.fallen,
         sequence,
+        pushes: truth.pushes,
+        last_push: truth.last_push.as_ref().map(PushRecord::of),
     }
 }
 

@@ -11,6 +11,7 @@ use protocol::{GaitTag, HipCorrection};
 use serde::Serialize;
 
 use super::{Lockstep, LockstepConfig, LockstepRecorder};
+use crate::topics::PushRecord;
 
 /// When the scripted operator asks to walk: after arming, the agent stands up over 1.5 s first.
 pub const WALK_AFTER: Duration = Duration::from_secs(2);
@@ -39,6 +40,8 @@ pub struct WalkSummary {
     pub decisions: Vec<DecisionSwitch>,
     /// The seed.
     pub seed: u64,
+    /// Every random push of the run, in order.
+    pub pushes: Vec<PushRecord>,
 }
 
 /// Truth runs shorter than this many phases (3.2 s at the paper's timing) between two phases of another
@@ -130,6 +133,7 @@ pub fn run_walk(
     // A phase is classified on the first frame of the next one, so it is scored against the truth of the
     // frame before.
     let mut previous_truth = None;
+    let mut pushes = Vec::new();
     while lockstep.now() < duration {
         let now = lockstep.now();
         let events: &[OperatorEvent] = if now.is_zero() {
@@ -162,6 +166,14 @@ pub fn run_walk(
             }
         }
         previous_truth = Some(truth_terrain(report.truth.segment_kind));
+        // Pushes last 50 ms, longer than a cycle, so at most one starts per cycle.
+        if let Some(push) = report.truth.last_push
+            && pushes
+                .last()
+                .is_none_or(|last: &PushRecord| last.number != push.number)
+        {
+            pushes.push(PushRecord::of(&push));
+        }
         if now >= WALK_AFTER {
             let start = *start_distance.get_or_insert(report.truth.distance);
             last_distance = report.truth.distance - start;
@@ -192,5 +204,6 @@ pub fn run_walk(
         online: (!online.is_empty()).then(|| OnlineScore::of(&online)),
         decisions,
         seed,
+        pushes,
     })
 }

@@ -1,0 +1,168 @@
+//! Setting each fall of a trial beside the random pushes just before it, so a benchmark can say which falls
+//! a push caused and whether a better correction could have changed the result.
+//!
+//! The pushes come from the simulator's ground truth (`GroundTruth::last_push`); their times and directions
+//! depend only on the seed, never on the policy, so the same push can be named across methods.
+
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::lockstep::walk::WalkSummary;
+use crate::topics::PushRecord;
+
+/// Pushes that started at most this long before a fall are named as its likely cause. One second covers
+/// the 0.4–1.1 s a pushed torso was seen to lean before it went down (docs/demonstration.md, step 5).
+pub const FALL_CAUSE_WINDOW: Duration = Duration::from_secs(1);
+
+/// One run of a trial.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrialRun {
+    /// The run's seed.
+    pub seed: u64,
+    /// Distance before falling or at the time limit, m.
+    pub distance_m: f64,
+    /// Simulated time of the fall, s; `None` when the run reached the limit.
+    pub fall_time_s: Option<f64>,
+    /// Random pushes during the run.
+    pub pushes: u32,
+    /// The pushes that started within [`FALL_CAUSE_WINDOW`] before the fall, oldest first.
+    pub pushes_before_fall: Vec<PushRecord>,
+}
+
+impl TrialRun {
+    /// The run as a walk summary describes it.
+    pub fn of(summary: &WalkSummary) -> TrialRun {
+        let pushes_before_fall = summary
+            .fall_time_s
+            .map(|fall| pushes_before(&summary.pushes, fall, FALL_CAUSE_WINDOW))
+            .unwrap_or_default();
+        TrialRun {
+            seed: summary.seed,
+            distance_m: summary.distance_m.max(0.0),
+            fall_time_s: summary.fall_time_s,
+            pushes: u32::try_from(summary.pushes.len()).unwrap_or(u32::MAX),
+            pushes_before_fall,
+        }
+    }
+}
+
+/// The pushes that started in the `window` before `fall_s` (and not after it).
+pub fn pushes_before(pushes: &[PushRecord], fall_s: f64, window: Duration) -> Vec<PushRecord> {
+    let earliest = fall_s - window.as_secs_f64();
+    pushes
+        .iter()
+        .filter(|push| push.start_s >= earliest && push.start_s <= fall_s)
+        .copied()
+        .collect()
+}
+
+/// How a method's falls relate to the pushes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct FallCauses {
+    /// Runs that fell.
+    pub falls: u32,
+    /// Falls with no push in the window before them.
+    pub without_push: u32,
+    /// Falls with exactly one push in the window.
+    pub after_one_push: u32,
+    /// Falls with two or more pushes in the window: a double push, twice the impulse within a second.
+    pub after_several_pushes: u32,
+    /// The share of all walking time that lies within the window after some push, 0..1: how often a
+    /// fall at a random instant would have a push before it by chance.
+    pub chance_of_a_push_in_the_window: f64,
+}
+
+impl FallCauses {
+    /// Count the falls of `runs`.
+    pub fn of(runs: &[TrialRun], summaries_walked_s: f64, time_after_pushes_s: f64) -> FallCauses {
+        let mut causes = FallCauses::default();
+        for run in runs.iter().filter(|run| run.fall_time_s.is_some()) {
+            causes.falls += 1;
+            match run.pushes_before_fall.len() {
+                0 => causes.without_push += 1,
+                1 => causes.after_one_push += 1,
+                _ => causes.after_several_pushes += 1,
+            }
+        }
+        causes.chance_of_a_push_in_the_window = if summaries_walked_s > 0.0 {
+            (time_after_pushes_s / summaries_walked_s).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        causes
+    }
+}
+
+/// How much of a run's `duration_s` lies within `window` after one of its pushes (overlaps counted once).
+pub fn time_after_pushes(pushes: &[PushRecord], duration_s: f64, window: Duration) -> f64 {
+    let mut covered = 0.0;
+    let mut covered_until = f64::NEG_INFINITY;
+    for push in pushes {
+        let start = push.start_s.max(covered_until);
+        let end = (push.start_s + window.as_secs_f64()).min(duration_s);
+        if end > start {
+            covered += end - start;
+        }
+        covered_until = covered_until.max(end);
+    }
+    covered
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn push(number: u32, start_s: f64) -> PushRecord {
+        PushRecord {
+            number,
+            start_s,
+            direction_deg: 180.0,
+            impulse_ns: 1.25,
+        }
+    }
+
+    #[test]
+    fn only_pushes_in_the_window_before_the_fall_are_named() {
+        let pushes = [push(1, 2.0), push(2, 13.7), push(3, 13.9), push(4, 20.0)];
+        let named = pushes_before(&pushes, 14.4, FALL_CAUSE_WINDOW);
+        assert_eq!(named.iter().map(|p| p.number).collect::<Vec<_>>(), [2, 3]);
+        assert!(pushes_before(&pushes, 12.0, FALL_CAUSE_WINDOW).is_empty());
+    }
+
+    #[test]
+    fn falls_are_counted_by_the_pushes_before_them() {
+        let run = |fall: Option<f64>, before: Vec<PushRecord>| TrialRun {
+            seed: 1,
+            distance_m: 1.0,
+            fall_time_s: fall,
+            pushes: 4,
+            pushes_before_fall: before,
+        };
+        let runs = [
+            run(Some(14.4), vec![push(2, 13.7), push(3, 13.9)]),
+            run(Some(30.0), vec![push(7, 29.5)]),
+            run(Some(40.0), vec![]),
+            run(None, vec![]),
+        ];
+        let causes = FallCauses::of(&runs, 100.0, 25.0);
+        assert_eq!(
+            (
+                causes.falls,
+                causes.without_push,
+                causes.after_one_push,
+                causes.after_several_pushes
+            ),
+            (3, 1, 1, 1)
+        );
+        assert!((causes.chance_of_a_push_in_the_window - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn overlapping_windows_count_once_and_stop_at_the_end_of_the_run() {
+        let pushes = [push(1, 1.0), push(2, 1.5), push(3, 9.8)];
+        // [1, 2.5) and [9.8, 10): 1.5 s + 0.2 s.
+        let covered = time_after_pushes(&pushes, 10.0, FALL_CAUSE_WINDOW);
+        assert!((covered - 1.7).abs() < 1e-9, "{covered}");
+    }
+}
