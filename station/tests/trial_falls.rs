@@ -48,5 +48,7 @@ fn a_fall_is_set_beside_the_pushes_just_before_it() {
     );
     assert_eq!(report.fall_causes.falls, 1);
     assert_eq!(report.fall_causes.after_several_pushes, 1);
+    assert_eq!(run.first_double_push_s, Some(run.pushes_before_fall[0].start_s));
+    assert_eq!(report.fall_causes.at_first_double_push, 1);
     assert!(report.fall_causes.chance_of_a_push_in_the_window > 0.0);
 }

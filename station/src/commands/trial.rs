@@ -20,7 +20,9 @@ use crate::lockstep::LockstepConfig;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
 use crate::setup::{WalkChoice, station_config};
-pub use falls::{FALL_CAUSE_WINDOW, FallCauses, TrialRun, pushes_before, time_after_pushes};
+pub use falls::{
+    FALL_CAUSE_WINDOW, FallCauses, TrialRun, first_double_push, pushes_before, time_after_pushes,
+};
 
 /// Arguments of `station trial`.
 #[derive(Debug, Args)]
@@ -224,11 +226,13 @@ pub fn run(args: TrialArgs) -> CommandResult {
             );
             let causes = &report.fall_causes;
             println!(
-                "  falls within {:.1} s of a push: {} after one, {} after two or more, {} after none \
-                 (a random instant lies that close after a push {:.0} % of the time)",
+                "  pushes in the {:.1} s before each fall: one before {}, two or more before {} ({} at \
+                 the run's first double push), none before {}; {:.0} % of all instants have a push that \
+                 close before them",
                 FALL_CAUSE_WINDOW.as_secs_f64(),
                 causes.after_one_push,
                 causes.after_several_pushes,
+                causes.at_first_double_push,
                 causes.without_push,
                 100.0 * causes.chance_of_a_push_in_the_window
             );

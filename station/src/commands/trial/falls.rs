@@ -28,6 +28,10 @@ pub struct TrialRun {
     pub pushes: u32,
     /// The pushes that started within [`FALL_CAUSE_WINDOW`] before the fall, oldest first.
     pub pushes_before_fall: Vec<PushRecord>,
+    /// When the run's first double push began: the first push followed by another within
+    /// [`FALL_CAUSE_WINDOW`]. The schedule depends only on the seed, so every method meets it at the same
+    /// time, if it gets that far.
+    pub first_double_push_s: Option<f64>,
 }
 
 impl TrialRun {
@@ -43,6 +47,7 @@ impl TrialRun {
             fall_time_s: summary.fall_time_s,
             pushes: u32::try_from(summary.pushes.len()).unwrap_or(u32::MAX),
             pushes_before_fall,
+            first_double_push_s: first_double_push(&summary.pushes, FALL_CAUSE_WINDOW),
         }
     }
 }
@@ -57,6 +62,14 @@ pub fn pushes_before(pushes: &[PushRecord], fall_s: f64, window: Duration) -> Ve
         .collect()
 }
 
+/// The start of the first push that another follows within `window`.
+pub fn first_double_push(pushes: &[PushRecord], window: Duration) -> Option<f64> {
+    pushes
+        .windows(2)
+        .find(|pair| pair[1].start_s - pair[0].start_s <= window.as_secs_f64())
+        .map(|pair| pair[0].start_s)
+}
+
 /// How a method's falls relate to the pushes.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct FallCauses {
@@ -68,6 +81,8 @@ pub struct FallCauses {
     pub after_one_push: u32,
     /// Falls with two or more pushes in the window: a double push, twice the impulse within a second.
     pub after_several_pushes: u32,
+    /// Falls that came with the run's first double push among the pushes before them.
+    pub at_first_double_push: u32,
     /// The share of all walking time that lies within the window after some push, 0..1: how often a
     /// fall at a random instant would have a push before it by chance.
     pub chance_of_a_push_in_the_window: f64,
@@ -83,6 +98,11 @@ impl FallCauses {
                 0 => causes.without_push += 1,
                 1 => causes.after_one_push += 1,
                 _ => causes.after_several_pushes += 1,
+            }
+            if let Some(double) = run.first_double_push_s
+                && run.pushes_before_fall.iter().any(|push| push.start_s == double)
+            {
+                causes.at_first_double_push += 1;
             }
         }
         causes.chance_of_a_push_in_the_window = if summaries_walked_s > 0.0 {
@@ -125,6 +145,8 @@ mod tests {
     #[test]
     fn only_pushes_in_the_window_before_the_fall_are_named() {
         let pushes = [push(1, 2.0), push(2, 13.7), push(3, 13.9), push(4, 20.0)];
+        assert_eq!(first_double_push(&pushes, FALL_CAUSE_WINDOW), Some(13.7));
+        assert_eq!(first_double_push(&pushes[..2], FALL_CAUSE_WINDOW), None);
         let named = pushes_before(&pushes, 14.4, FALL_CAUSE_WINDOW);
         assert_eq!(named.iter().map(|p| p.number).collect::<Vec<_>>(), [2, 3]);
         assert!(pushes_before(&pushes, 12.0, FALL_CAUSE_WINDOW).is_empty());
@@ -137,6 +159,10 @@ mod tests {
             distance_m: 1.0,
             fall_time_s: fall,
             pushes: 4,
+            first_double_push_s: before
+                .first()
+                .filter(|_| before.len() > 1)
+                .map(|push| push.start_s),
             pushes_before_fall: before,
         };
         let runs = [
@@ -155,6 +181,7 @@ mod tests {
             ),
             (3, 1, 1, 1)
         );
+        assert_eq!(causes.at_first_double_push, 1);
         assert!((causes.chance_of_a_push_in_the_window - 0.25).abs() < 1e-12);
     }
 
