@@ -22,6 +22,7 @@ fn a_fall_is_set_beside_the_pushes_just_before_it() {
         walk_cycle: workspace_file("calibration/data/walk_cycles/flat.json"),
         json: true,
         plot: None,
+        record_dir: None,
     };
     let report = trials("hand-tuned", &args).unwrap();
     let run = &report.details[0];

@@ -16,8 +16,8 @@ use protocol::CorrectionPolicy;
 use serde::Serialize;
 
 use super::CommandResult;
-use crate::lockstep::LockstepConfig;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
 use crate::setup::{WalkChoice, station_config};
 pub use falls::{
@@ -52,6 +52,10 @@ pub struct TrialArgs {
     /// Write a box plot of the distances (one box per method) to this PNG; nothing is drawn without it.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Record every run to an MCAP log in this directory (`trial_<method>_seed<N>.mcap`), for review and
+    /// replay; nothing is recorded without it.
+    #[arg(long)]
+    pub record_dir: Option<PathBuf>,
 }
 
 impl TrialArgs {
@@ -140,7 +144,11 @@ pub fn trials(
         station.policy = policy.clone();
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station);
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.limit));
-        let summary = run_walk(config, &plan, None, &mut NoCorrection)?;
+        let recorder = match &args.record_dir {
+            Some(directory) => Some(trial_recorder(directory, method, seed, &config)?),
+            None => None,
+        };
+        let summary = run_walk(config, &plan, recorder, &mut NoCorrection)?;
         falls += u32::from(summary.fell);
         distances.push(summary.distance_m.max(0.0));
         walked_s += summary.duration_s;
@@ -161,6 +169,21 @@ pub fn trials(
         details,
         fall_causes,
     })
+}
+
+/// The recorder of one trial run, in `directory` (created if missing), named by method and seed.
+fn trial_recorder(
+    directory: &Path,
+    method: &str,
+    seed: u64,
+    config: &LockstepConfig,
+) -> Result<LockstepRecorder, Box<dyn std::error::Error + Send + Sync>> {
+    std::fs::create_dir_all(directory).map_err(|error| format!("{}: {error}", directory.display()))?;
+    let mut session = logs::SessionInfo::new("lockstep-trial", "sim").with_seed(seed);
+    session.extra.insert("method".into(), method.to_owned());
+    let name = short_name(method).replace(':', "-");
+    let path = directory.join(format!("trial_{name}_seed{seed:04}.mcap"));
+    Ok(LockstepRecorder::create(&path, &session, &config.station)?)
 }
 
 /// Draw the distances of every report as one box (the counterpart of the paper's Fig. 8).

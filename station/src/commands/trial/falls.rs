@@ -11,9 +11,11 @@ use serde::Serialize;
 use crate::lockstep::walk::WalkSummary;
 use crate::topics::PushRecord;
 
-/// Pushes that started at most this long before a fall are named as its likely cause. One second covers
-/// the 0.4–1.1 s a pushed torso was seen to lean before it went down (docs/demonstration.md, step 5).
-pub const FALL_CAUSE_WINDOW: Duration = Duration::from_secs(1);
+/// Pushes that started at most this long before a fall are named as its likely cause. A backward push
+/// took 1.16 and 1.25 s to bring the torso past the simulator's fall tilt in the two falls traced (learned
+/// policy, seeds 7 and 13, `--record-dir`), and a pushed torso was seen to lean for 0.4–1.1 s before it went
+/// (docs/demonstration.md, step 5).
+pub const FALL_CAUSE_WINDOW: Duration = Duration::from_millis(1500);
 
 /// One run of a trial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -79,7 +81,7 @@ pub struct FallCauses {
     pub without_push: u32,
     /// Falls with exactly one push in the window.
     pub after_one_push: u32,
-    /// Falls with two or more pushes in the window: a double push, twice the impulse within a second.
+    /// Falls with two or more pushes in the window: a double push, twice the impulse within the window.
     pub after_several_pushes: u32,
     /// Falls that came with the run's first double push among the pushes before them.
     pub at_first_double_push: u32,
@@ -145,6 +147,7 @@ mod tests {
     #[test]
     fn only_pushes_in_the_window_before_the_fall_are_named() {
         let pushes = [push(1, 2.0), push(2, 13.7), push(3, 13.9), push(4, 20.0)];
+        assert_eq!(FALL_CAUSE_WINDOW, Duration::from_millis(1500));
         assert_eq!(first_double_push(&pushes, FALL_CAUSE_WINDOW), Some(13.7));
         assert_eq!(first_double_push(&pushes[..2], FALL_CAUSE_WINDOW), None);
         let named = pushes_before(&pushes, 14.4, FALL_CAUSE_WINDOW);
@@ -188,8 +191,8 @@ mod tests {
     #[test]
     fn overlapping_windows_count_once_and_stop_at_the_end_of_the_run() {
         let pushes = [push(1, 1.0), push(2, 1.5), push(3, 9.8)];
-        // [1, 2.5) and [9.8, 10): 1.5 s + 0.2 s.
+        // [1, 3) and [9.8, 10): 2.0 s + 0.2 s.
         let covered = time_after_pushes(&pushes, 10.0, FALL_CAUSE_WINDOW);
-        assert!((covered - 1.7).abs() < 1e-9, "{covered}");
+        assert!((covered - 2.2).abs() < 1e-9, "{covered}");
     }
 }
