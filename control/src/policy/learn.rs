@@ -69,6 +69,10 @@ pub struct LearningConfig {
     /// it; the pairing is the caller's.
     #[serde(default)]
     pub reaction_lag: std::time::Duration,
+    /// The operator's hand the caller took out of the corrections before fitting, so the table holds the
+    /// aim (`super::operator`); `None`: fitted to the corrections as demonstrated. [`learn`] only records it.
+    #[serde(default)]
+    pub hand: Option<super::HandModel>,
 }
 
 impl Default for LearningConfig {
@@ -86,6 +90,7 @@ impl Default for LearningConfig {
             interval: 1,
             selection: SampleSelection::All,
             reaction_lag: std::time::Duration::ZERO,
+            hand: None,
         }
     }
 }

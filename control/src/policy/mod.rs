@@ -15,6 +15,7 @@ mod evaluate;
 mod learn;
 #[cfg(test)]
 mod learn_tests;
+mod operator;
 mod pairing;
 mod table;
 mod validate;
@@ -24,6 +25,10 @@ pub use evaluate::{evaluate, input_value, lookup};
 pub use learn::{
     BinStatistics, DemonstrationSample, JointFit, LearnError, LearnedPolicy, LearningConfig, SampleSelection,
     learn,
+};
+pub use operator::{
+    HandFit, HandModel, LaggedStep, MAXIMUM_RETENTION, MINIMUM_CORRECTION_VARIANCE, MINIMUM_HAND_STEPS,
+    fit_hand,
 };
 pub use pairing::{ANGLE_RANGE, SensorPairing, angle_pairing, paper_pairing, tilt_pairing};
 pub use table::{fill_empty_bins, largest_step, smooth_table};

@@ -22,9 +22,14 @@ use protocol::{CorrectionPolicy, HipTerms, PolicyInput};
 
 use super::CommandResult;
 
+mod operator;
 mod pairing;
 use crate::plot::{ChartLabels, ErrorPoint, ErrorSeries, PlotError, scatter_with_bars};
-pub use pairing::{INPUTS_TOPIC, SENSORS_TOPIC, demonstrations_in_log, pair_and_smooth};
+pub use operator::{LONGEST_REACTION_LAG, OperatorError, OperatorEstimate, aims, estimate_operator};
+pub use pairing::{
+    DemonstrationLog, INPUTS_TOPIC, PairedStep, SENSORS_TOPIC, demonstrations_in_log, pair_and_smooth,
+    paired_steps, read_demonstration_log,
+};
 
 /// Arguments of `station policy`.
 #[derive(Debug, Args)]
@@ -67,8 +72,13 @@ pub enum PolicyAction {
         corrected_only: bool,
         /// Pair each correction with the reading this many milliseconds before it, the operator's reaction
         /// time (0: in sync, as the paper recorded).
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, conflicts_with = "operator_model")]
         reaction_lag_ms: u64,
+        /// Estimate the operator from the logs (reaction delay, and per joint the hand's first-order lag)
+        /// and learn what they aimed at rather than what their hand had reached: see
+        /// docs/demonstration.md, step 6.
+        #[arg(long)]
+        operator_model: bool,
     },
     /// Print a policy and plot it.
     Show {
@@ -91,6 +101,7 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             interval,
             corrected_only,
             reaction_lag_ms,
+            operator_model,
         } => {
             let defaults = LearningConfig::default();
             let (minimum, maximum) = match pairing {
@@ -114,7 +125,7 @@ pub fn run(args: PolicyArgs) -> CommandResult {
                 reaction_lag: Duration::from_millis(reaction_lag_ms),
                 ..defaults
             };
-            learn_command(&logs, &out, config)
+            learn_command(&logs, &out, config, operator_model)
         }
         PolicyAction::Show { policy, plot } => {
             let plot = plot.unwrap_or_else(|| default_plot_path(&policy));
@@ -135,26 +146,48 @@ fn mcap_files(directory: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(files)
 }
 
-fn learn_command(directory: &Path, out: &Path, config: LearningConfig) -> CommandResult {
+fn learn_command(
+    directory: &Path,
+    out: &Path,
+    mut config: LearningConfig,
+    operator_model: bool,
+) -> CommandResult {
     let files = mcap_files(directory)?;
     if files.is_empty() {
         return Err(format!("{}: no .mcap logs in this directory", directory.display()).into());
     }
-    let mut samples = Vec::new();
+    let mut logs = Vec::new();
+    let mut log_paths = Vec::new();
     let mut used_files = Vec::new();
     for path in &files {
-        match demonstrations_in_log(path, config.reaction_lag) {
-            Ok(found) if found.is_empty() => {
+        match read_demonstration_log(path) {
+            Ok(log) if log.corrections.is_empty() => {
                 eprintln!("{}: no demonstration samples, skipped", path.display())
             }
-            Ok(found) => {
-                println!("{}: {} demonstration samples", path.display(), found.len());
-                samples.extend(found);
+            Ok(log) => {
                 used_files.push(path.display().to_string());
+                log_paths.push(path);
+                logs.push(log);
             }
             // One unreadable log must not throw away a whole session's demonstrations.
             Err(error) => eprintln!("{}: skipped: {error}", path.display()),
         }
+    }
+    if operator_model {
+        let estimate = estimate_operator(&logs, &config.pairing)?;
+        print_operator(&estimate);
+        config.reaction_lag = estimate.reaction_lag;
+        config.hand = Some(estimate.hand);
+    }
+    let mut samples = Vec::new();
+    for (path, log) in log_paths.iter().zip(&logs) {
+        let steps = paired_steps(&log.frames, &log.corrections, config.reaction_lag);
+        let found = match &config.hand {
+            Some(hand) => aims(&steps, hand),
+            None => steps.into_iter().map(|step| step.sample).collect(),
+        };
+        println!("{}: {} demonstration samples", path.display(), found.len());
+        samples.extend(found);
     }
     let learned = learn(&samples, &config)?;
     println!(
@@ -170,6 +203,28 @@ fn learn_command(directory: &Path, out: &Path, config: LearningConfig) -> Comman
     file::save(out, &policy_file)?;
     println!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+fn print_operator(estimate: &OperatorEstimate) {
+    println!(
+        "operator model: reaction delay {} ms (tried 0..={} ms)",
+        estimate.reaction_lag.as_millis(),
+        LONGEST_REACTION_LAG.as_millis()
+    );
+    for (name, hand) in named(&estimate.hand.hands) {
+        match hand.time_constant(estimate.hand.step) {
+            Some(tau) => println!(
+                "  {name}: hand lag {:.0} ms (keeps {:.3} a cycle), {} steps, residual {:.2e} rad²",
+                tau.as_secs_f64() * 1e3,
+                hand.retention,
+                hand.steps,
+                hand.residual
+            ),
+            None => {
+                println!("  {name}: no hand fitted (never moved, or too few steps): learned as demonstrated")
+            }
+        }
+    }
 }
 
 fn named<T>(terms: &HipTerms<T>) -> [(&'static str, &T); 4] {

@@ -30,26 +30,50 @@ pub const SENSORS_TOPIC: &str = "/robot/sensors";
 /// The topic of the station's step inputs (with the demonstration correction).
 pub const INPUTS_TOPIC: &str = "/station/inputs";
 
+/// One log's demonstrations as recorded: its sensor frames and the corrections given against them, each
+/// by sensor sequence.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DemonstrationLog {
+    /// Every `/robot/sensors` frame.
+    pub frames: BTreeMap<u64, SensorFrame>,
+    /// Every demonstration correction of `/station/inputs`, by the sequence of the frame it answered.
+    pub corrections: BTreeMap<u64, HipCorrection>,
+}
+
+/// Read the frames and corrections of one log.
+pub fn read_demonstration_log(path: &Path) -> Result<DemonstrationLog, logs::LogsError> {
+    let mut index = logs::LogIndex::open(path)?;
+    let mut log = DemonstrationLog::default();
+    for message in index.topic_between(SENSORS_TOPIC, 0, u64::MAX)? {
+        let frame: SensorFrame = message.decode()?;
+        log.frames.insert(frame.sequence, frame);
+    }
+    for message in index.topic_between(INPUTS_TOPIC, 0, u64::MAX)? {
+        let input: InputFields = message.decode()?;
+        if let (Some(sequence), Some(correction)) = (input.sensor_sequence, input.demonstration) {
+            log.corrections.insert(sequence, correction);
+        }
+    }
+    Ok(log)
+}
+
 /// The demonstration samples in one log, in frame order, each correction paired with the reading `lag`
 /// before its frame.
 pub fn demonstrations_in_log(
     path: &Path,
     lag: Duration,
 ) -> Result<Vec<DemonstrationSample>, logs::LogsError> {
-    let mut index = logs::LogIndex::open(path)?;
-    let mut frames: BTreeMap<u64, SensorFrame> = BTreeMap::new();
-    for message in index.topic_between(SENSORS_TOPIC, 0, u64::MAX)? {
-        let frame: SensorFrame = message.decode()?;
-        frames.insert(frame.sequence, frame);
-    }
-    let mut corrections: BTreeMap<u64, HipCorrection> = BTreeMap::new();
-    for message in index.topic_between(INPUTS_TOPIC, 0, u64::MAX)? {
-        let input: InputFields = message.decode()?;
-        if let (Some(sequence), Some(correction)) = (input.sensor_sequence, input.demonstration) {
-            corrections.insert(sequence, correction);
-        }
-    }
-    Ok(pair_and_smooth(&frames, &corrections, lag))
+    let log = read_demonstration_log(path)?;
+    Ok(pair_and_smooth(&log.frames, &log.corrections, lag))
+}
+
+/// A paired sample with the correction of the frame before it, which the hand model needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairedStep {
+    /// The correction and the reading it answered.
+    pub sample: DemonstrationSample,
+    /// The correction of the previous frame, when that frame was received and corrected.
+    pub previous_correction: Option<HipCorrection>,
 }
 
 /// Smooth every frame's IMU in sequence order (as the agent's executor does) and pair each correction with
@@ -60,14 +84,27 @@ pub fn pair_and_smooth(
     corrections: &BTreeMap<u64, HipCorrection>,
     lag: Duration,
 ) -> Vec<DemonstrationSample> {
+    paired_steps(frames, corrections, lag)
+        .into_iter()
+        .map(|step| step.sample)
+        .collect()
+}
+
+/// [`pair_and_smooth`], keeping each step's previous correction.
+pub fn paired_steps(
+    frames: &BTreeMap<u64, SensorFrame>,
+    corrections: &BTreeMap<u64, HipCorrection>,
+    lag: Duration,
+) -> Vec<PairedStep> {
     let lag_ns = u64::try_from(lag.as_nanos()).unwrap_or(u64::MAX);
     let mut smoother = ImuSmoother::default();
-    let mut samples = Vec::new();
+    let mut steps = Vec::new();
     // The smoothed readings since the last gap, (robot time, reading), in time order.
     let mut segment: Vec<(u64, Imu)> = Vec::new();
     let mut previous: Option<u64> = None;
     for (sequence, frame) in frames {
-        if previous.is_some_and(|last| sequence - last > 1) {
+        let after_gap = previous.is_some_and(|last| sequence - last > 1);
+        if after_gap {
             // Lost frames break the window; start afresh like an executor that restarted.
             smoother.clear();
             segment.clear();
@@ -82,13 +119,24 @@ pub fn pair_and_smooth(
         };
         let newer = segment.partition_point(|(time, _)| *time <= seen);
         if let Some(index) = newer.checked_sub(1) {
-            samples.push(DemonstrationSample {
-                imu: segment[index].1,
-                correction: *correction,
+            let previous_correction = if after_gap {
+                None
+            } else {
+                sequence
+                    .checked_sub(1)
+                    .and_then(|before| corrections.get(&before))
+                    .copied()
+            };
+            steps.push(PairedStep {
+                sample: DemonstrationSample {
+                    imu: segment[index].1,
+                    correction: *correction,
+                },
+                previous_correction,
             });
         }
     }
-    samples
+    steps
 }
 
 #[cfg(test)]
