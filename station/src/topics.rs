@@ -326,3 +326,31 @@ impl Default for Topics {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ground_truth_recorded_before_pushes_were_still_reads() {
+        let old = r#"{"time_s": 0.012, "distance_m": 0.0, "segment": 0, "terrain": "flat", "slope_deg": 0.0,
+            "torso_roll": 0.0, "torso_pitch": -0.0006, "fallen": false, "sequence": 0}"#;
+        let record: GroundTruthRecord = serde_json::from_str(old).unwrap();
+        assert_eq!((record.pushes, record.last_push), (0, None));
+        let push = sim::Push {
+            start: std::time::Duration::from_millis(13_732),
+            direction: std::f64::consts::PI,
+            impulse: 1.25,
+            number: 3,
+        };
+        let new = GroundTruthRecord {
+            pushes: 3,
+            last_push: Some(PushRecord::of(&push)),
+            ..record
+        };
+        let read: GroundTruthRecord = serde_json::from_str(&serde_json::to_string(&new).unwrap()).unwrap();
+        let last = read.last_push.unwrap();
+        assert_eq!((read.pushes, last.number), (3, 3));
+        assert!((last.start_s - 13.732).abs() < 1e-9 && (last.direction_deg - 180.0).abs() < 1e-9);
+    }
+}
