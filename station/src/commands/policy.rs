@@ -173,6 +173,14 @@ fn learn_command(
             Err(error) => eprintln!("{}: skipped: {error}", path.display()),
         }
     }
+    if logs.is_empty() {
+        return Err(format!(
+            "{}: no readable log with demonstrations among its {} .mcap files",
+            directory.display(),
+            files.len()
+        )
+        .into());
+    }
     if operator_model {
         let estimate = estimate_operator(&logs, &config.pairing)?;
         print_operator(&estimate);
