@@ -91,8 +91,9 @@ pub struct FallCauses {
 }
 
 impl FallCauses {
-    /// Count the falls of `runs`.
-    pub fn of(runs: &[TrialRun], summaries_walked_s: f64, time_after_pushes_s: f64) -> FallCauses {
+    /// Count the falls of `runs`, which walked `walked_s` seconds in all, `time_after_pushes_s` of them
+    /// within the window after some push (see [`time_after_pushes`]).
+    pub fn of(runs: &[TrialRun], walked_s: f64, time_after_pushes_s: f64) -> FallCauses {
         let mut causes = FallCauses::default();
         for run in runs.iter().filter(|run| run.fall_time_s.is_some()) {
             causes.falls += 1;
@@ -107,8 +108,8 @@ impl FallCauses {
                 causes.at_first_double_push += 1;
             }
         }
-        causes.chance_of_a_push_in_the_window = if summaries_walked_s > 0.0 {
-            (time_after_pushes_s / summaries_walked_s).clamp(0.0, 1.0)
+        causes.chance_of_a_push_in_the_window = if walked_s > 0.0 {
+            (time_after_pushes_s / walked_s).clamp(0.0, 1.0)
         } else {
             0.0
         };
