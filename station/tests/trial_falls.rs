@@ -1,5 +1,6 @@
 //! `station trial` names the pushes before each fall: a hand-tuned walk on seed 103 falls after a double
 //! push backwards (two pushes 0.2 s apart, both against the walking direction), and the report says so.
+//! With the pushes turned off (`--push-rate 0`) the same walk gets past that moment.
 
 use std::path::PathBuf;
 
@@ -11,20 +12,26 @@ fn workspace_file(relative: &str) -> PathBuf {
         .join(relative)
 }
 
-#[test]
-fn a_fall_is_set_beside_the_pushes_just_before_it() {
-    let args = TrialArgs {
+fn seed_103(limit: f64) -> TrialArgs {
+    TrialArgs {
         method: Some("hand-tuned".to_owned()),
         compare: Vec::new(),
         runs: 1,
         seed: 103,
-        limit: 20.0,
+        limit,
         walk_cycle: workspace_file("calibration/data/walk_cycles/flat.json"),
         json: true,
         plot: None,
         record_dir: None,
-    };
+        disturbances: Default::default(),
+    }
+}
+
+#[test]
+fn a_fall_is_set_beside_the_pushes_just_before_it() {
+    let args = seed_103(20.0);
     let report = trials("hand-tuned", &args).unwrap();
+    assert!(report.disturbances.frozen_benchmark);
     let run = &report.details[0];
     let fall = run
         .fall_time_s
@@ -52,4 +59,17 @@ fn a_fall_is_set_beside_the_pushes_just_before_it() {
     assert_eq!(run.first_double_push_s, Some(run.pushes_before_fall[0].start_s));
     assert_eq!(report.fall_causes.at_first_double_push, 1);
     assert!(report.fall_causes.chance_of_a_push_in_the_window > 0.0);
+}
+
+#[test]
+fn without_pushes_the_walk_gets_past_the_fatal_double_push() {
+    let mut args = seed_103(16.0);
+    args.disturbances.push_rate = 0.0;
+    let report = trials("hand-tuned", &args).unwrap();
+    let run = &report.details[0];
+    assert_eq!(run.pushes, 0, "{run:?}");
+    assert_eq!(run.fall_time_s, None, "{run:?}");
+    assert_eq!(report.falls, 0);
+    assert!(!report.disturbances.frozen_benchmark);
+    assert_eq!(report.disturbances.push_rate_hz, 0.0);
 }

@@ -10,6 +10,7 @@ use clap::Args;
 use control::demonstrator::DemonstratorConfig;
 
 use super::CommandResult;
+use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
 use crate::lockstep::demonstration::ScriptedDemonstration;
 use crate::lockstep::walk::{WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
@@ -68,6 +69,9 @@ pub struct DemonstrateArgs {
     /// the demonstrator is an undelayed law on the pad path, a way to try a law before demonstrating it.
     #[arg(long, default_value_t = DemonstratorConfig::default().hand_time_constant.as_millis() as u64)]
     pub hand_ms: u64,
+    /// The pushes and actuation errors; the defaults are the frozen benchmark's profile.
+    #[command(flatten)]
+    pub disturbances: DisturbanceArgs,
 }
 
 /// Run `station demonstrate`.
@@ -85,14 +89,20 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
         .into());
     }
     let walk = WalkChoice::parse(&args.walk)?;
+    let disturbances = args.disturbances.config()?;
     std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
     for session_index in 0..args.sessions.max(1) {
         let seed = args.seed + u64::from(session_index);
         let station = station_config(&walk)?;
-        let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station);
+        let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
+            .with_disturbances(disturbances);
         let mut session = logs::SessionInfo::new("lockstep-demonstration", "sim").with_seed(seed);
         session.extra.insert("demonstrator".into(), "scripted".into());
         session.extra.insert("walk".into(), args.walk.clone());
+        session.extra.insert(
+            "disturbances".into(),
+            DisturbanceRecord::of(&disturbances).describe(),
+        );
         let path = args.out.join(format!("demonstration_seed{seed:04}.mcap"));
         let recorder = LockstepRecorder::create(&path, &session, &config.station)?;
         let mut demonstrator = ScriptedDemonstration::new(DemonstratorConfig {

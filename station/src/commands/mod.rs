@@ -3,6 +3,7 @@
 
 pub mod collect;
 pub mod demonstrate;
+pub mod disturbances;
 pub mod logs;
 pub mod pad;
 pub mod pair;

@@ -1,11 +1,12 @@
-//! `station trial`: repeated lockstep walks with the default disturbances until a fall or the time limit,
-//! per correction method — the counterpart of the playback paper's Fig. 8.
+//! `station trial`: repeated lockstep walks with the default disturbances (or those the flags give) until
+//! a fall or the time limit, per correction method — the counterpart of the playback paper's Fig. 8.
 //!
 //! Every run plays back the shipped walk cycle (the paper's open-loop walk) on flat ground; the methods
 //! differ only in the correction policy uploaded to the agent, which runs it itself. `--compare` runs
 //! several methods on the same seeds, and `--plot` draws the distances as one box per method.
 
 mod falls;
+mod paired;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -16,6 +17,7 @@ use protocol::CorrectionPolicy;
 use serde::Serialize;
 
 use super::CommandResult;
+use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
@@ -23,6 +25,7 @@ use crate::setup::{WalkChoice, station_config};
 pub use falls::{
     FALL_CAUSE_WINDOW, FallCauses, TrialRun, first_double_push, pushes_before, time_after_pushes,
 };
+pub use paired::{INTERVAL_CONFIDENCE, PairedComparison, TIE_TOLERANCE_M, compare};
 
 /// Arguments of `station trial`.
 #[derive(Debug, Args)]
@@ -56,6 +59,9 @@ pub struct TrialArgs {
     /// replay; nothing is recorded without it.
     #[arg(long)]
     pub record_dir: Option<PathBuf>,
+    /// The pushes and actuation errors; the defaults are the frozen benchmark's profile.
+    #[command(flatten)]
+    pub disturbances: DisturbanceArgs,
 }
 
 impl TrialArgs {
@@ -94,6 +100,10 @@ pub struct TrialReport {
     pub details: Vec<TrialRun>,
     /// The falls counted by the pushes before them.
     pub fall_causes: FallCauses,
+    /// The pushes and actuation errors every run faced.
+    pub disturbances: DisturbanceRecord,
+    /// With `--compare`: this method against each method listed before it, seed by seed.
+    pub paired: Vec<PairedComparison>,
 }
 
 /// The policy a method names.
@@ -133,6 +143,7 @@ pub fn trials(
     if !(args.limit.is_finite() && args.limit > 0.0) {
         return Err(format!("--limit {} must be a positive number of seconds", args.limit).into());
     }
+    let disturbances = args.disturbances.config()?;
     let policy = method_policy(method)?;
     let mut distances = Vec::new();
     let mut falls = 0;
@@ -142,7 +153,8 @@ pub fn trials(
         let seed = args.seed + u64::from(run);
         let mut station = station_config(&WalkChoice::Playback(args.walk_cycle.clone()))?;
         station.policy = policy.clone();
-        let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station);
+        let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
+            .with_disturbances(disturbances);
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.limit));
         let recorder = match &args.record_dir {
             Some(directory) => Some(trial_recorder(directory, method, seed, &config)?),
@@ -168,6 +180,8 @@ pub fn trials(
         seeds: [args.seed, args.seed + u64::from(args.runs) - 1],
         details,
         fall_causes,
+        disturbances: DisturbanceRecord::of(&disturbances),
+        paired: Vec::new(),
     })
 }
 
@@ -181,6 +195,10 @@ fn trial_recorder(
     std::fs::create_dir_all(directory).map_err(|error| format!("{}: {error}", directory.display()))?;
     let mut session = logs::SessionInfo::new("lockstep-trial", "sim").with_seed(seed);
     session.extra.insert("method".into(), method.to_owned());
+    session.extra.insert(
+        "disturbances".into(),
+        DisturbanceRecord::of(&config.sim.disturbances).describe(),
+    );
     let name = short_name(method).replace(':', "-");
     let path = directory.join(format!("trial_{name}_seed{seed:04}.mcap"));
     Ok(LockstepRecorder::create(&path, &session, &config.station)?)
@@ -222,19 +240,54 @@ fn short_name(method: &str) -> String {
     }
 }
 
+/// One line of text for a paired comparison.
+fn describe_comparison(comparison: &PairedComparison) -> String {
+    let interval = match (
+        comparison.median_difference_interval_m,
+        comparison.interval_confidence,
+    ) {
+        (Some([low, high]), Some(confidence)) => {
+            format!(
+                " ({:.1} % interval {low:+.2} to {high:+.2} m)",
+                100.0 * confidence
+            )
+        }
+        _ => " (too few seeds for an interval)".to_owned(),
+    };
+    format!(
+        "against {} on the same seeds: farther on {}, less far on {}, within {} m on {}; median \
+         difference {:+.2} m{interval}; sign test p = {:.3}",
+        short_name(&comparison.against),
+        comparison.farther,
+        comparison.shorter,
+        TIE_TOLERANCE_M,
+        comparison.ties,
+        comparison.median_difference_m,
+        comparison.sign_test_p
+    )
+}
+
 /// Run `station trial`.
 pub fn run(args: TrialArgs) -> CommandResult {
     let methods = args.methods();
     if methods.is_empty() {
         return Err("--compare names no method".into());
     }
-    // Check every method before the first (long) run, so a typo in the last one fails at once.
+    // Check every method and flag before the first (long) run, so a typo in the last one fails at once.
+    let disturbances = DisturbanceRecord::of(&args.disturbances.config()?);
+    if !args.json && !disturbances.frozen_benchmark {
+        println!("disturbances: {}", disturbances.describe());
+    }
     for method in &methods {
         method_policy(method)?;
     }
     let mut reports = Vec::new();
     for method in &methods {
-        let report = trials(method, &args)?;
+        let mut report = trials(method, &args)?;
+        report.paired = reports
+            .iter()
+            .filter_map(|earlier: &TrialReport| compare(&earlier.method, &report.runs, &earlier.runs))
+            .collect();
         if args.json {
             println!("{}", serde_json::to_string(&report)?);
         } else {
@@ -259,6 +312,9 @@ pub fn run(args: TrialArgs) -> CommandResult {
                 causes.without_push,
                 100.0 * causes.chance_of_a_push_in_the_window
             );
+            for comparison in &report.paired {
+                println!("  {}", describe_comparison(comparison));
+            }
         }
         reports.push(report);
     }
@@ -325,6 +381,8 @@ mod tests {
             seeds: [1, 3],
             details: Vec::new(),
             fall_causes: FallCauses::default(),
+            disturbances: DisturbanceRecord::of(&sim::DisturbanceConfig::default()),
+            paired: Vec::new(),
         };
         let path = std::env::temp_dir().join(format!("trial-box-{}.png", std::process::id()));
         let reports = [

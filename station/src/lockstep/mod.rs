@@ -47,6 +47,12 @@ impl LockstepConfig {
             station,
         }
     }
+
+    /// The same, with other pushes and actuation errors than the defaults.
+    pub fn with_disturbances(mut self, disturbances: sim::DisturbanceConfig) -> LockstepConfig {
+        self.sim.disturbances = disturbances;
+        self
+    }
 }
 
 /// What one cycle produced, for callers that record, score or display it.
