@@ -130,3 +130,55 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
     }
     Ok(ExitCode::SUCCESS)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Command {
+        #[command(flatten)]
+        demonstrate: DemonstrateArgs,
+    }
+
+    #[test]
+    fn the_disturbance_flags_reach_the_session_metadata() {
+        let out = std::env::temp_dir().join(format!("demonstrate-flags-{}", std::process::id()));
+        let walk = concat!(
+            "playback:",
+            env!("CARGO_MANIFEST_DIR"),
+            "/../calibration/data/walk_cycles/flat.json"
+        );
+        let command = Command::parse_from([
+            "demonstrate",
+            "--scripted",
+            "--walk",
+            walk,
+            "--duration",
+            "0.5",
+            "--seed",
+            "7",
+            "--push-rate",
+            "0",
+            "--push-impulse",
+            "0.5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        run(command.demonstrate).unwrap();
+        let info = logs::info(&out.join("demonstration_seed0007.mcap")).unwrap();
+        std::fs::remove_dir_all(&out).unwrap();
+        let session = info
+            .metadata
+            .iter()
+            .find(|entry| entry.name == "session")
+            .unwrap();
+        let disturbances = &session.values["disturbances"];
+        assert!(
+            disturbances.starts_with("pushes 0.0000/s of 0.500 N·s"),
+            "{disturbances}"
+        );
+        assert!(!disturbances.contains("frozen"), "{disturbances}");
+    }
+}
