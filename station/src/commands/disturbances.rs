@@ -40,7 +40,7 @@ impl Default for DisturbanceArgs {
 }
 
 fn default_push_ms() -> u64 {
-    u64::try_from(DisturbanceConfig::default().push_duration.as_millis()).unwrap_or(u64::MAX)
+    DisturbanceArgs::default().push_ms
 }
 
 impl DisturbanceArgs {

@@ -60,20 +60,11 @@ pub fn compare(against: &str, this: &[f64], other: &[f64]) -> Option<PairedCompa
         farther,
         shorter,
         ties,
-        median_difference_m: sorted_median(&differences),
+        median_difference_m: super::median(&differences),
         median_difference_interval_m: interval.map(|(low, high, _)| [low, high]),
         interval_confidence: interval.map(|(_, _, confidence)| confidence),
         sign_test_p: sign_test(farther, shorter),
     })
-}
-
-fn sorted_median(sorted: &[f64]) -> f64 {
-    let middle = sorted.len() / 2;
-    if sorted.len().is_multiple_of(2) {
-        (sorted[middle - 1] + sorted[middle]) / 2.0
-    } else {
-        sorted[middle]
-    }
 }
 
 /// P(X ≤ k) for X ~ Binomial(n, ½), summed in log space so that large n neither overflows nor
