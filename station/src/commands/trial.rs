@@ -256,15 +256,24 @@ fn describe_comparison(comparison: &PairedComparison) -> String {
     };
     format!(
         "against {} on the same seeds: farther on {}, less far on {}, within {} m on {}; median \
-         difference {:+.2} m{interval}; sign test p = {:.3}",
+         difference {:+.2} m{interval}; sign test p = {}",
         short_name(&comparison.against),
         comparison.farther,
         comparison.shorter,
         TIE_TOLERANCE_M,
         comparison.ties,
         comparison.median_difference_m,
-        comparison.sign_test_p
+        probability(comparison.sign_test_p)
     )
+}
+
+/// A p-value to three decimals, or in scientific notation below 0.001 so that it never reads as 0.
+fn probability(p: f64) -> String {
+    if p < 0.001 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.3}")
+    }
 }
 
 /// Run `station trial`.
@@ -397,6 +406,23 @@ mod tests {
         // A NaN distance is refused, not drawn.
         let bad = [report("open-loop", vec![f64::NAN])];
         assert!(plot_reports(&path, &bad).is_err());
+    }
+
+    #[test]
+    fn the_comparison_line_names_the_other_method_and_never_prints_p_as_zero() {
+        let this: Vec<f64> = (1..=20).map(f64::from).collect();
+        let line = describe_comparison(&compare("learned:a/b/policy.json", &this, &[0.0; 20]).unwrap());
+        assert!(
+            line.starts_with("against learned:policy on the same seeds: farther on 20"),
+            "{line}"
+        );
+        assert!(line.contains("95.9 % interval +6.00 to +15.00 m"), "{line}");
+        assert!(line.ends_with("p = 1.9e-6"), "{line}");
+        let few = describe_comparison(&compare("open-loop", &[1.0, 2.0], &[2.0, 1.0]).unwrap());
+        assert!(
+            few.contains("too few seeds") && few.ends_with("p = 1.000"),
+            "{few}"
+        );
     }
 
     #[test]
