@@ -36,6 +36,10 @@ pub struct Cli {
     /// recognition switches gaits live).
     #[arg(long, value_enum, default_value_t = crate::setup::GaitTiming::Ordinary)]
     pub timing: crate::setup::GaitTiming,
+    /// The loopback simulator's pushes and actuation errors (defaults: the frozen benchmark's profile);
+    /// `--push-rate 0` gives a calm walk to practise demonstrating on.
+    #[command(flatten)]
+    pub disturbances: commands::disturbances::DisturbanceArgs,
     /// What to do; omit for the operator UI.
     #[command(subcommand)]
     pub command: Option<Command>,

@@ -19,6 +19,11 @@ fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
         record_path: Some(path.clone()),
         record: true,
         timing: station::setup::GaitTiming::Ordinary,
+        // Softer pushes than the default, so the session metadata must say so.
+        disturbances: sim::DisturbanceConfig {
+            push_impulse: 0.5,
+            ..sim::DisturbanceConfig::default()
+        },
     })
     .expect("realtime run");
     eprintln!("{report:?}");
@@ -53,6 +58,15 @@ fn a_realtime_loopback_walk_moves_forward_and_is_recorded() {
         .expect("loaded_file metadata");
     assert_eq!(loaded.values.get("bytes"), Some(&attachment.bytes.to_string()));
     assert_eq!(loaded.values.get("sha256").map(String::len), Some(64));
+    // The loopback simulator's seed and disturbances are in the session record.
+    let session = info
+        .metadata
+        .iter()
+        .find(|entry| entry.name == "session")
+        .expect("session metadata");
+    assert_eq!(session.values.get("seed").map(String::as_str), Some("3"));
+    let disturbances = session.values.get("disturbances").expect("disturbances recorded");
+    assert!(disturbances.contains("of 0.500 N·s"), "{disturbances}");
     let _ = std::fs::remove_dir_all(&directory);
 }
 
@@ -67,6 +81,7 @@ fn at_the_papers_timing_the_live_loop_classifies_the_terrain() {
         record_path: None,
         record: false,
         timing: station::setup::GaitTiming::Paper,
+        disturbances: sim::DisturbanceConfig::default(),
     })
     .expect("realtime run");
     eprintln!("{report:?}");

@@ -7,6 +7,7 @@ use std::time::{Duration, SystemTime};
 use clap::Args;
 
 use super::CommandResult;
+use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::setup::{WalkChoice, station_config};
@@ -64,6 +65,9 @@ pub struct RunArgs {
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,
+    /// The simulator's pushes and actuation errors; the defaults are the frozen benchmark's profile.
+    #[command(flatten)]
+    pub disturbances: DisturbanceArgs,
 }
 
 /// Which gait timing `station run` walks (the operator session's `--timing` too).
@@ -98,6 +102,7 @@ fn realtime(args: &RunArgs) -> CommandResult {
         record_path: args.record.clone(),
         record: !args.no_record,
         timing: args.timing,
+        disturbances: args.disturbances.config()?,
     })?;
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
@@ -137,9 +142,11 @@ pub fn run(args: RunArgs) -> CommandResult {
     }
     let walk = WalkChoice::parse(&args.walk)?;
     let course = sim::Course::parse(&args.terrain)?;
+    let disturbances = args.disturbances.config()?;
     let sim = sim::SimConfig {
         course,
         seed: args.seed,
+        disturbances,
         ..sim::SimConfig::default()
     };
     let mut station = station_config(&walk)?;
@@ -175,7 +182,11 @@ pub fn run(args: RunArgs) -> CommandResult {
     let recorder = if args.no_record {
         None
     } else {
-        let session = logs::SessionInfo::new("lockstep", "sim").with_seed(args.seed);
+        let mut session = logs::SessionInfo::new("lockstep", "sim").with_seed(args.seed);
+        session.extra.insert(
+            "disturbances".into(),
+            DisturbanceRecord::of(&disturbances).describe(),
+        );
         let path = match args.record {
             Some(path) => path,
             None => logs::default_log_path(&session, SystemTime::now())?,

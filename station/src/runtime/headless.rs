@@ -36,6 +36,8 @@ pub struct RealtimeRun {
     pub record: bool,
     /// Which gaits to walk: at `Paper` timing the shipped terrain model classifies and switches gaits.
     pub timing: crate::setup::GaitTiming,
+    /// The simulator's pushes and actuation errors.
+    pub disturbances: sim::DisturbanceConfig,
 }
 
 /// What the run measured; the field names match `station run --json` in lockstep where they overlap.
@@ -68,6 +70,7 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
     let body = SimBody::new(sim::SimConfig {
         course: run.course.clone(),
         seed: run.seed,
+        disturbances: run.disturbances,
         ..sim::SimConfig::default()
     })?;
     let simulator = body.handle();
@@ -77,11 +80,11 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
     initial.robot.kind = RobotKind::Simulator;
     let snapshot = SharedSnapshot::new(initial);
     let station = Station::new(station_config_at(&WalkChoice::Gait, run.timing)?);
-    let robot_name = "loopback-sim".to_owned();
+    let session = super::record::live_session("loopback-sim", Some((run.seed, &run.disturbances)));
     let recorder = if run.record {
-        Some(LiveRecorder::start(
+        Some(LiveRecorder::start_with(
             run.record_path.as_deref(),
-            &robot_name,
+            session.clone(),
             station.config(),
         )?)
     } else {
@@ -93,7 +96,7 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
         station,
         snapshot.clone(),
         recorder,
-        robot_name,
+        session,
         Some(simulator.clone()),
     )?;
     let outcome = operate(&link, &running.actions, run.duration);

@@ -88,8 +88,9 @@ pub struct LiveLoop {
     pub stop: Arc<AtomicBool>,
     /// Live session recorder, if recording.
     pub recorder: Option<super::record::LiveRecorder>,
-    /// The robot's name in recording file names.
-    pub robot_name: String,
+    /// The session metadata of every recording this loop starts: the robot's name (which also names
+    /// the files) and, on the loopback simulator, its disturbances.
+    pub session: logs::SessionInfo,
     /// The loopback simulator, for pushes, terrain changes and the ground truth display.
     pub simulator: Option<SimHandle>,
 }
@@ -120,7 +121,7 @@ impl LiveLoop {
         station: Station,
         snapshot: SharedSnapshot,
         recorder: Option<super::record::LiveRecorder>,
-        robot_name: String,
+        session: logs::SessionInfo,
         simulator: Option<SimHandle>,
     ) -> std::io::Result<RunningLoop> {
         let (actions, received) = std::sync::mpsc::channel();
@@ -132,7 +133,7 @@ impl LiveLoop {
             actions: received,
             stop: Arc::clone(&stop),
             recorder,
-            robot_name,
+            session,
             simulator,
         };
         let thread = std::thread::Builder::new()
@@ -354,7 +355,11 @@ impl LiveLoop {
                     )
                 }
                 None => {
-                    match super::record::LiveRecorder::start(None, &self.robot_name, self.station.config()) {
+                    match super::record::LiveRecorder::start_with(
+                        None,
+                        self.session.clone(),
+                        self.station.config(),
+                    ) {
                         Ok(recorder) => {
                             let text = format!("recording to {}", recorder.path().display());
                             self.recorder = Some(recorder);

@@ -30,6 +30,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
         return review::review_session(path);
     }
     recover_earlier_logs();
+    let disturbances = cli.disturbances.config()?;
     let (connection, simulator) = match &cli.robot {
         Some(robot) => (connect::connect_robot(robot)?, None),
         None => {
@@ -37,6 +38,7 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
             let body = SimBody::new(sim::SimConfig {
                 course,
                 seed: cli.seed,
+                disturbances,
                 ..sim::SimConfig::default()
             })?;
             let handle = body.handle();
@@ -49,21 +51,25 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     let snapshot = SharedSnapshot::new(initial);
     let station = Station::new(station_config_at(&WalkChoice::Gait, cli.timing)?);
     // Recordings are named after the robot: its address, or the loopback simulator.
-    let robot_name = cli.robot.clone().unwrap_or_else(|| "loopback-sim".to_owned());
-    let recorder = match record::LiveRecorder::start(cli.record.as_deref(), &robot_name, station.config()) {
-        Ok(recorder) => Some(recorder),
-        Err(error) => {
-            snapshot.update(|s| s.recording.alert = Some(format!("recording could not start: {error}")));
-            None
-        }
+    let session = match &cli.robot {
+        Some(robot) => record::live_session(robot, None),
+        None => record::live_session("loopback-sim", Some((cli.seed, &disturbances))),
     };
+    let recorder =
+        match record::LiveRecorder::start_with(cli.record.as_deref(), session.clone(), station.config()) {
+            Ok(recorder) => Some(recorder),
+            Err(error) => {
+                snapshot.update(|s| s.recording.alert = Some(format!("recording could not start: {error}")));
+                None
+            }
+        };
     signals::finish_on_signal(recorder.as_ref().map(record::LiveRecorder::finish_handle))?;
     let running = live::LiveLoop::spawn(
         Arc::clone(&link),
         station,
         snapshot.clone(),
         recorder,
-        robot_name,
+        session,
         simulator,
     )?;
     let bindings = crate::ui::load_bindings_or_default(crate::ui::default_config_path().as_deref());

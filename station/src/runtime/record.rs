@@ -21,6 +21,20 @@ pub struct LiveRecorder {
     publish_times: PublishTimeMapper,
 }
 
+/// The metadata of a live session: the robot's name (which names the files), and on the loopback
+/// simulator its seed and disturbances, because they change what the operator and the policies face.
+pub fn live_session(robot: &str, loopback: Option<(u64, &sim::DisturbanceConfig)>) -> SessionInfo {
+    let mut session = SessionInfo::new("live", robot);
+    if let Some((seed, disturbances)) = loopback {
+        session = session.with_seed(seed);
+        session.extra.insert(
+            "disturbances".into(),
+            crate::commands::disturbances::DisturbanceRecord::of(disturbances).describe(),
+        );
+    }
+    session
+}
+
 impl LiveRecorder {
     /// Start recording to `path`, or to a new file in the default log directory named after the date,
     /// time, `robot` and mode, beginning with the station's configuration so replay can rebuild the same
@@ -30,7 +44,15 @@ impl LiveRecorder {
         robot: &str,
         config: &control::station::StationConfig,
     ) -> Result<LiveRecorder, LogsError> {
-        let session = SessionInfo::new("live", robot);
+        LiveRecorder::start_with(path, SessionInfo::new("live", robot), config)
+    }
+
+    /// The same, with the session's metadata given (say, the loopback simulator's disturbances).
+    pub fn start_with(
+        path: Option<&Path>,
+        session: SessionInfo,
+        config: &control::station::StationConfig,
+    ) -> Result<LiveRecorder, LogsError> {
         let path = match path {
             Some(path) => path.to_owned(),
             None => logs::default_log_path(&session, SystemTime::now())?,
