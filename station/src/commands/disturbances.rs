@@ -1,5 +1,5 @@
-//! The disturbance flags that `station trial` and `station demonstrate` share: the pushes and the
-//! actuation errors of the lockstep simulator.
+//! The disturbance flags that `station trial`, `station demonstrate`, `station run` and the operator UI
+//! share: the pushes and the actuation errors of the simulator, lockstep or loopback.
 //!
 //! Their defaults are `sim::DisturbanceConfig::default()`, the frozen benchmark's profile
 //! (docs/demonstration.md), so a command without them runs the benchmark's conditions. They exist so that a
