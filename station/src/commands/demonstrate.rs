@@ -99,10 +99,7 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
         let mut session = logs::SessionInfo::new("lockstep-demonstration", "sim").with_seed(seed);
         session.extra.insert("demonstrator".into(), "scripted".into());
         session.extra.insert("walk".into(), args.walk.clone());
-        session.extra.insert(
-            "disturbances".into(),
-            DisturbanceRecord::of(&disturbances).describe(),
-        );
+        DisturbanceRecord::note_in(&disturbances, &mut session);
         let path = args.out.join(format!("demonstration_seed{seed:04}.mcap"));
         let recorder = LockstepRecorder::create(&path, &session, &config.station)?;
         let mut demonstrator = ScriptedDemonstration::new(DemonstratorConfig {

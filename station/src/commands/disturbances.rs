@@ -157,6 +157,14 @@ impl DisturbanceRecord {
         }
     }
 
+    /// Write the profile into a log's session metadata, under `disturbances`: the one key every
+    /// simulated session's log uses for it.
+    pub fn note_in(config: &DisturbanceConfig, session: &mut logs::SessionInfo) {
+        session
+            .extra
+            .insert("disturbances".into(), DisturbanceRecord::of(config).describe());
+    }
+
     /// One line for a log's session metadata.
     pub fn describe(&self) -> String {
         format!(

@@ -183,10 +183,7 @@ pub fn run(args: RunArgs) -> CommandResult {
         None
     } else {
         let mut session = logs::SessionInfo::new("lockstep", "sim").with_seed(args.seed);
-        session.extra.insert(
-            "disturbances".into(),
-            DisturbanceRecord::of(&disturbances).describe(),
-        );
+        DisturbanceRecord::note_in(&disturbances, &mut session);
         let path = match args.record {
             Some(path) => path,
             None => logs::default_log_path(&session, SystemTime::now())?,

@@ -195,10 +195,7 @@ fn trial_recorder(
     std::fs::create_dir_all(directory).map_err(|error| format!("{}: {error}", directory.display()))?;
     let mut session = logs::SessionInfo::new("lockstep-trial", "sim").with_seed(seed);
     session.extra.insert("method".into(), method.to_owned());
-    session.extra.insert(
-        "disturbances".into(),
-        DisturbanceRecord::of(&config.sim.disturbances).describe(),
-    );
+    DisturbanceRecord::note_in(&config.sim.disturbances, &mut session);
     let name = short_name(method).replace(':', "-");
     let path = directory.join(format!("trial_{name}_seed{seed:04}.mcap"));
     Ok(LockstepRecorder::create(&path, &session, &config.station)?)

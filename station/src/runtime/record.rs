@@ -27,10 +27,7 @@ pub fn live_session(robot: &str, loopback: Option<(u64, &sim::DisturbanceConfig)
     let mut session = SessionInfo::new("live", robot);
     if let Some((seed, disturbances)) = loopback {
         session = session.with_seed(seed);
-        session.extra.insert(
-            "disturbances".into(),
-            crate::commands::disturbances::DisturbanceRecord::of(disturbances).describe(),
-        );
+        crate::commands::disturbances::DisturbanceRecord::note_in(disturbances, &mut session);
     }
     session
 }
