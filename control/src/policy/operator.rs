@@ -8,6 +8,20 @@
 //! model; `a` is the fraction of the previous correction the hand keeps each step), and the operator's aim
 //! is recovered as `(c[k] − a·c[k−1]) / (1 − a)`. The delay `L` is chosen by the caller as the one whose
 //! fits leave the smallest residual. Everything here is pure arithmetic on recorded numbers.
+//!
+//! The fit uses an instrumental variable rather than plain least squares. A hand's tremor sits on every
+//! recorded correction, so the regressor `c[k−1]` carries noise of its own, and least squares then shrinks
+//! `a` towards 0 (errors in variables): with the scripted demonstrator's tremor an 80 ms hand was estimated
+//! at 25 ms. The reading one step earlier, `x[k−L−1]`, moves with `c[k−1]` but was taken before the tremor
+//! that sits on it, so it stands in for `c[k−1]` in the normal equations and the bias goes.
+//!
+//! The residual that ranks the delays is the output error: the hand is run on the readings alone,
+//! `ĉ[k] = a·ĉ[k−1] + b·x[k−L] + d`, and compared with what was recorded. The one-step error
+//! `c[k] − a·c[k−1] − …` would carry the tremor twice, `n[k] − a·n[k−1]`, so it grows with `a` and pushes
+//! the choice towards a longer delay with a shorter hand; the simulated hand carries it once whatever `a`
+//! is. On the step-4 demonstrations the one-step ranking chose 276 ms and a 25 ms hand, the output error
+//! 240 ms and 79 ms (the scripted operator: 250 ms, of which the reading's smoothing takes about 24 ms, and
+//! 80 ms).
 
 use std::time::Duration;
 
@@ -36,6 +50,11 @@ pub struct LaggedStep {
     pub correction: f32,
     /// The correction at the step before, rad.
     pub previous_correction: f32,
+    /// The reading one step before `reading`: the instrument for `previous_correction`.
+    pub previous_reading: f32,
+    /// Whether this step directly follows the one before it in the slice (same run, next frame), so the
+    /// simulated hand carries on; at a run's first step it restarts from `previous_correction`.
+    pub follows_previous: bool,
 }
 
 /// A fitted first-order hand for one joint.
@@ -43,7 +62,8 @@ pub struct LaggedStep {
 pub struct HandFit {
     /// Fraction of the previous correction the hand keeps each step (0 = no lag).
     pub retention: f32,
-    /// Mean squared residual of the fit, rad².
+    /// Mean squared output error: the hand run on the readings alone against the recorded corrections,
+    /// rad².
     pub residual: f64,
     /// Steps fitted.
     pub steps: usize,
@@ -101,27 +121,23 @@ pub fn fit_hand(steps: &[LaggedStep]) -> Option<HandFit> {
     if variance < MINIMUM_CORRECTION_VARIANCE {
         return None;
     }
+    // Instrumental-variable normal equations Zᵀ·X·β = Zᵀ·c, with Z = (x[k−1], x[k], 1) standing in for
+    // X = (c[k−1], x[k], 1). Zᵀ·X is not symmetric, hence LU rather than Cholesky.
     let mut normal = Matrix3::<f64>::zeros();
     let mut right = Vector3::<f64>::zeros();
     for step in usable.clone() {
-        let row = Vector3::new(f64::from(step.previous_correction), f64::from(step.reading), 1.0);
-        normal += row * row.transpose();
-        right += row * f64::from(step.correction);
+        let reading = f64::from(step.reading);
+        let regressors = Vector3::new(f64::from(step.previous_correction), reading, 1.0);
+        let instruments = Vector3::new(f64::from(step.previous_reading), reading, 1.0);
+        normal += instruments * regressors.transpose();
+        right += instruments * f64::from(step.correction);
     }
-    let solution = normal.cholesky()?.solve(&right);
+    let solution = normal.lu().solve(&right)?;
     let retention = solution[0];
     if !(retention.is_finite() && (0.0..MAXIMUM_RETENTION).contains(&retention)) {
         return None;
     }
-    let residual = usable
-        .map(|step| {
-            let predicted = solution[0] * f64::from(step.previous_correction)
-                + solution[1] * f64::from(step.reading)
-                + solution[2];
-            (f64::from(step.correction) - predicted).powi(2)
-        })
-        .sum::<f64>()
-        / count as f64;
+    let residual = output_error(steps, &solution) / count as f64;
     Some(HandFit {
         retention: retention as f32,
         residual,
@@ -129,8 +145,31 @@ pub fn fit_hand(steps: &[LaggedStep]) -> Option<HandFit> {
     })
 }
 
+/// The summed squared error of the fitted hand `(a, b, d)` run on the readings alone. It restarts from the
+/// recorded correction at each run's first step and after a step that could not be used.
+fn output_error(steps: &[LaggedStep], hand: &Vector3<f64>) -> f64 {
+    let mut simulated: Option<f64> = None;
+    let mut error = 0.0;
+    for step in steps {
+        if !is_finite(step) {
+            simulated = None;
+            continue;
+        }
+        let before = simulated
+            .filter(|_| step.follows_previous)
+            .unwrap_or(f64::from(step.previous_correction));
+        let predicted = hand[0] * before + hand[1] * f64::from(step.reading) + hand[2];
+        error += (f64::from(step.correction) - predicted).powi(2);
+        simulated = Some(predicted);
+    }
+    error
+}
+
 fn is_finite(step: &LaggedStep) -> bool {
-    step.reading.is_finite() && step.correction.is_finite() && step.previous_correction.is_finite()
+    step.reading.is_finite()
+        && step.previous_reading.is_finite()
+        && step.correction.is_finite()
+        && step.previous_correction.is_finite()
 }
 
 #[cfg(test)]
@@ -138,20 +177,48 @@ mod tests {
     use super::*;
 
     /// An operator aiming `gain·x` through a first-order hand with retention `retention`, answering a
-    /// wobbling reading, with a little deterministic tremor.
+    /// wobbling reading, with a little deterministic tremor in the hand.
     fn demonstrate(gain: f32, retention: f32, steps: usize) -> Vec<LaggedStep> {
         let mut correction = 0.0_f32;
         let mut out = Vec::new();
         for k in 0..steps {
-            let time = k as f32 * 0.012;
-            let reading = 0.06 * (std::f32::consts::TAU * 2.5 * time).sin() + 0.03 * (0.3 * time).sin();
             let previous = correction;
             let tremor = 0.001 * ((k * 7919 % 101) as f32 / 50.0 - 1.0);
-            correction = retention * previous + (1.0 - retention) * gain * reading + tremor;
+            correction = retention * previous + (1.0 - retention) * gain * wobble(k) + tremor;
             out.push(LaggedStep {
-                reading,
+                reading: wobble(k),
                 correction,
                 previous_correction: previous,
+                previous_reading: wobble(k.saturating_sub(1)),
+                follows_previous: k > 0,
+            });
+        }
+        out
+    }
+
+    /// A torso pitch: the 2.5 Hz step wobble on a slow lean, sampled every 12 ms.
+    fn wobble(k: usize) -> f32 {
+        let time = k as f32 * 0.012;
+        0.06 * (std::f32::consts::TAU * 2.5 * time).sin() + 0.03 * (0.3 * time).sin()
+    }
+
+    /// The scripted demonstrator's kind of hand: the lag runs on a clean state and Gaussian tremor of
+    /// `tremor` rad is added to each recorded correction only.
+    fn trembling_hand(gain: f32, retention: f32, tremor: f64, steps: usize) -> Vec<LaggedStep> {
+        let mut noise = crate::demonstrator::NormalNoise::new(7);
+        let mut hand = 0.0_f32;
+        let mut recorded = 0.0_f32;
+        let mut out = Vec::new();
+        for k in 0..steps {
+            let previous = recorded;
+            hand = retention * hand + (1.0 - retention) * gain * wobble(k);
+            recorded = hand + (tremor * noise.sample()) as f32;
+            out.push(LaggedStep {
+                reading: wobble(k),
+                correction: recorded,
+                previous_correction: previous,
+                previous_reading: wobble(k.saturating_sub(1)),
+                follows_previous: k > 0,
             });
         }
         out
@@ -181,12 +248,24 @@ mod tests {
     }
 
     #[test]
+    fn tremor_on_the_recorded_corrections_does_not_shorten_the_hand() {
+        // The step-4 demonstrations' proportions: a 0.03 rad wobble answer, 0.003 rad of tremor, an 80 ms
+        // hand at 12 ms frames (retention 0.86). Plain least squares put this hand at 58 ms.
+        let steps = trembling_hand(0.5, 0.86, 0.003, 20_000);
+        let fit = fit_hand(&steps).unwrap();
+        let tau = fit.time_constant(Duration::from_millis(12)).unwrap();
+        assert!((tau.as_secs_f64() - 0.0795).abs() < 0.012, "{tau:?} from {fit:?}");
+    }
+
+    #[test]
     fn a_joint_never_moved_or_too_few_steps_gets_no_hand() {
-        let still: Vec<LaggedStep> = (0..1000)
+        let still: Vec<LaggedStep> = (0..1000_usize)
             .map(|k| LaggedStep {
                 reading: k as f32 * 1e-3,
                 correction: 0.0,
                 previous_correction: 0.0,
+                previous_reading: k.saturating_sub(1) as f32 * 1e-3,
+                follows_previous: k > 0,
             })
             .collect();
         assert_eq!(fit_hand(&still), None);

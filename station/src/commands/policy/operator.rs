@@ -66,9 +66,9 @@ pub fn estimate_operator(
     let mut scores = Vec::new();
     let mut lag = Duration::ZERO;
     while lag <= LONGEST_REACTION_LAG {
-        let steps: Vec<PairedStep> = logs
+        let steps: Vec<Vec<PairedStep>> = logs
             .iter()
-            .flat_map(|log| paired_steps(&log.frames, &log.corrections, lag))
+            .map(|log| paired_steps(&log.frames, &log.corrections, lag))
             .collect();
         // Each joint's fit with its relative residual; unexplained joints count 1.
         let fits = joints(pairing).map(|(input, joint)| {
@@ -141,18 +141,27 @@ fn joints(pairing: &SensorPairing) -> [(PolicyInput, JointField); 4] {
     ]
 }
 
-fn lagged_steps(steps: &[PairedStep], input: PolicyInput, joint: JointField) -> Vec<LaggedStep> {
-    steps
-        .iter()
-        .filter_map(|step| {
-            let previous = step.previous_correction?;
-            Some(LaggedStep {
+/// One joint's steps from every log, in order; a step follows the one before it only within a log and
+/// from one frame to the next.
+fn lagged_steps(logs: &[Vec<PairedStep>], input: PolicyInput, joint: JointField) -> Vec<LaggedStep> {
+    let mut lagged = Vec::new();
+    for steps in logs {
+        let mut last_sequence: Option<u64> = None;
+        for step in steps {
+            let (Some(previous), Some(previous_imu)) = (step.previous_correction, step.previous_imu) else {
+                continue;
+            };
+            lagged.push(LaggedStep {
                 reading: input_value(input, &step.sample.imu),
                 correction: joint(&step.sample.correction),
                 previous_correction: joint(&previous),
-            })
-        })
-        .collect()
+                previous_reading: input_value(input, &previous_imu),
+                follows_previous: last_sequence.is_some_and(|last| last + 1 == step.sequence),
+            });
+            last_sequence = Some(step.sequence);
+        }
+    }
+    lagged
 }
 
 fn variance(steps: &[LaggedStep]) -> f64 {
@@ -196,6 +205,18 @@ mod tests {
     /// A log of an operator aiming 0.5 rad per rad of torso pitch, `delay_frames` late, through a hand
     /// that keeps `retention` of its last value each 12 ms frame.
     fn operator_log(delay_frames: usize, retention: f32, frames: usize) -> DemonstrationLog {
+        trembling_operator_log(delay_frames, retention, frames, 0.0)
+    }
+
+    /// [`operator_log`] with Gaussian tremor of `recorded_tremor` rad added to each recorded correction but not
+    /// to the hand's state, as the scripted demonstrator trembles.
+    fn trembling_operator_log(
+        delay_frames: usize,
+        retention: f32,
+        frames: usize,
+        recorded_tremor: f64,
+    ) -> DemonstrationLog {
+        let mut noise = control::demonstrator::NormalNoise::new(11);
         let pitch = |k: usize| {
             let time = k as f32 * 0.012;
             0.06 * (std::f32::consts::TAU * 2.5 * time).sin() + 0.04 * (0.7 * time).sin()
@@ -215,11 +236,12 @@ mod tests {
             let seen = pitch(k.saturating_sub(delay_frames));
             let tremor = 0.0005 * ((k * 7919 % 101) as f32 / 50.0 - 1.0);
             correction = retention * correction + (1.0 - retention) * 0.5 * seen + tremor;
+            let recorded = correction + (recorded_tremor * noise.sample()) as f32;
             log.corrections.insert(
                 k as u64,
                 HipCorrection {
-                    left_pitch: correction,
-                    right_pitch: correction,
+                    left_pitch: recorded,
+                    right_pitch: recorded,
                     ..HipCorrection::default()
                 },
             );
@@ -262,6 +284,20 @@ mod tests {
         );
         assert!(raw < 0.4, "raw {raw}");
         assert!((aim - 0.5).abs() < 0.06, "aim {aim}");
+    }
+
+    #[test]
+    fn tremor_on_the_recorded_corrections_shifts_neither_the_delay_nor_the_hand() {
+        // The step-4 demonstrations' proportions: 0.003 rad of tremor on a 0.03 rad answer. Ranked by the
+        // one-step residual, which carries the tremor twice, this log gave a longer delay and a shorter
+        // hand (the step-4 logs: 276 ms and 25 ms for 250 ms and 80 ms).
+        let log = trembling_operator_log(21, 0.86, 20_000, 0.003);
+        let estimate =
+            estimate_operator(std::slice::from_ref(&log), &control::policy::angle_pairing()).unwrap();
+        let lag_ms = estimate.reaction_lag.as_millis();
+        assert!((216..=264).contains(&lag_ms), "{lag_ms} ms");
+        let pitch = estimate.hand.hands.left_pitch;
+        assert!((pitch.retention - 0.86).abs() < 0.03, "{pitch:?}");
     }
 
     #[test]

@@ -70,10 +70,15 @@ pub fn demonstrations_in_log(
 /// A paired sample with the correction of the frame before it, which the hand model needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairedStep {
+    /// The sequence number of the corrected frame.
+    pub sequence: u64,
     /// The correction and the reading it answered.
     pub sample: DemonstrationSample,
     /// The correction of the previous frame, when that frame was received and corrected.
     pub previous_correction: Option<HipCorrection>,
+    /// The smoothed reading one frame before the one paired, when that frame is in the same unbroken run;
+    /// the hand fit's instrument (`control::policy::LaggedStep::previous_reading`).
+    pub previous_imu: Option<Imu>,
 }
 
 /// Smooth every frame's IMU in sequence order (as the agent's executor does) and pair each correction with
@@ -128,11 +133,16 @@ pub fn paired_steps(
                     .copied()
             };
             steps.push(PairedStep {
+                sequence: *sequence,
                 sample: DemonstrationSample {
                     imu: segment[index].1,
                     correction: *correction,
                 },
                 previous_correction,
+                previous_imu: index
+                    .checked_sub(1)
+                    .and_then(|before| segment.get(before))
+                    .map(|(_, imu)| *imu),
             });
         }
     }
