@@ -11,8 +11,8 @@
 //!
 //! The fit uses an instrumental variable rather than plain least squares. A hand's tremor sits on every
 //! recorded correction, so the regressor `c[k−1]` carries noise of its own, and least squares then shrinks
-//! `a` towards 0 (errors in variables): with the scripted demonstrator's tremor an 80 ms hand was estimated
-//! at 25 ms. The reading one step earlier, `x[k−L−1]`, moves with `c[k−1]` but was taken before the tremor
+//! `a` towards 0 (errors in variables: an 80 ms hand with the scripted demonstrator's tremor comes out at
+//! 58 ms in this module's test). The reading one step earlier, `x[k−L−1]`, moves with `c[k−1]` but was taken before the tremor
 //! that sits on it, so it stands in for `c[k−1]` in the normal equations and the bias goes.
 //!
 //! The residual that ranks the delays is the output error: the hand is run on the readings alone,
@@ -20,7 +20,7 @@
 //! `c[k] − a·c[k−1] − …` would carry the tremor twice, `n[k] − a·n[k−1]`, so it grows with `a` and pushes
 //! the choice towards a longer delay with a shorter hand; the simulated hand carries it once whatever `a`
 //! is. On the step-4 demonstrations the one-step ranking chose 276 ms and a 25 ms hand, the output error
-//! 240 ms and 79 ms (the scripted operator: 250 ms, of which the reading's smoothing takes about 24 ms, and
+//! 240 ms and 80 ms (the scripted operator: 250 ms, of which the reading's smoothing takes about 24 ms, and
 //! 80 ms).
 
 use std::time::Duration;

@@ -4,8 +4,9 @@
 //! A real operator's reaction time is not known in advance, and a scripted one's should not be read from
 //! its configuration: the learner must see only what was recorded. Every candidate delay from 0 to
 //! [`LONGEST_REACTION_LAG`] in steps of one body cycle is tried; at each, every demonstrated joint gets a
-//! hand fit (`control::policy::fit_hand`), and the delay whose fits leave the smallest residual, relative to
-//! each joint's correction variance, wins. A joint whose fit explains less than [`MINIMUM_EXPLAINED`] of its
+//! hand fit (`control::policy::fit_hand`), and the delay whose fits leave the smallest residual (the output
+//! error of the hand run on the readings alone, which tremor does not bias), relative to each joint's
+//! correction variance, wins. A joint whose fit explains less than [`MINIMUM_EXPLAINED`] of its
 //! variance (tremor on a handle axis the operator never used) counts as unexplained, 1, at every delay, so
 //! it cannot pull the choice towards wherever its noise happens to fit best.
 
