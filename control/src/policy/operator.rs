@@ -4,10 +4,10 @@
 //! A person's correction follows their aim through a lag: the hand cannot keep up with the step wobble
 //! (2.5 Hz in this simulator), so a table fitted to the raw corrections learns a law that is weaker than the
 //! one the operator applies to a slow lean. The classic human-operator model is a reaction delay followed
-//! by a first-order lag. Per joint, `c[k] = a·c[k−1] + b·x[k−L] + d` is fitted by least squares (an ARX
-//! model; `a` is the fraction of the previous correction the hand keeps each step), and the operator's aim
-//! is recovered as `(c[k] − a·c[k−1]) / (1 − a)`. The delay `L` is chosen by the caller as the one whose
-//! fits leave the smallest residual. Everything here is pure arithmetic on recorded numbers.
+//! by a first-order lag. Per joint, `c[k] = a·c[k−1] + b·x[k−L] + d` is fitted (an ARX model; `a` is the
+//! fraction of the previous correction the hand keeps each step), and the operator's aim is recovered as
+//! `(c[k] − a·c[k−1]) / (1 − a)`. The delay `L` is chosen by the caller as the one whose fits leave the
+//! smallest residual. Everything here is pure arithmetic on recorded numbers.
 //!
 //! The fit uses an instrumental variable rather than plain least squares. A hand's tremor sits on every
 //! recorded correction, so the regressor `c[k−1]` carries noise of its own, and least squares then shrinks
