@@ -26,6 +26,7 @@ mod error;
 mod fields;
 mod reader;
 mod sensor;
+mod stream;
 mod writer;
 
 #[cfg(test)]
@@ -42,3 +43,4 @@ pub use sensor::{
     SENSOR_MESSAGE_SIZE, canonical_robot_config, check_robot_config_width, decode_sensor_message,
     encode_sensor_message, simulator_robot_config,
 };
+pub use stream::{FrameSplitter, Piece, SPLITTER_CAPACITY, SensorUpdate, merge_sensor_message};

@@ -114,6 +114,26 @@ impl<'a> Reader<'a> {
         }
     }
 
+    /// Any MessagePack number (float32/64, positive or negative fixint, uint8..64, int8..64), as f64: LoLA
+    /// sends float32, but reference clients accept whatever numeric type a firmware or simulator writes.
+    pub(crate) fn number(&mut self, location: Location) -> Result<f64, LolaError> {
+        match self.byte(location)? {
+            marker @ 0x00..=0x7f => Ok(f64::from(marker)),
+            marker @ 0xe0..=0xff => Ok(f64::from(marker as i8)),
+            0xca => Ok(f64::from(f32::from_be_bytes(self.take_array(location)?))),
+            0xcb => Ok(f64::from_be_bytes(self.take_array(location)?)),
+            0xcc => Ok(f64::from(self.byte(location)?)),
+            0xcd => Ok(f64::from(u16::from_be_bytes(self.take_array(location)?))),
+            0xce => Ok(f64::from(u32::from_be_bytes(self.take_array(location)?))),
+            0xcf => Ok(u64::from_be_bytes(self.take_array(location)?) as f64),
+            0xd0 => Ok(f64::from(self.byte(location)? as i8)),
+            0xd1 => Ok(f64::from(i16::from_be_bytes(self.take_array(location)?))),
+            0xd2 => Ok(f64::from(i32::from_be_bytes(self.take_array(location)?))),
+            0xd3 => Ok(i64::from_be_bytes(self.take_array(location)?) as f64),
+            marker => Err(self.unexpected(location, "a number", marker)),
+        }
+    }
+
     /// A positive fixint (0..=127).
     pub(crate) fn positive_fixint(&mut self, location: Location) -> Result<u8, LolaError> {
         match self.byte(location)? {
