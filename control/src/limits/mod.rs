@@ -15,6 +15,9 @@ use protocol::{Actuation, JointId, Joints};
 /// a joint.
 pub const DEFAULT_MAX_JOINT_SPEED: f32 = 4.0;
 
+/// Default [`LimiterConfig::max_stiffness_rise`]: from 0 to full stiffness in 0.4 s.
+pub const DEFAULT_MAX_STIFFNESS_RISE: f32 = 2.5;
+
 /// How the limiter is tuned.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LimiterConfig {
@@ -22,6 +25,10 @@ pub struct LimiterConfig {
     pub max_joint_speed: f32,
     /// The body cycle (12 ms for LoLA).
     pub cycle: Duration,
+    /// Largest rise of one joint's stiffness, per second. Stiffness falls at once (dropping it is always
+    /// safe), but after an outage or on arming it comes back over a few cycles, from the measured value,
+    /// so a limp robot is never jerked to its old targets.
+    pub max_stiffness_rise: f32,
 }
 
 impl Default for LimiterConfig {
@@ -29,11 +36,17 @@ impl Default for LimiterConfig {
         LimiterConfig {
             max_joint_speed: DEFAULT_MAX_JOINT_SPEED,
             cycle: Duration::from_millis(12),
+            max_stiffness_rise: DEFAULT_MAX_STIFFNESS_RISE,
         }
     }
 }
 
 impl LimiterConfig {
+    /// The largest rise of one joint's stiffness per cycle.
+    pub fn max_stiffness_step(&self) -> f32 {
+        self.max_stiffness_rise * self.cycle.as_secs_f32()
+    }
+
     /// The largest change of one joint target per cycle, rad.
     pub fn max_step(&self) -> f32 {
         self.max_joint_speed * self.cycle.as_secs_f32()
@@ -80,6 +93,7 @@ pub enum LimitOutcome {
 pub struct ActuationLimiter {
     previous: Actuation,
     max_step: f32,
+    max_stiffness_step: f32,
     clamp_count: u64,
     rejection_count: u64,
 }
@@ -93,9 +107,16 @@ impl ActuationLimiter {
         } else {
             LimiterConfig::default().max_step()
         };
+        let max_stiffness_step =
+            if config.max_stiffness_step().is_finite() && config.max_stiffness_step() > 0.0 {
+                config.max_stiffness_step()
+            } else {
+                LimiterConfig::default().max_stiffness_step()
+            };
         ActuationLimiter {
             previous: sanitise(initial),
             max_step,
+            max_stiffness_step,
             clamp_count: 0,
             rejection_count: 0,
         }
@@ -146,13 +167,16 @@ impl ActuationLimiter {
                 }
                 range.clamp(previous + step)
             });
-        let stiffness = requested.stiffness.map(|value| {
-            let inside = value.clamp(0.0, 1.0);
-            if inside != value {
-                clamped += 1;
-            }
-            inside
-        });
+        let max_rise = self.max_stiffness_step;
+        let stiffness = requested
+            .stiffness
+            .zip_with(self.previous.stiffness, |_, value, previous| {
+                let inside = value.clamp(0.0, 1.0);
+                if inside != value {
+                    clamped += 1;
+                }
+                inside.min(previous + max_rise)
+            });
         self.previous = Actuation { position, stiffness };
         self.clamp_count += u64::from(clamped);
         (
