@@ -13,6 +13,7 @@ use link::{Fingerprint, Identity, Role, TrustStore};
 
 fn main() -> ExitCode {
     let cli = AgentCli::parse();
+    agent::log::enable();
     match run(cli) {
         Ok(code) => code,
         Err(message) => {

@@ -11,6 +11,7 @@ pub mod stand_in;
 
 use std::time::Duration;
 
+use protocol::lola::Leds;
 use protocol::{Actuation, BodySensors};
 
 /// Who keeps the cycle's time.
@@ -23,7 +24,7 @@ pub enum Pacing {
 }
 
 /// What went wrong with a body. Bodies recover by themselves where they can (LoLA reconnects); the loop
-/// reports the error as an event and keeps cycling.
+/// reports the error as an event, keeps running the executor (and with it the watchdog) and keeps cycling.
 #[derive(Debug, thiserror::Error)]
 pub enum BodyError {
     /// The LoLA socket could not be reached or broke.
@@ -34,15 +35,41 @@ pub enum BodyError {
         /// The cause.
         source: std::io::Error,
     },
-    /// A LoLA message could not be decoded.
-    #[error("LoLA sensor message: {0}")]
-    Decode(#[from] protocol::lola::LolaError),
+    /// A socket operation failed (named with the path by the body before it leaves it).
+    #[error("LoLA socket: {0}")]
+    Io(std::io::Error),
+    /// A frame arrived but could not be read. The body loop answers it with the last good sensors.
+    #[error("unreadable LoLA frame: {0}")]
+    Unreadable(Unreadable),
+    /// Nothing arrived for a cycle: the loop runs the executor for its watchdog and writes nothing.
+    #[error("no LoLA frame for a cycle")]
+    Silent,
     /// No sensors this cycle (not connected yet, or reconnecting).
     #[error("no sensor message: {0}")]
-    NotConnected(String),
+    NotConnected(&'static str),
     /// The simulator failed.
     #[error("simulator: {0}")]
     Simulator(String),
+}
+
+/// Why a frame could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Unreadable {
+    /// It was cut as a message but did not decode.
+    #[error("{0}")]
+    Decode(#[from] protocol::lola::LolaError),
+    /// Bytes that cannot start a sensor message.
+    #[error("{bytes} bytes that do not start a sensor message were skipped")]
+    Garbage {
+        /// How many.
+        bytes: usize,
+    },
+    /// The start of a frame whose rest never came.
+    #[error("a frame was cut short after {bytes} bytes")]
+    CutShort {
+        /// How many arrived.
+        bytes: usize,
+    },
 }
 
 /// The identity of a body that is not a NAO: a body ID that says so, and this build's version.
@@ -62,8 +89,8 @@ pub fn made_up_identity(kind: protocol::BodyKind, body_id: &str) -> protocol::Ro
 pub trait Body: Send {
     /// The sensors of the next cycle.
     fn read(&mut self) -> Result<BodySensors, BodyError>;
-    /// The actuation for this cycle.
-    fn write(&mut self, actuation: &Actuation) -> Result<(), BodyError>;
+    /// The actuation for this cycle, with the status LEDs (bodies without LEDs ignore them).
+    fn write(&mut self, actuation: &Actuation, leds: &Leds) -> Result<(), BodyError>;
     /// Who keeps the time.
     fn pacing(&self) -> Pacing;
     /// A short name for logs.
@@ -74,4 +101,13 @@ pub trait Body: Send {
     }
     /// Which robot this is, once the body knows (LoLA says so in its first message).
     fn identity(&self) -> Option<protocol::RobotIdentity>;
+    /// Whether the body (re)connected since the last call: the robot may have been limp meanwhile, so the
+    /// executor ramps from the measured pose.
+    fn take_connection_news(&mut self) -> bool {
+        false
+    }
+    /// A one-line summary of the body's own counters, for the agent's periodic log line.
+    fn status_line(&self) -> Option<String> {
+        None
+    }
 }

@@ -99,7 +99,7 @@ impl Body for SimBody {
         Ok(sensors)
     }
 
-    fn write(&mut self, actuation: &Actuation) -> Result<(), BodyError> {
+    fn write(&mut self, actuation: &Actuation, _leds: &protocol::lola::Leds) -> Result<(), BodyError> {
         // The simulated robot spawns standing. Until the agent first stiffens its legs (the operator arms),
         // it is held in that pose, as an operator holds a NAO they have just put down; a relaxed agent at
         // start-up would otherwise drop it before anyone could arm.

@@ -56,7 +56,7 @@ impl Body for StandInBody {
         Ok(self.sensors)
     }
 
-    fn write(&mut self, actuation: &Actuation) -> Result<(), BodyError> {
+    fn write(&mut self, actuation: &Actuation, _leds: &protocol::lola::Leds) -> Result<(), BodyError> {
         self.sensors.position = self
             .sensors
             .position

@@ -10,6 +10,7 @@
 //! frame; gait switches take effect at its next cycle boundary.
 
 pub mod correction;
+pub mod leds;
 pub mod poses;
 pub mod session;
 pub mod validate;
@@ -67,6 +68,8 @@ pub struct CycleOutput {
     pub frame: SensorFrame,
     /// To tell the operator (usually empty, which does not allocate).
     pub events: Vec<AgentEvent>,
+    /// The status LEDs (see [`leds`]).
+    pub leds: protocol::lola::Leds,
 }
 
 /// Inputs the executor dropped, for the link statistics.
@@ -112,6 +115,7 @@ pub struct Executor {
     last_cycle: Option<Duration>,
     imu_smoother: ImuSmoother,
     smoothed_imu: protocol::Imu,
+    ever_connected: bool,
 }
 
 impl Executor {
@@ -143,6 +147,25 @@ impl Executor {
             imu_smoother: ImuSmoother::default(),
             smoothed_imu: protocol::Imu::default(),
             last_cycle: None,
+            ever_connected: false,
+        }
+    }
+
+    /// The body was away (LoLA restarted, reconnected or stalled): the joints may have gone limp or moved,
+    /// so the next cycle's rate limit starts again from the measured pose and stiffness, and stiffness
+    /// rises at the limiter's ramp rather than jumping back to the old targets.
+    pub fn resume_from_measured(&mut self) {
+        self.limiter = None;
+    }
+
+    /// How the station link looks from the robot at `now`, for the ear LEDs.
+    pub fn link_health(&self, now: Duration) -> leds::LinkHealth {
+        if !self.ever_connected {
+            leds::LinkHealth::NeverConnected
+        } else if now.saturating_sub(self.watchdog.last_heartbeat()) <= leds::FRESH_HEARTBEAT {
+            leds::LinkHealth::Fresh
+        } else {
+            leds::LinkHealth::Stale
         }
     }
 
@@ -194,6 +217,7 @@ impl Executor {
         match message {
             StationMessage::Hello(theirs) => {
                 self.session.hello(&self.hello, &theirs);
+                self.ever_connected |= self.session.agreed();
                 AgentMessage::Hello(self.hello.clone())
             }
             StationMessage::Command(envelope) => AgentMessage::Reply(self.handle_command(now, envelope)),
@@ -418,10 +442,12 @@ impl Executor {
         }
         let frame = self.frame(now, sensors, &actuation);
         self.sequence += 1;
+        let leds = leds::status_leds(&frame.agent, self.link_health(now), now);
         CycleOutput {
             actuation,
             frame,
             events,
+            leds,
         }
     }
 

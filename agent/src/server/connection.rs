@@ -39,7 +39,8 @@ pub async fn serve(connection: AgentConnection, context: ConnectionContext) {
     let datagrams = tokio::spawn(datagram_task(quic.clone(), context.clone()));
     let frames = tokio::spawn(frame_task(quic.clone(), context.frames.clone()));
     let stream = tokio::spawn(stream_task(connection, context));
-    let _ = quic.closed().await;
+    let reason = quic.closed().await;
+    crate::log::line(format_args!("station connection closed: {reason}"));
     for task in [datagrams, frames, stream] {
         task.abort();
     }

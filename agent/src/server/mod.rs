@@ -250,7 +250,16 @@ async fn accept_loop(
         match attempt {
             Ok(connection) => {
                 connections.fetch_add(1, Ordering::Relaxed);
+                let station = connection
+                    .peer
+                    .as_ref()
+                    .map_or_else(|| "unknown".to_owned(), ToString::to_string);
+                crate::log::line(format_args!(
+                    "station {station} connected from {}",
+                    connection.connection.remote_address()
+                ));
                 if let Some((old, task)) = current.take() {
+                    crate::log::line(format_args!("the older station connection is replaced"));
                     old.close(1u32.into(), b"replaced by a newer station connection");
                     task.abort();
                 }
@@ -259,7 +268,7 @@ async fn accept_loop(
                 current = Some((quic, task));
             }
             // Refused peers are counted by the verifier; the message names the address only.
-            Err(error) => eprintln!("agent: refused a connection: {error}"),
+            Err(error) => crate::log::line(format_args!("refused a connection: {error}")),
         }
     }
 }

@@ -78,6 +78,11 @@ impl Watchdog {
         self.config
     }
 
+    /// When the newest heartbeat arrived (the robot's clock).
+    pub fn last_heartbeat(&self) -> Duration {
+        self.last_heartbeat
+    }
+
     /// A heartbeat arrived at `now`.
     pub fn heartbeat(&mut self, now: Duration) {
         self.last_heartbeat = self.last_heartbeat.max(now);

@@ -44,7 +44,7 @@ impl Body for RecordingBody {
         self.inner.read()
     }
 
-    fn write(&mut self, actuation: &Actuation) -> Result<(), BodyError> {
+    fn write(&mut self, actuation: &Actuation, leds: &protocol::lola::Leds) -> Result<(), BodyError> {
         if let Ok(mut log) = self.log.lock() {
             log.writes += 1;
             let positions = actuation.position.to_lola_array();
@@ -67,7 +67,7 @@ impl Body for RecordingBody {
             }
             log.last = Some(*actuation);
         }
-        self.inner.write(actuation)
+        self.inner.write(actuation, leds)
     }
 
     fn pacing(&self) -> Pacing {
