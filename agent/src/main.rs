@@ -2,6 +2,7 @@
 //! until interrupted. See the library documentation and `docs/agent.md`.
 
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 use agent::body::Body;
 use agent::body::lola::LolaBody;
@@ -75,7 +76,7 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         }
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
-    wait_for_interrupt();
+    stop_when_signalled(&agent);
     let statistics = agent.statistics();
     eprintln!(
         "agent: stopping after {} cycles ({} missed, {} late)",
@@ -85,23 +86,49 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn wait_for_interrupt() {
+/// The longest a controlled stop may take before the agent relaxes the robot and exits anyway.
+const STOP_BUDGET: Duration = Duration::from_millis(3500);
+
+/// Wait for SIGTERM or SIGINT, then stop in a controlled way: sit down and relax (within
+/// [`STOP_BUDGET`]), close the station link with the reason "agent stopping", and return. A second
+/// signal relaxes the robot at once.
+fn stop_when_signalled(agent: &RunningAgent) {
     let Ok(runtime) = tokio::runtime::Builder::new_current_thread().enable_all().build() else {
-        // Without a runtime for the signal, run until killed.
+        // Without a runtime for the signals, run until killed.
         loop {
             std::thread::park();
         }
     };
     runtime.block_on(async {
         let mut terminate = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).ok();
+        let mut interrupt = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::interrupt()).ok();
+        let mut signalled = async || {
+            tokio::select! {
+                _ = async { match interrupt.as_mut() { Some(signal) => { signal.recv().await; } None => std::future::pending::<()>().await } } => {}
+                _ = async { match terminate.as_mut() { Some(signal) => { signal.recv().await; } None => std::future::pending::<()>().await } } => {}
+            }
+        };
+        signalled().await;
+        eprintln!("agent: stop requested: sitting the robot down and relaxing it (a second signal relaxes at once)");
+        agent.begin_shutdown();
+        let started = Instant::now();
+        let seated = async {
+            while !agent.shutdown_complete() && started.elapsed() < STOP_BUDGET {
+                tokio::time::sleep(Duration::from_millis(10)).await;
+            }
+        };
         tokio::select! {
-            _ = tokio::signal::ctrl_c() => {}
-            _ = async {
-                match terminate.as_mut() {
-                    Some(signal) => { signal.recv().await; }
-                    None => std::future::pending::<()>().await,
-                }
-            } => {}
+            () = seated => {}
+            () = signalled() => eprintln!("agent: second stop signal: relaxing at once"),
         }
+        if !agent.shutdown_complete() {
+            agent.relax_now();
+        }
+        // Two body cycles, so that the relaxed actuation reaches the robot before the loop stops.
+        tokio::time::sleep(Duration::from_millis(30)).await;
+        eprintln!("agent: robot relaxed after {:.1} s; closing the station link", started.elapsed().as_secs_f32());
+        agent.close_link();
+        // Let the close reach the station.
+        tokio::time::sleep(Duration::from_millis(50)).await;
     });
 }

@@ -14,8 +14,8 @@ use crate::identity::Identity;
 use crate::transport;
 use crate::trust::TrustStore;
 
-/// A listening agent endpoint.
-#[derive(Debug)]
+/// A listening agent endpoint. Clones share the endpoint (one to accept on, one to close it with).
+#[derive(Debug, Clone)]
 pub struct AgentListener {
     endpoint: quinn::Endpoint,
     counters: Arc<DropCounters>,

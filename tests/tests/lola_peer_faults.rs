@@ -197,3 +197,62 @@ fn every_lola_fault_is_survived_on_a_standing_robot() {
         fault_case(fault, Duration::from_millis(settle_ms));
     }
 }
+
+/// SIGTERM on a standing robot: the agent sits it down, relaxes it and exits within 4 s.
+#[test]
+fn sigterm_sits_the_robot_down_relaxes_it_and_exits() {
+    let pairing = paired("lola-peer-sigterm");
+    let socket = pairing.agent_directory.join("robocup");
+    let mut peer = Peer::start(&socket);
+    let mut agent = spawn_agent(
+        &["--body", "lola", "--lola-socket", socket.to_str().expect("path")],
+        &pairing.agent_directory,
+    );
+    let station = connect(agent.address, &pairing.station, pairing.agent, false);
+    assert_eq!(
+        station.wait_for_handshake(Duration::from_secs(5)),
+        ControlState::Allowed
+    );
+    assert!(matches!(
+        station.command(StationCommand::Arm).expect("reply"),
+        Reply::Ack { .. }
+    ));
+    std::thread::sleep(Duration::from_millis(2200));
+    peer.say("mark sigterm");
+    let signalled = std::time::Instant::now();
+    let status = Command::new("kill")
+        .args(["-TERM", &agent.child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(status.success());
+    let exited = link_support::wait_until(Duration::from_secs(6), || {
+        matches!(agent.child.try_wait(), Ok(Some(_)))
+    });
+    let exit_time = signalled.elapsed().as_secs_f64();
+    assert!(
+        exited && exit_time <= 4.0,
+        "the agent took {exit_time:.2} s to exit"
+    );
+    let report = peer.report();
+    let replies = report["replies"].as_array().expect("replies");
+    let mark = number(&report["markers"], "sigterm");
+    let after: Vec<&Value> = replies.iter().filter(|reply| number(reply, "t") > mark).collect();
+    let last = after.last().expect("replies after the signal");
+    assert_eq!(number(last, "leg_stiffness_max"), 0.0, "the robot was left stiff");
+    // Knees bent as in the sit pose (2.1 rad) before the stiffness went.
+    let knee = |reply: &Value| reply["position"][10].as_f64().unwrap_or(0.0);
+    let relaxed_at = after
+        .iter()
+        .position(|reply| number(reply, "leg_stiffness_max") == 0.0)
+        .expect("relaxed");
+    assert!(relaxed_at > 0, "relaxed without sitting first");
+    assert!(
+        knee(after[relaxed_at - 1]) > 1.9,
+        "the knees were at {:.2} rad, not seated, when the stiffness went",
+        knee(after[relaxed_at - 1])
+    );
+    println!(
+        "SIGTERM: seated and relaxed {:.2} s after the signal, agent exited after {exit_time:.2} s",
+        number(after[relaxed_at], "t") - mark
+    );
+}

@@ -116,6 +116,7 @@ pub struct Executor {
     imu_smoother: ImuSmoother,
     smoothed_imu: protocol::Imu,
     ever_connected: bool,
+    shutting_down: bool,
 }
 
 impl Executor {
@@ -148,7 +149,38 @@ impl Executor {
             smoothed_imu: protocol::Imu::default(),
             last_cycle: None,
             ever_connected: false,
+            shutting_down: false,
         }
+    }
+
+    /// The agent is stopping (SIGTERM or SIGINT): disarm, sit down over the watchdog's sit time and relax.
+    /// From now on every command but the stopping ones is refused.
+    pub fn begin_shutdown(&mut self, now: Duration) {
+        self.shutting_down = true;
+        if self.arm == ArmState::Armed {
+            self.arm = ArmState::Disarmed;
+        }
+        if self.program != ProgramKind::Relaxed {
+            self.begin_pose(now, ProgramKind::Sit);
+            if let Some(transition) = &mut self.transition {
+                transition.duration = self.config.watchdog.sit_duration;
+            }
+        }
+    }
+
+    /// Whether a shutdown has ended with the robot seated and relaxed.
+    pub fn shutdown_complete(&self) -> bool {
+        self.shutting_down && self.program == ProgramKind::Relaxed
+    }
+
+    /// Relax at once (a second stop signal): stiffness 0 from the next cycle, whatever the pose.
+    pub fn relax_now(&mut self) {
+        self.shutting_down = true;
+        if self.arm == ArmState::Armed {
+            self.arm = ArmState::Disarmed;
+        }
+        self.program = ProgramKind::Relaxed;
+        self.transition = None;
     }
 
     /// The body was away (LoLA restarted, reconnected or stalled): the joints may have gone limp or moved,
@@ -242,6 +274,11 @@ impl Executor {
 
     fn execute(&mut self, now: Duration, command: Command) -> Result<(), NackReason> {
         let latched = self.arm == ArmState::EmergencyStopped;
+        if self.shutting_down && !matches!(command, Command::EmergencyStop | Command::Disarm) {
+            return Err(NackReason::Invalid(
+                "the agent is stopping: the robot sits down and relaxes".to_owned(),
+            ));
+        }
         match command {
             Command::Arm if latched => Err(NackReason::EmergencyStopLatched),
             Command::Arm => {
@@ -390,6 +427,15 @@ impl Executor {
     pub fn cycle(&mut self, now: Duration, sensors: &BodySensors) -> CycleOutput {
         let mut events = std::mem::take(&mut self.pending_events);
         self.run_watchdog(now, &mut events);
+        if self.shutting_down
+            && self.program == ProgramKind::Sit
+            && self
+                .transition
+                .is_none_or(|transition| transition.progress(now) >= 1.0)
+        {
+            self.program = ProgramKind::Relaxed;
+            self.transition = None;
+        }
         self.detect_fall(now, sensors, &mut events);
         // The walk engine advances by the real time between body cycles (12 ms on LoLA), bounded so a stall
         // never makes the gait leap ahead.

@@ -378,3 +378,35 @@ fn non_finite_sensors_and_corrections_never_reach_the_joints() {
             .any(|event| matches!(event, AgentEvent::CorrectionRejected(_)))
     );
 }
+
+#[test]
+fn a_shutdown_sits_down_then_relaxes_and_refuses_arming() {
+    let mut rig = Rig::new();
+    assert!(matches!(rig.command(Command::Arm), Reply::Ack { .. }));
+    rig.run(Duration::from_secs(2), true, true);
+    assert!(rig.stiffness_sum() > 10.0, "standing stiff");
+    rig.executor.begin_shutdown(rig.now);
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().program, ProgramKind::Sit);
+    assert!(matches!(
+        rig.command(Command::Arm),
+        Reply::Nack {
+            reason: NackReason::Invalid(_),
+            ..
+        }
+    ));
+    rig.run(Duration::from_millis(600), true, true);
+    assert!(!rig.executor.shutdown_complete(), "still sitting down");
+    assert!(rig.stiffness_sum() > 10.0, "stiff while sitting down");
+    rig.run(Duration::from_millis(700), true, true);
+    assert!(rig.executor.shutdown_complete());
+    assert_eq!(rig.stiffness_sum(), 0.0);
+    let knee = rig
+        .last
+        .as_ref()
+        .map(|output| output.actuation.position.legs.left.knee_pitch);
+    assert!(
+        knee.is_some_and(|knee| knee > 1.9),
+        "seated before relaxing: {knee:?}"
+    );
+}

@@ -87,6 +87,8 @@ pub struct RunningAgent {
     connections: Arc<std::sync::atomic::AtomicU64>,
     frames: watch::Receiver<Option<protocol::SensorFrame>>,
     scheduling: Arc<OnceLock<BodyScheduling>>,
+    listener: AgentListener,
+    start: Instant,
 }
 
 impl std::fmt::Debug for RunningAgent {
@@ -159,7 +161,7 @@ impl RunningAgent {
             identity,
         };
         let connections = Arc::new(std::sync::atomic::AtomicU64::new(0));
-        runtime.spawn(accept_loop(listener, context, Arc::clone(&connections)));
+        runtime.spawn(accept_loop(listener.clone(), context, Arc::clone(&connections)));
         Ok(RunningAgent {
             local_addr,
             runtime: Some(runtime),
@@ -171,7 +173,41 @@ impl RunningAgent {
             connections,
             frames: frame_receiver,
             scheduling,
+            listener,
+            start,
         })
+    }
+
+    /// Begin a controlled stop: the robot sits down and relaxes (see [`Executor::begin_shutdown`]).
+    pub fn begin_shutdown(&self) {
+        let now = self.start.elapsed();
+        if let Ok(mut executor) = self.executor.lock() {
+            executor.begin_shutdown(now);
+        }
+    }
+
+    /// Whether the robot is seated and relaxed after [`RunningAgent::begin_shutdown`] (a poisoned executor
+    /// counts as done: the body loop's own failsafe has taken over).
+    pub fn shutdown_complete(&self) -> bool {
+        self.executor
+            .lock()
+            .map(|executor| executor.shutdown_complete())
+            .unwrap_or(true)
+    }
+
+    /// Relax at once (see [`Executor::relax_now`]).
+    pub fn relax_now(&self) {
+        if let Ok(mut executor) = self.executor.lock() {
+            executor.relax_now();
+        }
+    }
+
+    /// Close every station connection with the reason "agent stopping" and accept no more.
+    pub fn close_link(&self) {
+        if let Some(runtime) = &self.runtime {
+            let _guard = runtime.enter();
+            self.listener.close();
+        }
     }
 
     /// The address the agent listens on.
