@@ -140,7 +140,7 @@ fn bad_input_is_dropped_counted_and_changes_nothing() {
         writer
             .send(&StationMessage::Command(CommandEnvelope {
                 id: 3,
-                command: Command::Relax,
+                command: Command::SetWalkProgram(protocol::WalkProgram::Stand),
                 expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
             }))
             .await

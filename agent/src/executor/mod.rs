@@ -311,6 +311,10 @@ impl Executor {
             Command::Relax if self.is_walking() => Err(NackReason::Invalid(
                 "Relax refused while walking: stand or sit first".to_owned(),
             )),
+            // A standing robot without stiffness collapses: relaxing is for a seated or lying robot.
+            Command::Relax if !self.safe_to_relax(now) => Err(NackReason::Invalid(
+                "Relax refused: the robot is standing and would collapse; sit it down first".to_owned(),
+            )),
             Command::Relax => {
                 self.program = ProgramKind::Relaxed;
                 self.transition = None;
@@ -339,6 +343,18 @@ impl Executor {
                 Ok(())
             }
         }
+    }
+
+    /// Seated (a finished sit, or the watchdog's), lying after a fall, or already relaxed.
+    fn safe_to_relax(&self, now: Duration) -> bool {
+        let seated = self.program == ProgramKind::Sit
+            && self
+                .transition
+                .is_none_or(|transition| transition.progress(now) >= 1.0);
+        self.program == ProgramKind::Relaxed
+            || seated
+            || self.watchdog.state() == WatchdogState::Seated
+            || self.fall_detected
     }
 
     fn require_motion(&self) -> Result<(), NackReason> {

@@ -277,10 +277,20 @@ fn emergency_stop_latches_into_a_stand_until_disarm() {
             ..
         }
     ));
+    // Relaxing a standing robot would drop it, latched or not.
+    assert!(matches!(
+        rig.command(Command::Relax),
+        Reply::Nack {
+            reason: NackReason::Invalid(_),
+            ..
+        }
+    ));
+    assert!(acked(rig.command(Command::Disarm)));
+    assert!(acked(rig.command(Command::SetWalkProgram(WalkProgram::Sit))));
+    rig.run(Duration::from_millis(1600), true, true);
     assert!(acked(rig.command(Command::Relax)));
     rig.run(CYCLE, true, true);
     assert_eq!(rig.stiffness_sum(), 0.0);
-    assert!(acked(rig.command(Command::Disarm)));
     assert!(acked(rig.command(Command::Arm)));
 }
 
