@@ -82,11 +82,11 @@ fn number(value: &Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("`{key}` in {value}"))
 }
 
-/// Run one fault on a standing robot, then drop the station; check and print the figures.
-fn fault_case(fault: &str, settle: Duration) {
-    let pairing = paired(&format!("lola-peer-{fault}"));
+/// A peer, the real agent on it and an armed station: after this the robot stands with stiff legs.
+fn standing_robot(name: &str) -> (Peer, link_support::AgentProcess, link::BlockingStationLink) {
+    let pairing = paired(&format!("lola-peer-{name}"));
     let socket = pairing.agent_directory.join("robocup");
-    let mut peer = Peer::start(&socket);
+    let peer = Peer::start(&socket);
     let agent = spawn_agent(
         &["--body", "lola", "--lola-socket", socket.to_str().expect("path")],
         &pairing.agent_directory,
@@ -100,8 +100,14 @@ fn fault_case(fault: &str, settle: Duration) {
         station.command(StationCommand::Arm).expect("reply"),
         Reply::Ack { .. }
     ));
-    // Standing up takes 1.5 s; then the legs are at full stiffness.
+    // Standing up takes 1.5 s, and the stiffness ramp 0.4 s; then the legs are at full stiffness.
     std::thread::sleep(Duration::from_millis(2200));
+    (peer, agent, station)
+}
+
+/// Run one fault on a standing robot, then drop the station; check and print the figures.
+fn fault_case(fault: &str, settle: Duration) {
+    let (mut peer, agent, station) = standing_robot(fault);
     peer.say("mark standing");
     peer.say(&format!("fault {fault}"));
     std::thread::sleep(settle);
@@ -201,23 +207,7 @@ fn every_lola_fault_is_survived_on_a_standing_robot() {
 /// SIGTERM on a standing robot: the agent sits it down, relaxes it and exits within 4 s.
 #[test]
 fn sigterm_sits_the_robot_down_relaxes_it_and_exits() {
-    let pairing = paired("lola-peer-sigterm");
-    let socket = pairing.agent_directory.join("robocup");
-    let mut peer = Peer::start(&socket);
-    let mut agent = spawn_agent(
-        &["--body", "lola", "--lola-socket", socket.to_str().expect("path")],
-        &pairing.agent_directory,
-    );
-    let station = connect(agent.address, &pairing.station, pairing.agent, false);
-    assert_eq!(
-        station.wait_for_handshake(Duration::from_secs(5)),
-        ControlState::Allowed
-    );
-    assert!(matches!(
-        station.command(StationCommand::Arm).expect("reply"),
-        Reply::Ack { .. }
-    ));
-    std::thread::sleep(Duration::from_millis(2200));
+    let (mut peer, mut agent, _station) = standing_robot("sigterm");
     peer.say("mark sigterm");
     let signalled = std::time::Instant::now();
     let status = Command::new("kill")
