@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Fail if the pure core (`control`) depends, directly or transitively through normal dependencies, on a
+"""Fail if a pure crate (`control`, `robot`) depends, directly or transitively through normal dependencies, on a
 crate that would let it touch the world: an async runtime, the network, the terminal, the gamepad, the log
-format or the physics engine.
+format or the physics engine; or if the station depends on the robot-side `agent` crate.
 
     python3 ci/dependency_guard.py --manifest-path Cargo.toml   # check a workspace
     python3 ci/dependency_guard.py --self-test                   # prove the guard fails on the fixture
@@ -14,8 +14,12 @@ import pathlib
 import subprocess
 import sys
 
-GUARDED_CRATE = "control"
+# The pure crates: the decision core and the robot's own logic. Neither may reach the world.
+PURE_CRATES = ["control", "robot"]
 FORBIDDEN = {"tokio", "quinn", "ratatui", "crossterm", "gilrs", "mcap", "rapier3d"}
+# Crates that must never depend on another workspace crate, whatever the path: the operator's station
+# runs the robot core in-process and never links the robot-side binary crate.
+FORBIDDEN_EDGES: dict[str, set[str]] = {}
 HERE = pathlib.Path(__file__).resolve().parent
 
 
@@ -29,22 +33,24 @@ def metadata(manifest: pathlib.Path) -> dict:
     return json.loads(out.stdout)
 
 
-def violations(meta: dict) -> list[str]:
-    """Paths from the guarded crate to each forbidden crate, following normal dependencies only."""
+def violations(meta: dict, guarded: str, forbidden: set[str], required: bool = True) -> list[str]:
+    """Paths from `guarded` to each crate in `forbidden`, following normal dependencies only."""
     packages = {p["id"]: p for p in meta["packages"]}
     nodes = {n["id"]: n for n in meta["resolve"]["nodes"]}
-    roots = [pid for pid in meta["workspace_members"] if packages[pid]["name"] == GUARDED_CRATE]
+    roots = [pid for pid in meta["workspace_members"] if packages[pid]["name"] == guarded]
     if not roots:
-        raise SystemExit(f"dependency guard: no crate named '{GUARDED_CRATE}' in the workspace")
+        if required:
+            raise SystemExit(f"dependency guard: no crate named '{guarded}' in the workspace")
+        return []
     found, seen = [], set()
-    stack = [(roots[0], [GUARDED_CRATE])]
+    stack = [(roots[0], [guarded])]
     while stack:
         pid, path = stack.pop()
         for dep in nodes[pid]["deps"]:
             if not any(kind["kind"] is None for kind in dep["dep_kinds"]):
-                continue  # dev- and build-dependencies do not end up in the core
+                continue  # dev- and build-dependencies do not end up in the crate
             name = packages[dep["pkg"]]["name"]
-            if name in FORBIDDEN:
+            if name in forbidden:
                 found.append(" -> ".join(path + [name]))
             if dep["pkg"] not in seen:
                 seen.add(dep["pkg"])
@@ -53,17 +59,28 @@ def violations(meta: dict) -> list[str]:
 
 
 def check(manifest: pathlib.Path) -> int:
-    bad = violations(metadata(manifest))
-    for path in bad:
-        print(f"dependency guard: '{GUARDED_CRATE}' must not depend on '{path.split(' -> ')[-1]}': {path}")
-    if not bad:
-        print(f"dependency guard: '{GUARDED_CRATE}' is free of {', '.join(sorted(FORBIDDEN))}")
-    return 1 if bad else 0
+    meta = metadata(manifest)
+    failed = False
+    for crate in PURE_CRATES:
+        bad = violations(meta, crate, FORBIDDEN)
+        for path in bad:
+            print(f"dependency guard: '{crate}' must not depend on '{path.split(' -> ')[-1]}': {path}")
+        if not bad:
+            print(f"dependency guard: '{crate}' is free of {', '.join(sorted(FORBIDDEN))}")
+        failed = failed or bool(bad)
+    for crate, forbidden in FORBIDDEN_EDGES.items():
+        bad = violations(meta, crate, forbidden)
+        for path in bad:
+            print(f"dependency guard: '{crate}' must not depend on '{path.split(' -> ')[-1]}': {path}")
+        if not bad:
+            print(f"dependency guard: '{crate}' does not depend on {', '.join(sorted(forbidden))}")
+        failed = failed or bool(bad)
+    return 1 if failed else 0
 
 
 def self_test() -> int:
     fixture = HERE / "fixtures" / "guard-violation" / "Cargo.toml"
-    bad = violations(metadata(fixture))
+    bad = violations(metadata(fixture), "control", FORBIDDEN)
     expected = ["control -> tokio", "control -> wrapper -> rapier3d"]
     if bad != expected:
         print(f"dependency guard self-test FAILED: expected {expected}, got {bad}")

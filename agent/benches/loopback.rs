@@ -8,12 +8,12 @@
 use std::time::{Duration, Instant};
 
 use agent::body::stand_in::StandInBody;
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
 use link::{BlockingStationLink, ClientSettings, Identity, Role, TrustStore};
 use protocol::{
     Command, GaitTag, Hello, HipCorrection, PROTOCOL_VERSION, StationDatagram, WalkProgram, schema_hash,
 };
+use robot::executor::ExecutorConfig;
 
 fn seconds_argument() -> u64 {
     let arguments: Vec<String> = std::env::args().collect();

@@ -7,7 +7,5 @@
 
 pub mod body;
 pub mod cli;
-pub mod executor;
 pub mod log;
 pub mod server;
-pub mod watchdog;

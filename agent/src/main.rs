@@ -7,10 +7,10 @@ use std::time::{Duration, Instant};
 use agent::body::Body;
 use agent::body::lola::LolaBody;
 use agent::cli::{AgentCli, BodyKind};
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
 use clap::Parser;
 use link::{Fingerprint, Identity, Role, TrustStore};
+use robot::executor::ExecutorConfig;
 
 fn main() -> ExitCode {
     let cli = AgentCli::parse();
@@ -22,6 +22,30 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The simulator body of `--body sim`, in development builds.
+#[cfg(feature = "sim")]
+fn simulator_body(cli: &AgentCli) -> Result<Box<dyn Body>, String> {
+    let course = sim::Course::parse(&cli.terrain).map_err(|error| error.to_string())?;
+    let config = sim::SimConfig {
+        course,
+        seed: cli.seed,
+        ..sim::SimConfig::default()
+    };
+    Ok(Box::new(
+        agent::body::sim::SimBody::new(config).map_err(|error| error.to_string())?,
+    ))
+}
+
+/// The NAO build has no simulator: say so rather than fail obscurely.
+#[cfg(not(feature = "sim"))]
+fn simulator_body(_cli: &AgentCli) -> Result<Box<dyn Body>, String> {
+    Err(
+        "--body sim: this agent was built without the simulator (the NAO build, \
+         `--no-default-features`); use --body lola on the robot, or a development build"
+            .to_owned(),
+    )
 }
 
 fn run(cli: AgentCli) -> Result<ExitCode, String> {
@@ -44,15 +68,7 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
     }
     let body: Box<dyn Body> = match cli.body {
         BodyKind::Lola => Box::new(LolaBody::new(&cli.lola_socket)),
-        BodyKind::Sim => {
-            let course = sim::Course::parse(&cli.terrain).map_err(|error| error.to_string())?;
-            let config = sim::SimConfig {
-                course,
-                seed: cli.seed,
-                ..sim::SimConfig::default()
-            };
-            Box::new(agent::body::sim::SimBody::new(config).map_err(|error| error.to_string())?)
-        }
+        BodyKind::Sim => simulator_body(&cli)?,
         BodyKind::StandIn => Box::new(agent::body::stand_in::StandInBody::new()),
     };
     let settings = AgentSettings {

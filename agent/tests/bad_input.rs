@@ -6,7 +6,6 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use agent::body::stand_in::StandInBody;
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
 use link::channel::{MessageReader, MessageWriter};
 use link::{DropCounters, Identity, Role, TrustStore, transport};
@@ -15,6 +14,7 @@ use protocol::{
     AgentMessage, ArmState, Command, CommandEnvelope, Hello, NackReason, PROTOCOL_VERSION, Reply,
     StationDatagram, StationMessage, schema_hash,
 };
+use robot::executor::ExecutorConfig;
 
 fn hello() -> Hello {
     Hello {

@@ -8,9 +8,9 @@ use std::time::Duration;
 
 use agent::body::Body;
 use agent::body::lola::LolaBody;
-use agent::executor::{Executor, ExecutorConfig};
 use protocol::BodySensors;
 use protocol::lola::{encode_sensor_message, simulator_robot_config};
+use robot::executor::{Executor, ExecutorConfig};
 
 #[test]
 fn reading_cycling_and_answering_allocates_nothing() {
@@ -23,7 +23,7 @@ fn reading_cycling_and_answering_allocates_nothing() {
     sensors.imu.accelerometer.z = -9.81;
     // A pose inside the joint limits: a relaxed robot's targets follow the measured pose, and clamping an
     // out-of-range one would raise a (once a second, allocating) clamp event, which is not the cycle's cost.
-    sensors.position = agent::executor::poses::stand_pose();
+    sensors.position = robot::executor::poses::stand_pose();
     let frame = encode_sensor_message(&sensors, &simulator_robot_config()).expect("frame");
     // The LoLA side: one frame, then wait for the answer, 300 times.
     let server = std::thread::spawn(move || {

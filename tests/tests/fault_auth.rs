@@ -10,12 +10,12 @@ mod link_support;
 use std::net::UdpSocket;
 use std::time::Duration;
 
-use agent::executor::{Executor, ExecutorConfig};
 use fault_support::{Rig, agent_behind_proxy, station_hello, station_link, time_until};
 use link::{ControlState, Identity, Role};
 use protocol::{
     AgentMessage, ArmState, Command, CommandEnvelope, NackReason, Reply, StationMessage, WalkProgram,
 };
+use robot::executor::{Executor, ExecutorConfig};
 use tests::fault_proxy::{Direction, Faults};
 
 #[test]

@@ -6,11 +6,11 @@ mod link_support;
 use std::time::Duration;
 
 use agent::body::stand_in::StandInBody;
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
 use link::{ControlState, Identity, Role, TrustStore};
 use link_support::{connect, wait_until};
 use protocol::ArmState;
+use robot::executor::ExecutorConfig;
 
 fn agent_trusting(trust: TrustStore) -> (RunningAgent, Identity) {
     let identity = Identity::generate(Role::Agent).expect("agent identity");

@@ -1,11 +1,12 @@
 //! The `Body` trait and its implementations: the real robot through LoLA ([`lola::LolaBody`]), the
-//! rigid-body simulator ([`sim::SimBody`]) and a physics-free stand-in for tests ([`stand_in::StandInBody`]).
+//! rigid-body simulator (`sim::SimBody`, with the `sim` feature) and a physics-free stand-in for tests ([`stand_in::StandInBody`]).
 //!
 //! A body is read once per cycle and written once per cycle. Bodies that keep their own time (LoLA writes
 //! a frame every 12 ms) block in [`Body::read`]; bodies that do not (the stand-in, the simulator) are paced
 //! by the agent's body loop, which [`Body::pacing`] tells it to do.
 
 pub mod lola;
+#[cfg(feature = "sim")]
 pub mod sim;
 pub mod stand_in;
 

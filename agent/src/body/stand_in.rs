@@ -28,7 +28,7 @@ impl StandInBody {
             rear_right: 0.66,
         };
         let mut sensors = BodySensors {
-            position: crate::executor::poses::sit_pose(),
+            position: robot::executor::poses::sit_pose(),
             fsr: Fsr {
                 left: foot,
                 right: foot,

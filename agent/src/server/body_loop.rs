@@ -17,9 +17,9 @@ use protocol::{Actuation, AgentEvent, BodySensors, Joints, SensorFrame};
 use tokio::sync::{broadcast, watch};
 
 use crate::body::{Body, BodyError, Pacing};
-use crate::executor::Executor;
-use crate::executor::poses::{PoseTransition, active_stiffness, sit_pose};
 use crate::log::{self, FAULT_LOG_INTERVAL, Throttle};
+use robot::executor::Executor;
+use robot::executor::poses::{PoseTransition, active_stiffness, sit_pose};
 
 /// A LoLA fault is reported at most this often, so a dead socket cannot flood the station.
 const FAULT_REPORT_INTERVAL: Duration = Duration::from_secs(1);

@@ -11,7 +11,7 @@ use link::{AgentConnection, DropCounters};
 use protocol::{AgentDatagram, AgentEvent, AgentMessage, RobotIdentity, SensorFrame, StationDatagram};
 use tokio::sync::{broadcast, mpsc, watch};
 
-use crate::executor::Executor;
+use robot::executor::Executor;
 
 /// What a connection needs from the agent.
 #[derive(Debug, Clone)]

@@ -16,10 +16,10 @@ use protocol::AgentState;
 use tokio::sync::{broadcast, watch};
 
 use crate::body::Body;
-use crate::executor::{Executor, ExecutorConfig, ExecutorCounters};
 use body_loop::{LoopCounters, LoopShared};
 use connection::ConnectionContext;
 pub use realtime::BodyScheduling;
+use robot::executor::{Executor, ExecutorConfig, ExecutorCounters};
 
 /// How to start an agent.
 #[derive(Debug, Clone)]

@@ -10,10 +10,10 @@ use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 
 use agent::body::Body;
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentError, AgentSettings, RunningAgent};
 use link::{ClientSettings, Identity, LinkError, Role, TrustStore};
 use protocol::{Hello, PROTOCOL_VERSION, schema_hash};
+use robot::executor::ExecutorConfig;
 
 pub use link::{BlockingStationLink as LinkClient, ControlState, LinkState, LinkStatistics};
 

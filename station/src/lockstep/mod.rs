@@ -12,9 +12,9 @@ pub mod walk;
 
 use std::time::Duration;
 
-use agent::executor::{Executor, ExecutorConfig};
 use control::station::{OperatorEvent, Station, StationConfig, StepOutput, Tick};
 use protocol::{Actuation, AgentEvent, AgentMessage, CommandEnvelope, Reply, SensorFrame, StationMessage};
+use robot::executor::{Executor, ExecutorConfig};
 use sim::{GroundTruth, SimConfig, SimError, Simulation};
 
 pub use record::{LockstepRecorder, truth_record};

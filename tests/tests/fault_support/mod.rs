@@ -10,7 +10,6 @@ use std::time::{Duration, Instant};
 
 use agent::body::stand_in::StandInBody;
 use agent::body::{Body, BodyError, Pacing};
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
 use link::{BlockingStationLink, ClientSettings, Identity, Role, TrustStore};
 use protocol::limits::JOINT_LIMITS;
@@ -18,6 +17,7 @@ use protocol::{
     Actuation, BodySensors, Command, GaitParameters, GaitTag, Hello, PROTOCOL_VERSION, WalkProgram,
     schema_hash,
 };
+use robot::executor::ExecutorConfig;
 use tests::fault_proxy::{FaultProxy, Faults};
 
 /// What the recording body saw.

@@ -11,13 +11,13 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use agent::body::stand_in::StandInBody;
-use agent::executor::ExecutorConfig;
 use agent::server::{AgentSettings, RunningAgent};
 use link::{BlockingStationLink, ClientSettings, ControlState, Identity, Role, TrustStore};
 use protocol::{
     Command, GaitTag, Hello, HipCorrection, PROTOCOL_VERSION, Reply, StationDatagram, WalkProgram,
     schema_hash,
 };
+use robot::executor::ExecutorConfig;
 
 /// What a soak run measured.
 #[derive(Debug, Clone, PartialEq)]

@@ -17,7 +17,7 @@ pub mod validate;
 
 use std::time::Duration;
 
-use control::limits::{ActuationLimiter, LimitOutcome, LimiterConfig};
+use crate::limits::{ActuationLimiter, LimitOutcome, LimiterConfig};
 use protocol::{
     Actuation, AgentDatagram, AgentEvent, AgentMessage, AgentState, ArmState, BodySensors, Command,
     CommandEnvelope, CorrectionPolicy, GaitTag, Hello, HipCorrection, Joints, NackReason, ProgramKind, Reply,
