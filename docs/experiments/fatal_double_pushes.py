@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Which pushes end a trial's runs: docs/demonstration.md, step 6.
+"""Which pushes end a trial's runs: docs/experiments/fall-causes.md.
 
 Reads the MCAP logs of `station trial --record-dir DIR` (Python's `mcap` package) and prints, for the pushes
 after the first 3 s of each run: the net backward impulse in the 1 s up to each push, for the push before a
@@ -7,7 +7,7 @@ fall and for every other push; and the gait phase (in eighths of the period) at 
 of pushes within 1.5 s, fatal or survived.
 
     station trial --method hand-tuned --runs 20 --seed 1 --limit 600 --record-dir /tmp/rec_ht
-    python3 docs/experiments/step6_fatal_pushes.py /tmp/rec_ht
+    python3 docs/experiments/fatal_double_pushes.py /tmp/rec_ht
 """
 import collections
 import glob
@@ -74,5 +74,5 @@ def main(directory):
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:
-        sys.exit("usage: step6_fatal_pushes.py DIR (the --record-dir of a station trial)")
+        sys.exit("usage: fatal_double_pushes.py DIR (the --record-dir of a station trial)")
     main(sys.argv[1])

@@ -1,4 +1,4 @@
-"""Step 8 of docs/demonstration.md: why the one-step residual picks the wrong reaction delay.
+"""docs/experiments/operator-model-estimator.md: why the one-step residual picks the wrong reaction delay.
 
 For each candidate delay L (in 12 ms frames) it fits the hand c[k] = a*c[k-1] + b*x[k-L] + d on the left hip
 pitch of demonstration logs, by least squares and with the instrument x[k-L-1], and prints each fit's
@@ -6,7 +6,7 @@ retention, its one-step residual and the output error of the hand simulated from
 Python's `mcap` (ci/requirements.txt), independently of the station's reader, and smooths the torso pitch
 with the running mean of 5 as the agent does.
 
-    python3 docs/experiments/step8_operator_delay.py DEMOS/*.mcap
+    python3 docs/experiments/operator_delay_fit.py DEMOS/*.mcap
 """
 
 import json
@@ -82,5 +82,5 @@ def main(paths):
 
 if __name__ == "__main__":
     if len(sys.argv) < 2:
-        sys.exit("usage: step8_operator_delay.py LOG.mcap [LOG.mcap ...]")
+        sys.exit("usage: operator_delay_fit.py LOG.mcap [LOG.mcap ...]")
     main(sys.argv[1:])
