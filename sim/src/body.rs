@@ -7,11 +7,11 @@
 //! force-based model; only the robot-to-ground pairs collide. Arrays run over all six leg joints in chain
 //! order so that HipYawPitch can be simulated again by changing one constant.
 
-use protocol::limits::JOINT_LIMITS;
+use nao::joint_limits::JOINT_LIMITS;
 use rapier3d::prelude::*;
 
 use crate::course::Profile;
-use crate::nao::{self, LinkInertia};
+use crate::model::{self, LinkInertia};
 
 /// Collision group of every robot collider.
 const ROBOT_GROUP: Group = Group::GROUP_1;
@@ -165,9 +165,9 @@ fn leg_joint_axis(index: usize, side_sign: f32) -> Vector {
 
 fn leg_joint_anchor(index: usize, side_sign: f32) -> Vector {
     match index {
-        0 => Vector::new(0.0, nao::HIP_OFFSET_Y * side_sign, -nao::HIP_OFFSET_Z),
-        3 => Vector::new(0.0, 0.0, -nao::THIGH_LENGTH),
-        4 => Vector::new(0.0, 0.0, -nao::TIBIA_LENGTH),
+        0 => Vector::new(0.0, model::HIP_OFFSET_Y * side_sign, -model::HIP_OFFSET_Z),
+        3 => Vector::new(0.0, 0.0, -model::THIGH_LENGTH),
+        4 => Vector::new(0.0, 0.0, -model::TIBIA_LENGTH),
         _ => Vector::ZERO,
     }
 }
@@ -196,19 +196,24 @@ pub fn leg_limits(side: usize) -> [[f32; 2]; LEG_JOINT_COUNT] {
 pub const FIRST_SIMULATED_JOINT: usize = 1;
 
 fn torso_mass() -> MassProperties {
-    let right_arm = nao::LEFT_ARM.mirrored();
     let pelvis = |side_sign: f32| {
         let link = if side_sign > 0.0 {
-            nao::LEFT_LEG[0]
+            model::LEFT_LEG[0]
         } else {
-            nao::LEFT_LEG[0].mirrored()
+            model::RIGHT_LEG[0]
         };
         LinkInertia {
             centre_of_mass: link.centre_of_mass + leg_joint_anchor(0, side_sign),
             ..link
         }
     };
-    let mut parts = vec![nao::TORSO, nao::NECK, nao::HEAD, nao::LEFT_ARM, right_arm];
+    let mut parts = vec![
+        model::TORSO,
+        model::NECK,
+        model::HEAD,
+        model::LEFT_ARM,
+        model::RIGHT_ARM,
+    ];
     if FIRST_SIMULATED_JOINT > 0 {
         parts.extend([pelvis(1.0), pelvis(-1.0)]);
     }
@@ -227,7 +232,7 @@ fn add_torso(world: &mut PhysicsWorld, pose: Pose, friction: f32) -> RigidBodyHa
     );
     let shapes = [
         ColliderBuilder::cuboid(0.045, 0.055, 0.085).translation(Vector::new(-0.005, 0.0, 0.02)),
-        ColliderBuilder::ball(0.065).translation(Vector::new(0.0, 0.0, nao::NECK_OFFSET_Z + 0.05)),
+        ColliderBuilder::ball(0.065).translation(Vector::new(0.0, 0.0, model::NECK_OFFSET_Z + 0.05)),
         ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, 0.11, 0.01)),
         ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, -0.11, 0.01)),
     ];
@@ -257,11 +262,7 @@ pub fn build_robot(
         let mut joints = Vec::with_capacity(LEG_JOINT_COUNT);
         let mut foot_collider = None;
         for index in FIRST_SIMULATED_JOINT..LEG_JOINT_COUNT {
-            let inertia = if side == 0 {
-                nao::LEFT_LEG[index]
-            } else {
-                nao::LEFT_LEG[index].mirrored()
-            };
+            let inertia = model::LEGS[side][index];
             let anchor = if index == FIRST_SIMULATED_JOINT {
                 (0..=index)
                     .map(|i| leg_joint_anchor(i, side_sign))
@@ -288,8 +289,8 @@ pub fn build_robot(
                     world.insert_collider(robot_collider(shape, friction), Some(body));
                 }
                 5 => {
-                    let half = nao::FOOT_HALF_EXTENTS;
-                    let centre = nao::FOOT_BOX_CENTRE;
+                    let half = model::FOOT_HALF_EXTENTS;
+                    let centre = model::FOOT_BOX_CENTRE;
                     let shape = ColliderBuilder::cuboid(half.x, half.y, half.z).translation(Vector::new(
                         centre.x,
                         centre.y * side_sign,
@@ -366,8 +367,8 @@ pub fn sole_clearance(world: &PhysicsWorld, robot: &RobotHandles, profile: &Prof
         let Some(foot) = world.bodies.get(leg.bodies[LEG_JOINT_COUNT - 1]) else {
             continue;
         };
-        let half = nao::FOOT_HALF_EXTENTS;
-        let centre = nao::FOOT_BOX_CENTRE;
+        let half = model::FOOT_HALF_EXTENTS;
+        let centre = model::FOOT_BOX_CENTRE;
         for sx in [-1.0, 1.0] {
             for sy in [-1.0, 1.0] {
                 let corner = Vector::new(

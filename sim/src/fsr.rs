@@ -10,7 +10,7 @@ use rapier3d::prelude::*;
 
 use crate::body::RobotHandles;
 use crate::config::NoiseConfig;
-use crate::nao;
+use crate::model;
 use crate::random::Random;
 
 /// Standard gravity, for converting newtons to kilograms-force.
@@ -26,12 +26,12 @@ pub struct FsrAccumulator {
 /// How a force at (x, y) in the sole plane shares out to the four sensors (front-left, front-right,
 /// rear-left, rear-right), with the point clamped into the sensors' rectangle.
 pub fn bilinear_weights(x: f32, y: f32, side_sign: f32) -> [f32; 4] {
-    let front = nao::FSR_POSITIONS[0][0];
-    let rear = nao::FSR_POSITIONS[2][0];
+    let front = model::FSR_POSITIONS[0][0];
+    let rear = model::FSR_POSITIONS[2][0];
     let (left, right) = if side_sign > 0.0 {
-        (nao::FSR_POSITIONS[0][1], nao::FSR_POSITIONS[1][1])
+        (model::FSR_POSITIONS[0][1], model::FSR_POSITIONS[1][1])
     } else {
-        (-nao::FSR_POSITIONS[1][1], -nao::FSR_POSITIONS[0][1])
+        (-model::FSR_POSITIONS[1][1], -model::FSR_POSITIONS[0][1])
     };
     let u = ((x - rear) / (front - rear)).clamp(0.0, 1.0);
     let v = ((y - right) / (left - right)).clamp(0.0, 1.0);
@@ -45,9 +45,9 @@ impl FsrAccumulator {
         for (side, leg) in robot.legs.iter().enumerate() {
             let side_sign = if side == 0 { 1.0 } else { -1.0 };
             let centre = Vector::new(
-                nao::FOOT_BOX_CENTRE.x,
-                nao::FOOT_BOX_CENTRE.y * side_sign,
-                nao::FOOT_BOX_CENTRE.z,
+                model::FOOT_BOX_CENTRE.x,
+                model::FOOT_BOX_CENTRE.y * side_sign,
+                model::FOOT_BOX_CENTRE.z,
             );
             for pair in world.narrow_phase.contact_pairs_with(leg.foot_collider) {
                 let foot_is_first = pair.collider1 == leg.foot_collider;

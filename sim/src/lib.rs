@@ -33,7 +33,7 @@ pub mod fsr;
 pub mod heading;
 pub mod imu;
 pub mod lola_server;
-pub mod nao;
+pub mod model;
 pub mod random;
 pub mod servo;
 pub mod simulation;

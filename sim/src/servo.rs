@@ -7,7 +7,7 @@
 //! 12 ms step never hits the joints as an impulse. Backlash is modelled as a dead band between the
 //! commanded and the effective target, which makes the output lag on every reversal by the play.
 
-use protocol::limits::JOINT_LIMITS;
+use nao::joint_limits::JOINT_LIMITS;
 use protocol::{Actuation, Joints};
 
 use crate::body::{JointState, LEG_JOINT_COUNT, MotorCommand};

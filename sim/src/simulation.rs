@@ -5,7 +5,7 @@
 use std::time::Duration;
 
 use protocol::sensors::{Battery, Fsr};
-use protocol::{Actuation, Arm, BodySensors, Joints, LegJoints, RobotConfig};
+use protocol::{Actuation, BodySensors, Joints, RobotConfig};
 use rapier3d::prelude::*;
 
 use crate::body::{self, LEG_JOINT_COUNT, RobotHandles};
@@ -14,7 +14,7 @@ use crate::course::{Course, Profile, SegmentKind};
 use crate::disturbance::PushScheduler;
 use crate::fsr::FsrAccumulator;
 use crate::imu::ImuModel;
-use crate::nao;
+use crate::model;
 use crate::random::Random;
 use crate::servo::{self, ServoBank};
 use crate::truth::{GroundTruth, TorsoPose};
@@ -39,50 +39,11 @@ pub fn robot_config() -> RobotConfig {
     protocol::lola::simulator_robot_config()
 }
 
-fn left_arm_stand() -> Arm<f32> {
-    let [
-        shoulder_pitch,
-        shoulder_roll,
-        elbow_yaw,
-        elbow_roll,
-        wrist_yaw,
-        hand,
-    ] = nao::ARM_STAND;
-    Arm {
-        shoulder_pitch,
-        shoulder_roll,
-        elbow_yaw,
-        elbow_roll,
-        wrist_yaw,
-        hand,
-    }
-}
-
-fn right_arm_stand() -> Arm<f32> {
-    let left = left_arm_stand();
-    Arm {
-        shoulder_roll: -left.shoulder_roll,
-        elbow_yaw: -left.elbow_yaw,
-        elbow_roll: -left.elbow_roll,
-        ..left
-    }
-}
-
-/// The start pose at full stiffness: knees bent 0.8 rad, torso upright, soles flat, arms hanging. This
-/// is also what the servos hold until the first command arrives.
+/// The start pose at full stiffness ([`nao::poses::INITIAL`]: knees bent 0.8 rad, torso upright, soles
+/// flat, arms hanging). This is also what the servos hold until the first command arrives.
 pub fn stand_actuation() -> Actuation {
-    let half = nao::STAND_KNEE / 2.0;
-    let mut position = Joints::splat(0.0);
-    position.left_arm = left_arm_stand();
-    position.right_arm = right_arm_stand();
-    position.legs = LegJoints::splat(0.0);
-    for leg in [&mut position.legs.left, &mut position.legs.right] {
-        leg.hip_pitch = -half;
-        leg.knee_pitch = nao::STAND_KNEE;
-        leg.ankle_pitch = -half;
-    }
     Actuation {
-        position,
+        position: nao::poses::INITIAL,
         stiffness: Joints::splat(1.0),
     }
 }
@@ -243,7 +204,7 @@ impl Simulation {
             .bodies
             .get(self.robot.torso)
             .map_or(Vector::ZERO, |torso| {
-                torso.velocity_at_point(torso.position().transform_point(nao::IMU_POSITION))
+                torso.velocity_at_point(torso.position().transform_point(model::IMU_POSITION))
             })
     }
 

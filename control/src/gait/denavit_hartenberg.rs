@@ -5,8 +5,8 @@
 //! Table 1 puts its last two twists (90°, −90°) one row late, which would give the hip two pitch axes; the
 //! table here moves them up a row, the only reading that yields the NAO's roll-pitch-pitch-pitch-roll leg.
 //! The paper's table also stops at the hip column (no `HipOffsetY`), so the lateral hip offset is added as a
-//! fixed transform by [`sole_in_waist`]. Link lengths are REFERENCE.md §2 (tibia 102.9 mm, foot 45.19 mm)
-//! rather than the paper's V3.2 figures.
+//! fixed transform by [`sole_in_waist`]. Link lengths are the V5/V6 figures of [`nao::NAO_LEG`] (tibia
+//! 102.9 mm, foot 45.19 mm) rather than the paper's V3.2 figures.
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use protocol::{Leg, Side};

@@ -12,32 +12,12 @@
 //! yaw about its own normal then follows from the joints; it stays below a degree in the gait's workspace.
 
 use nalgebra::{Matrix3, Vector3};
-use protocol::limits::JOINT_LIMITS;
+use nao::joint_limits::JOINT_LIMITS;
 use protocol::{Leg, Side};
 
-/// Link lengths of one NAO leg, in metres.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LegDimensions {
-    /// Lateral distance from the waist centre line to each hip joint.
-    pub hip_offset_y: f64,
-    /// Vertical distance from the waist origin down to the hip joints.
-    pub hip_offset_z: f64,
-    /// Hip joint to knee joint.
-    pub thigh: f64,
-    /// Knee joint to ankle joint.
-    pub tibia: f64,
-    /// Ankle joint down to the sole.
-    pub foot_height: f64,
-}
-
-/// The NAO V5/V6 leg (REFERENCE.md §2).
-pub const NAO_LEG: LegDimensions = LegDimensions {
-    hip_offset_y: 0.050,
-    hip_offset_z: 0.085,
-    thigh: 0.100,
-    tibia: 0.1029,
-    foot_height: 0.04519,
-};
+// The leg's dimensions live with the rest of the body model in `nao`; re-exported so that callers of the
+// kinematics find them here too.
+pub use nao::{LegDimensions, NAO_LEG};
 
 /// Where a sole is, in the waist frame.
 #[derive(Debug, Clone, Copy, PartialEq)]

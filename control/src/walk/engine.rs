@@ -113,17 +113,7 @@ impl WalkEngine {
 
     /// The sit pose: a deep crouch with flat feet (hip + knee + ankle pitch = 0), within the joint limits.
     pub fn sit_pose() -> LegJoints<f64> {
-        let leg = protocol::Leg {
-            hip_roll: 0.0,
-            hip_pitch: -0.85,
-            knee_pitch: 2.0,
-            ankle_pitch: -1.15,
-            ankle_roll: 0.0,
-        };
-        LegJoints {
-            left: leg,
-            right: leg,
-        }
+        nao::poses::both_legs(nao::poses::WALK_SIT_LEG)
     }
 
     /// The kind of program running.

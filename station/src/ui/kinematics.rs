@@ -1,23 +1,17 @@
-//! Forward kinematics for the stick figures: the NAO's leg chain (thigh 100 mm, tibia 102.9 mm, foot
-//! height 45.19 mm, hips 50 mm either side) from the measured joints and torso angles, in metres in a
-//! frame at the pelvis (X forward, Y left, Z up). The side view projects onto X–Z, the front view onto
-//! Y–Z seen from the front, so the robot's left appears on the viewer's right.
+//! Forward kinematics for the stick figures: the NAO's leg chain ([`nao::NAO_LEG`]: thigh 100 mm, tibia
+//! 102.9 mm, foot height 45.19 mm, hips 50 mm either side) from the measured joints and torso angles, in
+//! metres in a frame at the pelvis (X forward, Y left, Z up). The side view projects onto X–Z, the front
+//! view onto Y–Z seen from the front, so the robot's left appears on the viewer's right.
 
+use nao::NAO_LEG;
+use nao::dimensions::HIP_TO_NECK_Z;
 use protocol::{Leg, TorsoAngles};
 
 use super::snapshot::PoseStatus;
 
-/// Hip to knee, m.
-pub const THIGH_LENGTH: f64 = 0.100;
-/// Knee to ankle, m.
-pub const TIBIA_LENGTH: f64 = 0.1029;
-/// Ankle to sole, m.
-pub const FOOT_HEIGHT: f64 = 0.04519;
-/// Pelvis centre to each hip, sideways, m.
-pub const HIP_OFFSET: f64 = 0.050;
-/// Pelvis to neck (HipOffsetZ 85 mm + NeckOffsetZ 126.5 mm), drawn as the torso, m.
-pub const TORSO_LENGTH: f64 = 0.2115;
-/// Sole point to toe, as drawn, m.
+/// Pelvis (hip height) up to the neck, drawn as the torso, m.
+pub const TORSO_LENGTH: f64 = HIP_TO_NECK_Z;
+/// Sole point to toe, as drawn (a drawing choice, not the model's foot), m.
 pub const TOE_LENGTH: f64 = 0.10;
 /// Sole point to heel, as drawn, m.
 pub const HEEL_LENGTH: f64 = 0.05;
@@ -113,17 +107,17 @@ fn angle(value: f32) -> f64 {
 }
 
 fn leg(torso: Rotation, side_sign: f64, joints: &Leg<f32>) -> LegFigure {
-    let hip = torso.apply(0.0, side_sign * HIP_OFFSET, 0.0);
+    let hip = torso.apply(0.0, side_sign * NAO_LEG.hip_offset_y, 0.0);
     let thigh = torso
         .then(Rotation::about_x(angle(joints.hip_roll)))
         .then(Rotation::about_y(angle(joints.hip_pitch)));
-    let knee = hip.plus(thigh.apply(0.0, 0.0, -THIGH_LENGTH));
+    let knee = hip.plus(thigh.apply(0.0, 0.0, -NAO_LEG.thigh));
     let tibia = thigh.then(Rotation::about_y(angle(joints.knee_pitch)));
-    let ankle = knee.plus(tibia.apply(0.0, 0.0, -TIBIA_LENGTH));
+    let ankle = knee.plus(tibia.apply(0.0, 0.0, -NAO_LEG.tibia));
     let foot = tibia
         .then(Rotation::about_y(angle(joints.ankle_pitch)))
         .then(Rotation::about_x(angle(joints.ankle_roll)));
-    let sole = ankle.plus(foot.apply(0.0, 0.0, -FOOT_HEIGHT));
+    let sole = ankle.plus(foot.apply(0.0, 0.0, -NAO_LEG.foot_height));
     LegFigure {
         hip,
         knee,
@@ -159,9 +153,12 @@ mod tests {
     #[test]
     fn straight_legs_hang_below_the_hips() {
         let figure = stick_figure(&PoseStatus::default());
-        let depth = -(THIGH_LENGTH + TIBIA_LENGTH + FOOT_HEIGHT);
+        let depth = -(NAO_LEG.thigh + NAO_LEG.tibia + NAO_LEG.foot_height);
         assert!(close(figure.left.sole.z, depth) && close(figure.left.sole.x, 0.0));
-        assert!(close(figure.left.hip.y, HIP_OFFSET) && close(figure.right.hip.y, -HIP_OFFSET));
+        assert!(
+            close(figure.left.hip.y, NAO_LEG.hip_offset_y)
+                && close(figure.right.hip.y, -NAO_LEG.hip_offset_y)
+        );
         assert!(close(figure.right.toe.x, TOE_LENGTH));
         assert!(close(figure.neck.z, TORSO_LENGTH));
     }
@@ -171,14 +168,14 @@ mod tests {
         let mut pose = PoseStatus::default();
         pose.legs.left.hip_pitch = -std::f32::consts::FRAC_PI_2;
         let figure = stick_figure(&pose);
-        assert!(close(figure.left.knee.x, THIGH_LENGTH), "{:?}", figure.left.knee);
+        assert!(close(figure.left.knee.x, NAO_LEG.thigh), "{:?}", figure.left.knee);
         assert!(close(figure.left.knee.z, 0.0));
 
         let mut pose = PoseStatus::default();
         pose.legs.right.knee_pitch = 0.5;
         let figure = stick_figure(&pose);
         assert!(figure.right.ankle.x < 0.0);
-        assert!(close(figure.right.ankle.x, -TIBIA_LENGTH * 0.5f64.sin()));
+        assert!(close(figure.right.ankle.x, -NAO_LEG.tibia * 0.5f64.sin()));
     }
 
     #[test]
@@ -186,8 +183,8 @@ mod tests {
         let mut pose = PoseStatus::default();
         pose.legs.left.hip_roll = 0.3;
         let figure = stick_figure(&pose);
-        assert!(figure.left.ankle.y > HIP_OFFSET);
-        assert!(close(figure.right.ankle.y, -HIP_OFFSET));
+        assert!(figure.left.ankle.y > NAO_LEG.hip_offset_y);
+        assert!(close(figure.right.ankle.y, -NAO_LEG.hip_offset_y));
     }
 
     #[test]
