@@ -19,7 +19,7 @@ PURE_CRATES = ["control", "robot"]
 FORBIDDEN = {"tokio", "quinn", "ratatui", "crossterm", "gilrs", "mcap", "rapier3d"}
 # Crates that must never depend on another workspace crate, whatever the path: the operator's station
 # runs the robot core in-process and never links the robot-side binary crate.
-FORBIDDEN_EDGES: dict[str, set[str]] = {}
+FORBIDDEN_EDGES = {"station": {"agent"}}
 HERE = pathlib.Path(__file__).resolve().parent
 
 
@@ -58,9 +58,28 @@ def violations(meta: dict, guarded: str, forbidden: set[str], required: bool = T
     return sorted(set(found))
 
 
+def nao_build_has_physics(manifest: pathlib.Path) -> bool:
+    """The NAO build of the agent (`--no-default-features`) must not link the physics engine."""
+    out = subprocess.run(
+        ["cargo", "tree", "--manifest-path", str(manifest), "-p", "agent", "--no-default-features",
+         "-e", "normal", "--prefix", "none"],
+        capture_output=True, text=True,
+    )
+    if out.returncode != 0:
+        raise SystemExit(f"dependency guard: cargo tree failed for the NAO build of agent:\n{out.stderr}")
+    linked = any(line.split(" ")[0] == "rapier3d" for line in out.stdout.splitlines())
+    if linked:
+        print("dependency guard: the NAO build of 'agent' (--no-default-features) links 'rapier3d'")
+    else:
+        print("dependency guard: the NAO build of 'agent' (--no-default-features) links no rapier3d")
+    return linked
+
+
 def check(manifest: pathlib.Path) -> int:
     meta = metadata(manifest)
     failed = False
+    if any(package["name"] == "agent" for package in meta["packages"]):
+        failed = nao_build_has_physics(manifest)
     for crate in PURE_CRATES:
         bad = violations(meta, crate, FORBIDDEN)
         for path in bad:

@@ -37,8 +37,10 @@ pub struct ClientSettings {
     pub trust: TrustStore,
     /// The station's `Hello`.
     pub hello: Hello,
-    /// Heartbeat period (10 Hz).
+    /// Heartbeat period (10 Hz) when the link sends its own heartbeats.
     pub heartbeat_interval: Duration,
+    /// Who sends the heartbeats that keep the agent's watchdog fed.
+    pub heartbeats: HeartbeatSource,
     /// How long a command waits for its reply.
     pub command_timeout: Duration,
     /// Reconnection delays.
@@ -57,11 +59,25 @@ impl ClientSettings {
             trust,
             hello,
             heartbeat_interval: Duration::from_millis(100),
+            heartbeats: HeartbeatSource::Link,
             command_timeout: Duration::from_secs(1),
             backoff: Backoff::default(),
             observe_only: false,
         }
     }
+}
+
+/// Who sends the heartbeats. A heartbeat tells the agent's watchdog that the station is alive, so it must
+/// come from whatever the watchdog is meant to watch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeartbeatSource {
+    /// The link's own task, every [`ClientSettings::heartbeat_interval`]: proves only that the network
+    /// task runs (monitors, tests of the link itself).
+    Link,
+    /// The caller, through [`StationLink::send_datagram`]: the station's control loop sends the core's
+    /// heartbeats, so a stalled control loop starves the agent's watchdog even while the network task
+    /// runs. The link stamps each with its own clock, so round trips are still measured.
+    Caller,
 }
 
 /// Whether this station may control the agent.
@@ -307,15 +323,29 @@ impl StationLink {
         }
     }
 
-    /// Send a datagram (a correction). Heartbeats are the link's own business and are sent at 10 Hz
-    /// regardless; a heartbeat passed here is sent as well, harmlessly.
+    /// Send a datagram: a correction, or with [`HeartbeatSource::Caller`] a heartbeat. A heartbeat's
+    /// `station_time_ns` is replaced by the link's own clock, against which its echo's round trip is
+    /// measured; with [`HeartbeatSource::Link`] the link sends its own and a heartbeat passed here is sent
+    /// as well, harmlessly.
     pub fn send_datagram(&self, datagram: &StationDatagram) -> Result<(), LinkError> {
         if matches!(datagram, StationDatagram::Correction { .. }) {
             self.ensure_control()?;
         }
         let live = self.shared.live.lock().map_err(|_| LinkError::NotConnected)?;
         let live = live.as_ref().ok_or(LinkError::NotConnected)?;
-        send_datagram(&live.connection, datagram, &mut Vec::new())
+        let StationDatagram::Heartbeat { sequence, .. } = *datagram else {
+            return send_datagram(&live.connection, datagram, &mut Vec::new());
+        };
+        let stamped = StationDatagram::Heartbeat {
+            sequence,
+            station_time_ns: u64::try_from(self.shared.now().as_nanos()).unwrap_or(u64::MAX),
+        };
+        send_datagram(&live.connection, &stamped, &mut Vec::new())?;
+        self.shared.heartbeats_sent.fetch_add(1, Ordering::Relaxed);
+        if let Ok(mut health) = self.shared.health.lock() {
+            health.heartbeat_sent();
+        }
+        Ok(())
     }
 
     fn ensure_control(&self) -> Result<(), LinkError> {
@@ -400,6 +430,7 @@ async fn session(
         connection.clone(),
         Arc::clone(shared),
         settings.heartbeat_interval,
+        settings.heartbeats,
     ));
     let datagrams = tokio::spawn(datagrams(connection.clone(), Arc::clone(shared)));
     let replies = tokio::spawn(replies(reader, Arc::clone(shared)));
@@ -459,7 +490,15 @@ fn compare(ours: &Hello, theirs: &Hello) -> Option<String> {
     None
 }
 
-async fn heartbeats(connection: quinn::Connection, shared: Arc<Shared>, interval: Duration) {
+async fn heartbeats(
+    connection: quinn::Connection,
+    shared: Arc<Shared>,
+    interval: Duration,
+    source: HeartbeatSource,
+) {
+    if source == HeartbeatSource::Caller {
+        return;
+    }
     let mut ticker = tokio::time::interval(interval);
     ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
     let mut buffer = Vec::new();

@@ -28,7 +28,7 @@ pub mod verifier;
 
 pub use backoff::Backoff;
 pub use blocking::BlockingStationLink;
-pub use client::{ClientSettings, ControlState, LinkStatistics, StationLink};
+pub use client::{ClientSettings, ControlState, HeartbeatSource, LinkStatistics, StationLink};
 pub use counters::{DropCounters, DropCounts};
 pub use error::LinkError;
 pub use fingerprint::Fingerprint;

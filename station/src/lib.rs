@@ -12,6 +12,7 @@ pub mod pad;
 pub mod plot;
 pub mod replay;
 pub mod runtime;
+pub mod session;
 pub mod setup;
 pub mod topics;
 pub mod ui;

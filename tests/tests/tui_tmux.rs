@@ -34,11 +34,15 @@ fn operator_arms_walks_stops_and_quits_in_a_real_terminal() {
     );
     let tmux = Tmux::start("nao-tui-test", 120, 40, &command).expect("tmux session");
 
-    let (linked, _, screen) = tmux.wait_for(Duration::from_secs(30), |screen| screen.contains("LINK OK"));
-    assert!(linked, "the link did not come up within 30 s:\n{screen}");
+    // The loopback simulator runs in the station's own process: no link, and the header says so.
+    let (linked, _, screen) = tmux.wait_for(Duration::from_secs(30), |screen| screen.contains("LOCAL SIM"));
+    assert!(
+        linked,
+        "the loopback simulator did not start within 30 s:\n{screen}"
+    );
     assert!(screen.contains("SIMULATOR"), "{screen}");
     assert!(screen.contains("DISARMED"), "{screen}");
-    // The agent says which robot it drives right after the handshake.
+    // The robot core says which robot it drives from the first frame.
     let (identified, _, screen) = tmux.wait_for(Duration::from_secs(5), |screen| {
         screen.contains("SIM") && !screen.contains("(no body ID)")
     });

@@ -1,19 +1,15 @@
 //! The station's side of the QUIC link: latest sensor frame and link statistics, never blocking.
 //!
 //! The link itself lives in the `link` crate ([`LinkClient`] is its synchronous handle, with its own small
-//! runtime). This module adds what the station needs around it: the station's `Hello`, connecting to a
-//! paired robot with the stored keys, and the in-process loopback, which starts an agent on a body in this
-//! process and connects to it over QUIC on 127.0.0.1 with automatic pairing (the default without
-//! `--robot`).
+//! runtime). This module adds what the station needs around it: the station's `Hello`, and connecting to
+//! a paired robot with the stored keys. The link is told that the heartbeats come from the caller: the
+//! session's control loop sends the core's, so the agent's watchdog hears the control loop itself.
 
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 
-use agent::body::Body;
-use agent::server::{AgentError, AgentSettings, RunningAgent};
-use link::{ClientSettings, Identity, LinkError, Role, TrustStore};
+use link::{ClientSettings, HeartbeatSource, Identity, LinkError, Role, TrustStore};
 use protocol::{Hello, PROTOCOL_VERSION, schema_hash};
-use robot::executor::ExecutorConfig;
 
 pub use link::{BlockingStationLink as LinkClient, ControlState, LinkState, LinkStatistics};
 
@@ -23,9 +19,6 @@ pub enum LinkClientError {
     /// Keys, trust list or transport.
     #[error(transparent)]
     Link(#[from] LinkError),
-    /// The in-process agent did not start.
-    #[error("in-process agent: {0}")]
-    Agent(#[from] AgentError),
     /// No configuration directory could be found.
     #[error("no home directory, so no configuration directory: pass --config-dir")]
     NoConfigDirectory,
@@ -51,87 +44,13 @@ pub fn default_config_dir() -> Result<PathBuf, LinkClientError> {
 pub fn connect(address: SocketAddr, config_dir: &Path) -> Result<LinkClient, LinkClientError> {
     let identity = Identity::load_or_generate(config_dir, Role::Station)?;
     let trust = TrustStore::load(config_dir, Role::Agent)?;
-    Ok(LinkClient::start(ClientSettings::new(
-        address,
-        identity,
-        trust,
-        station_hello(),
-    ))?)
+    Ok(LinkClient::start(station_settings(address, identity, trust))?)
 }
 
-/// An in-process agent and the station's link to it. Dropping it stops both.
-pub struct Loopback {
-    /// The station's link (declared first so it closes before the agent stops).
-    pub link: LinkClient,
-    /// The agent.
-    pub agent: RunningAgent,
-}
-
-impl std::fmt::Debug for Loopback {
-    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        formatter
-            .debug_struct("Loopback")
-            .field("agent", &self.agent)
-            .finish()
-    }
-}
-
-/// Start an agent on `body` in this process and connect to it over QUIC on 127.0.0.1. Both sides get
-/// fresh keys that are never stored, and pin each other.
-pub fn start_loopback(body: Box<dyn Body>, executor: ExecutorConfig) -> Result<Loopback, LinkClientError> {
-    let agent_identity = Identity::generate(Role::Agent)?;
-    let station_identity = Identity::generate(Role::Station)?;
-    let settings = AgentSettings {
-        listen: SocketAddr::from(([127, 0, 0, 1], 0)),
-        identity: agent_identity.clone(),
-        trust: TrustStore::with([station_identity.fingerprint()]),
-        executor,
-    };
-    let agent = RunningAgent::start(body, settings)?;
-    let trust = TrustStore::with([agent_identity.fingerprint()]);
-    let link = LinkClient::start(ClientSettings::new(
-        agent.local_addr(),
-        station_identity,
-        trust,
-        station_hello(),
-    ))?;
-    Ok(Loopback { link, agent })
-}
-
-#[cfg(test)]
-mod tests {
-    use std::time::{Duration, Instant};
-
-    use agent::body::stand_in::StandInBody;
-    use protocol::{ArmState, Command, Reply};
-
-    use super::*;
-
-    #[test]
-    fn the_loopback_pairs_itself_and_streams_frames() {
-        let loopback =
-            start_loopback(Box::new(StandInBody::new()), ExecutorConfig::default()).expect("loopback");
-        assert_eq!(
-            loopback.link.wait_for_handshake(Duration::from_secs(5)),
-            ControlState::Allowed
-        );
-        assert!(matches!(
-            loopback.link.command(Command::Arm).expect("reply"),
-            Reply::Ack { .. }
-        ));
-        let deadline = Instant::now() + Duration::from_secs(2);
-        while Instant::now() < deadline
-            && !loopback
-                .link
-                .latest_frame()
-                .is_some_and(|frame| frame.agent.arm == ArmState::Armed)
-        {
-            std::thread::sleep(Duration::from_millis(10));
-        }
-        assert_eq!(
-            loopback.link.latest_frame().map(|frame| frame.agent.arm),
-            Some(ArmState::Armed)
-        );
-        assert_eq!(loopback.link.statistics().health.state, LinkState::Up);
-    }
+/// The link settings of an operator's station: its `Hello`, and heartbeats from the control loop (the
+/// session driver sends the core's), never from the link's own task.
+pub fn station_settings(address: SocketAddr, identity: Identity, trust: TrustStore) -> ClientSettings {
+    let mut settings = ClientSettings::new(address, identity, trust, station_hello());
+    settings.heartbeats = HeartbeatSource::Caller;
+    settings
 }

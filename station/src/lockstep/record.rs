@@ -117,8 +117,10 @@ impl LockstepRecorder {
         outcomes[3] = self
             .recorder
             .record_waiting(&topics.outputs, &output_record, plain);
-        for reply in report.replies {
-            self.count(self.recorder.record_waiting(&topics.replies, reply, plain));
+        for (_, reply) in report.outcomes {
+            if let Ok(reply) = reply {
+                self.count(self.recorder.record_waiting(&topics.replies, reply, plain));
+            }
         }
         for event in report.agent_events {
             self.count(self.recorder.record_waiting(&topics.agent_events, event, plain));

@@ -1,26 +1,30 @@
-//! Connecting a live session: to a real agent at `--robot`, or to an in-process agent on the simulator
-//! body over QUIC on 127.0.0.1 — the same path, so everything the operator does works without a robot.
+//! Connecting a live session: to a real agent at `--robot`, or to the loopback simulator, which runs the
+//! simulator and the robot core in this process (the same executor the agent runs on a NAO). To try the
+//! network path without a robot, run `agent --body sim` and connect to it with `--robot 127.0.0.1`.
 //! The link itself is `crate::link_client`; this only resolves the operator's arguments.
 
 use std::net::{SocketAddr, ToSocketAddrs};
+use std::sync::Arc;
 
-use agent::server::RunningAgent;
 use link::BlockingStationLink;
+use robot::executor::ExecutorConfig;
 
+use super::live::LiveRobot;
 use crate::link_client;
+use crate::session::{Hold, LocalRobot, RemoteRobot};
 use crate::ui::snapshot::RobotKind;
 
 /// Errors while connecting, naming what failed.
 pub type ConnectError = Box<dyn std::error::Error + Send + Sync>;
 
-/// A live link, and the in-process agent behind it when there is no robot.
+/// The robot of a live session, and the link to it when it is not in this process.
 pub struct LiveConnection {
-    /// The link.
-    pub link: BlockingStationLink,
+    /// The robot, for the session driver.
+    pub robot: LiveRobot,
+    /// The link, when the robot is across it.
+    pub link: Option<Arc<BlockingStationLink>>,
     /// Simulator or real robot.
     pub kind: RobotKind,
-    /// The in-process agent of a loopback session; dropping it stops the agent.
-    pub loopback_agent: Option<RunningAgent>,
 }
 
 /// Parse `HOST[:PORT]` and resolve it.
@@ -43,20 +47,24 @@ pub fn resolve(robot: &str) -> Result<SocketAddr, ConnectError> {
 /// Connect to the agent at `robot` with this station's stored key and pinned agents (`station pair`).
 pub fn connect_robot(robot: &str) -> Result<LiveConnection, ConnectError> {
     let address = resolve(robot)?;
-    let link = link_client::connect(address, &link_client::default_config_dir()?)?;
+    let link = Arc::new(link_client::connect(
+        address,
+        &link_client::default_config_dir()?,
+    )?);
     Ok(LiveConnection {
-        link,
+        robot: Box::new(RemoteRobot::new(Arc::clone(&link))?),
+        link: Some(link),
         kind: RobotKind::Real,
-        loopback_agent: None,
     })
 }
 
-/// Start an agent on `body` in this process and connect to it; the loopback pairs itself.
-pub fn connect_loopback(body: Box<dyn agent::body::Body>) -> Result<LiveConnection, ConnectError> {
-    let loopback = link_client::start_loopback(body, Default::default())?;
+/// The loopback simulator: `sim` and the robot core in this process. The simulated robot is held upright
+/// until the operator arms, as a NAO just put down is.
+pub fn loopback(sim: sim::SimConfig) -> Result<LiveConnection, ConnectError> {
+    let robot = LocalRobot::new(sim, ExecutorConfig::default(), Hold::UntilStiff)?;
     Ok(LiveConnection {
-        link: loopback.link,
+        robot: Box::new(robot),
+        link: None,
         kind: RobotKind::Simulator,
-        loopback_agent: Some(loopback.agent),
     })
 }

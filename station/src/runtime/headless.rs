@@ -1,17 +1,16 @@
-//! `station run --realtime`: the live path without a terminal. An in-process agent on the simulator body,
-//! reached over QUIC on 127.0.0.1, the same control loop as the operator UI ([`super::live::LiveLoop`]),
+//! `station run --realtime`: the live path without a terminal. The loopback simulator (the simulator and
+//! the robot core in this process), the same control loop as the operator UI ([`super::live::LiveLoop`]),
 //! and a scripted operator who arms and walks at the start and disarms at the end. It runs on the wall
-//! clock, so it measures what lockstep cannot: the link, the threads and the recorder under real timing.
+//! clock, so it measures what lockstep cannot: the threads, the pad path and the recorder under real
+//! timing.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use agent::body::sim::SimBody;
 use control::station::Station;
 use serde::Serialize;
 
-use super::connect::{ConnectError, connect_loopback};
+use super::connect::{ConnectError, loopback};
 use super::live::LiveLoop;
 use super::record::LiveRecorder;
 use crate::setup::{WalkChoice, station_config_at};
@@ -55,27 +54,25 @@ pub struct RealtimeReport {
     pub terrain_estimate: Option<String>,
     /// The recording, if any.
     pub log: Option<PathBuf>,
-    /// Agent body cycles completed and missed.
+    /// Body cycles the robot core ran.
     pub agent_cycles: u64,
-    /// See `agent_cycles`.
+    /// Cycles that started more than a cycle late (the control loop, and with it the simulated body,
+    /// fell behind the wall clock).
     pub missed_cycles: u64,
-    /// Heartbeat round trip p99, ms, at the end.
+    /// Heartbeat round trip p99, ms, at the end: `None` on the loopback simulator, which has no link.
     pub round_trip_p99_ms: Option<f64>,
-    /// Always `true`: this run used the real-time loopback link, not lockstep.
+    /// Always `true`: this run was paced by the wall clock, not lockstep.
     pub realtime: bool,
 }
 
 /// Run the live loop headless for `run.duration` and report.
 pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
-    let body = SimBody::new(sim::SimConfig {
+    let connection = loopback(sim::SimConfig {
         course: run.course.clone(),
         seed: run.seed,
         disturbances: run.disturbances,
         ..sim::SimConfig::default()
     })?;
-    let simulator = body.handle();
-    let connection = connect_loopback(Box::new(body))?;
-    let link = Arc::new(connection.link);
     let mut initial = UiSnapshot::default();
     initial.robot.kind = RobotKind::Simulator;
     let snapshot = SharedSnapshot::new(initial);
@@ -91,28 +88,14 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
         None
     };
     let log = recorder.as_ref().map(|recorder| recorder.path().to_owned());
-    let running = LiveLoop::spawn(
-        Arc::clone(&link),
-        station,
-        snapshot.clone(),
-        recorder,
-        session,
-        Some(simulator.clone()),
-    )?;
-    let outcome = operate(&link, &running.actions, run.duration);
-    let loop_result = running.stop();
-    let agent_statistics = connection
-        .loopback_agent
-        .as_ref()
-        .map(agent::server::RunningAgent::statistics);
-    drop(connection.loopback_agent);
-    loop_result?;
+    let running = LiveLoop::spawn(connection.robot, station, snapshot.clone(), recorder, session)?;
+    let outcome = operate(connection.link.as_deref(), &running.actions, run.duration);
+    let loop_outcome = running.stop()?;
     let walked = outcome?;
 
     let mut last = UiSnapshot::default();
     snapshot.copy_latest(&mut last);
-    let truth = simulator.ground_truth();
-    let round_trip = link.statistics().health.round_trip;
+    let truth = loop_outcome.truth;
     Ok(RealtimeReport {
         duration_s: walked.as_secs_f64(),
         distance_m: truth.map_or(0.0, |truth| truth.distance),
@@ -123,22 +106,22 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
             .estimate
             .map(|estimate| estimate.class.label().to_owned()),
         log: log.filter(|path| Path::new(path).exists()),
-        agent_cycles: agent_statistics.map_or(0, |statistics| statistics.cycles),
-        missed_cycles: agent_statistics.map_or(0, |statistics| statistics.missed_cycles),
-        round_trip_p99_ms: round_trip.map(|trip| trip.p99.as_secs_f64() * 1e3),
+        agent_cycles: loop_outcome.body_cycles.map_or(0, |cycles| cycles.completed),
+        missed_cycles: loop_outcome.late_cycles + loop_outcome.body_cycles.map_or(0, |cycles| cycles.missed),
+        round_trip_p99_ms: loop_outcome.round_trip_p99.map(|p99| p99.as_secs_f64() * 1e3),
         realtime: true,
     })
 }
 
-/// The scripted operator: wait for the link, arm, walk for `duration`, stand and disarm. Returns how long
+/// The scripted operator: wait for the link (if there is one), arm, walk for `duration`, stand and disarm. Returns how long
 /// the walk lasted.
 fn operate(
-    link: &link::BlockingStationLink,
+    link: Option<&link::BlockingStationLink>,
     actions: &std::sync::mpsc::Sender<OperatorAction>,
     duration: Duration,
 ) -> Result<Duration, ConnectError> {
     let waiting = Instant::now();
-    while link.control() != link::ControlState::Allowed {
+    while link.is_some_and(|link| link.control() != link::ControlState::Allowed) {
         if waiting.elapsed() > LINK_TIMEOUT {
             return Err(format!("the loopback link did not come up within {LINK_TIMEOUT:?}").into());
         }

@@ -1,27 +1,29 @@
-//! The live control loop: every 12 ms it takes the newest sensor frame from the link and the operator's
-//! actions from the UI, steps the pure core, sends its commands and datagrams, records, and publishes a
-//! snapshot for the UI. It never waits on the network: commands go to a sender thread, frames are read from
-//! the link's latest-value slot.
+//! The live control loop: every 12 ms one cycle of the session driver ([`crate::session::Session`]) on
+//! the wall clock, with the pad and the operator's actions as inputs and the UI snapshot, the event log and
+//! the recorder as sinks. The robot is either in this process (the simulator and the robot core) or across
+//! the link; the loop never waits on the network: commands go to a sender thread, frames are read from the
+//! link's latest-value slot.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use control::station::{OperatorEvent, Station, StepOutput, Tick};
-use link::BlockingStationLink;
-use link::ControlState;
-use protocol::{AgentEvent, Command, Reply, SensorFrame, StationDatagram};
+use protocol::{Command, Reply, SensorFrame};
 
 use super::live_pad::LivePad;
 use super::snapshot_update::{apply_link, apply_step, describe_agent_event, entry_detail, push_event};
-use agent::body::sim::{SimHandle, SimRequest};
+use crate::session::{News, RobotPort, Session, WallClock};
 use sim::Course;
 
 use crate::ui::OperatorAction;
 use crate::ui::events::Severity;
 use crate::ui::telemetry::TerrainClass;
 use crate::ui::terminal::SharedSnapshot;
+
+/// The robot a live session drives: in this process or across the link.
+pub type LiveRobot = Box<dyn RobotPort + Send>;
 
 /// The slope the `t` key puts under the simulated robot, degrees.
 pub const LIVE_SLOPE_DEGREES: f64 = 4.0;
@@ -30,32 +32,10 @@ pub const LIVE_SLOPE_DEGREES: f64 = 4.0;
 pub const LIVE_PUSH_NEWTON_SECONDS: [f64; 3] = [0.0, 1.0, 0.0];
 
 /// The control loop's period: one LoLA cycle.
-pub const LOOP_PERIOD: Duration = Duration::from_millis(12);
+pub const LOOP_PERIOD: Duration = crate::session::CYCLE;
 
 /// How often the link's health goes to the recording (`/link/statistics`).
 pub const LINK_RECORD_PERIOD: Duration = Duration::from_secs(1);
-
-/// A command and what became of it, for the event log and the recorder.
-pub type CommandOutcome = (Command, Result<Reply, String>);
-
-/// Send commands in order on their own thread, so a slow reply never stalls the control loop.
-pub fn spawn_command_sender(
-    link: Arc<BlockingStationLink>,
-    outcomes: Sender<CommandOutcome>,
-) -> std::io::Result<(Sender<Command>, std::thread::JoinHandle<()>)> {
-    let (commands, queue) = std::sync::mpsc::channel::<Command>();
-    let handle = std::thread::Builder::new()
-        .name("station-commands".into())
-        .spawn(move || {
-            for command in queue {
-                let outcome = link.command(command.clone()).map_err(|error| error.to_string());
-                if outcomes.send((command, outcome)).is_err() {
-                    break;
-                }
-            }
-        })?;
-    Ok((commands, handle))
-}
 
 /// The operator's action as an input of the core, when it is one.
 pub fn operator_event(action: &OperatorAction) -> Option<OperatorEvent> {
@@ -76,23 +56,29 @@ pub fn operator_event(action: &OperatorAction) -> Option<OperatorEvent> {
 
 /// Everything the control loop runs on.
 pub struct LiveLoop {
-    /// The link.
-    pub link: Arc<BlockingStationLink>,
-    /// The core.
-    pub station: Station,
-    /// The UI's snapshot.
-    pub snapshot: SharedSnapshot,
+    /// The session: the robot, the wall clock and the core.
+    pub session: Session<LiveRobot, WallClock>,
+    /// The loop's outputs: snapshot, event log, recorder.
+    pub sinks: LiveSinks,
     /// Operator actions from the UI.
     pub actions: Receiver<OperatorAction>,
     /// Set when the UI has quit.
     pub stop: Arc<AtomicBool>,
+}
+
+/// Where a live loop's results go.
+pub struct LiveSinks {
+    /// The UI's snapshot.
+    pub snapshot: SharedSnapshot,
     /// Live session recorder, if recording.
     pub recorder: Option<super::record::LiveRecorder>,
     /// The session metadata of every recording this loop starts: the robot's name (which also names
     /// the files) and, on the loopback simulator, its disturbances.
-    pub session: logs::SessionInfo,
-    /// The loopback simulator, for pushes, terrain changes and the ground truth display.
-    pub simulator: Option<SimHandle>,
+    pub log_session: logs::SessionInfo,
+    recorded_events: u64,
+    next_pad_record: Duration,
+    next_link_record: Duration,
+    recorded_link_state: Option<link::LinkState>,
 }
 
 /// A control loop on its own thread, and the handles that drive and stop it.
@@ -100,12 +86,25 @@ pub struct RunningLoop {
     /// Operator actions for the loop.
     pub actions: Sender<OperatorAction>,
     stop: Arc<AtomicBool>,
-    thread: std::thread::JoinHandle<std::io::Result<()>>,
+    thread: std::thread::JoinHandle<std::io::Result<LiveOutcome>>,
+}
+
+/// What a finished loop leaves behind.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LiveOutcome {
+    /// The body's cycles, when the robot was in this process.
+    pub body_cycles: Option<crate::session::BodyCycles>,
+    /// Control-loop cycles that started more than a cycle late.
+    pub late_cycles: u64,
+    /// The simulator's truth at the end, when the robot was simulated in this process.
+    pub truth: Option<sim::GroundTruth>,
+    /// The link's statistics at the end, when there was a link.
+    pub round_trip_p99: Option<Duration>,
 }
 
 impl RunningLoop {
     /// Stop the loop (it finishes its recording) and wait for it.
-    pub fn stop(self) -> Result<(), String> {
+    pub fn stop(self) -> Result<LiveOutcome, String> {
         self.stop.store(true, Ordering::Relaxed);
         match self.thread.join() {
             Ok(result) => result.map_err(|error| format!("the control loop failed: {error}")),
@@ -117,28 +116,35 @@ impl RunningLoop {
 impl LiveLoop {
     /// Start the loop on its own thread (`station-control`).
     pub fn spawn(
-        link: Arc<BlockingStationLink>,
+        robot: LiveRobot,
         station: Station,
         snapshot: SharedSnapshot,
         recorder: Option<super::record::LiveRecorder>,
-        session: logs::SessionInfo,
-        simulator: Option<SimHandle>,
+        log_session: logs::SessionInfo,
     ) -> std::io::Result<RunningLoop> {
         let (actions, received) = std::sync::mpsc::channel();
         let stop = Arc::new(AtomicBool::new(false));
-        let control_loop = LiveLoop {
-            link,
-            station,
-            snapshot,
-            actions: received,
-            stop: Arc::clone(&stop),
-            recorder,
-            session,
-            simulator,
-        };
+        let stopping = Arc::clone(&stop);
         let thread = std::thread::Builder::new()
             .name("station-control".into())
-            .spawn(move || control_loop.run())?;
+            .spawn(move || {
+                // The clock starts on the loop's own thread, so session time zero is its first cycle.
+                let control_loop = LiveLoop {
+                    session: Session::new(robot, WallClock::start(), station),
+                    sinks: LiveSinks {
+                        snapshot,
+                        recorder,
+                        log_session,
+                        recorded_events: 0,
+                        next_pad_record: Duration::ZERO,
+                        next_link_record: Duration::ZERO,
+                        recorded_link_state: None,
+                    },
+                    actions: received,
+                    stop: stopping,
+                };
+                control_loop.run()
+            })?;
         Ok(RunningLoop {
             actions,
             stop,
@@ -147,48 +153,35 @@ impl LiveLoop {
     }
 
     /// Run until `stop` is set.
-    pub fn run(mut self) -> std::io::Result<()> {
-        let (outcome_sender, outcomes) = std::sync::mpsc::channel();
-        let (commands, sender_thread) = spawn_command_sender(Arc::clone(&self.link), outcome_sender)?;
-        let started = Instant::now();
-        let (mut pad, notices) = LivePad::start(started);
+    pub fn run(self) -> std::io::Result<LiveOutcome> {
+        let LiveLoop {
+            mut session,
+            mut sinks,
+            actions,
+            stop,
+        } = self;
+        let (mut pad, notices) = LivePad::start(session.clock().started());
         let description = pad.describe();
-        self.snapshot.update(|snapshot| {
+        sinks.snapshot.update(|snapshot| {
             push_event(snapshot, Duration::ZERO, Severity::Info, description);
             for notice in notices {
                 push_event(snapshot, Duration::ZERO, Severity::Warning, notice);
             }
         });
-        let mut next_pad_record = Duration::ZERO;
-        let mut output = StepOutput::default();
-        let mut last_sequence = None;
         let mut events = Vec::new();
-        let mut next = Instant::now();
-        let mut next_link_record = Duration::ZERO;
-        let mut recorded_link_state = None;
-        let mut agent_events = self.link.inner().map(link::StationLink::subscribe_events);
-        let mut recorded_events = 0;
-        while !self.stop.load(Ordering::Relaxed) {
-            let now = started.elapsed();
-            let frame = self
-                .link
-                .latest_frame()
-                .filter(|frame| Some(frame.sequence) != last_sequence);
-            if let Some(frame) = &frame {
-                last_sequence = Some(frame.sequence);
-            }
+        while !stop.load(Ordering::Relaxed) {
+            let now = session.begin();
             events.clear();
             let pad_step = pad.step(now);
             if pad_step.emergency_stop {
                 // Before any operator key of this step, as Space is.
                 events.push(OperatorEvent::EmergencyStop);
-                self.snapshot.update(|snapshot| {
+                sinks.snapshot.update(|snapshot| {
                     let text = "pad emergency stop: latched until disarm";
                     push_event(snapshot, now, Severity::Critical, text);
                 });
             }
-            let actions: Vec<OperatorAction> = self.actions.try_iter().collect();
-            for action in actions {
+            for action in actions.try_iter() {
                 match operator_event(&action) {
                     Some(event) => {
                         if event == OperatorEvent::Disarm {
@@ -196,121 +189,127 @@ impl LiveLoop {
                         }
                         events.push(event);
                     }
-                    None => self.runtime_action(&action, now, &mut pad),
+                    None => sinks.runtime_action(&action, now, &mut pad, &mut session),
                 }
             }
+            let statistics = session.robot().link_statistics();
+            let identity = session.robot().identity();
+            let gaits = session.station().config().gaits.clone();
+            let cycle = session.step(&events, pad_step.demonstration);
             let tick = Tick {
-                time: now,
-                sensors: frame.as_ref(),
+                time: cycle.time,
+                sensors: cycle.frame,
                 demonstration: pad_step.demonstration,
                 events: &events,
             };
-            self.station.step(&tick, &mut output);
-            self.send(&output, &commands, now);
-            for (command, outcome) in outcomes.try_iter() {
-                self.report_outcome(&command, &outcome, now);
-            }
-            if let Some(receiver) = agent_events.as_mut() {
-                self.take_agent_events(receiver, now);
-            }
-            let statistics = self.link.statistics();
             // Read once: the simulator's truth is shown and recorded from the same value.
-            let truth = self.simulator.as_ref().and_then(SimHandle::ground_truth);
-            self.publish(frame.as_ref(), &output, now, &pad, &statistics, truth.as_ref());
-            recorded_events = self.record_new_events(recorded_events);
-            if let Some(recorder) = self.recorder.as_mut() {
-                recorder.record_step(frame.as_ref(), &tick, &output);
-                if let (Some(frame), Some(truth)) = (&frame, &truth) {
-                    recorder.record_truth(truth, frame.sequence);
-                }
-                // Every step while a pad is connected; once a second otherwise, so the log shows none.
-                if pad_step.sample.connected || now >= next_pad_record {
-                    recorder.record_pad(now, &pad_step);
-                    next_pad_record = now + LINK_RECORD_PERIOD;
-                }
-                // Once a second, and at once whenever the link goes up, is lost or comes back.
-                if now >= next_link_record || Some(statistics.health.state) != recorded_link_state {
-                    recorder.record_link(&statistics);
-                    next_link_record = now + LINK_RECORD_PERIOD;
-                    recorded_link_state = Some(statistics.health.state);
-                }
-            }
-            next += LOOP_PERIOD;
-            let pause = next.saturating_duration_since(Instant::now());
-            if pause.is_zero() {
-                next = Instant::now();
-            }
-            std::thread::sleep(pause);
+            let truth = cycle.truth;
+            sinks.take_news(cycle.news, now);
+            sinks.publish(
+                cycle.frame,
+                cycle.output,
+                now,
+                &pad,
+                statistics.as_ref(),
+                truth.as_ref(),
+                identity,
+                &gaits,
+            );
+            sinks.record(
+                &tick,
+                cycle.output,
+                &pad_step,
+                statistics.as_ref(),
+                truth.as_ref(),
+                now,
+            );
         }
-        drop(commands);
-        let _ = sender_thread.join();
-        if let Some(recorder) = self.recorder.take() {
+        if let Some(recorder) = sinks.recorder.take() {
             recorder.finish();
         }
-        Ok(())
+        Ok(LiveOutcome {
+            body_cycles: session.robot().body_cycles(),
+            late_cycles: session.clock().late_cycles(),
+            truth: session.robot().truth(),
+            round_trip_p99: session
+                .robot()
+                .link_statistics()
+                .and_then(|statistics| statistics.health.round_trip)
+                .map(|trip| trip.p99),
+        })
     }
+}
 
-    /// Show and record what the agent reported since the last step. Never blocks.
-    fn take_agent_events(
-        &mut self,
-        receiver: &mut tokio::sync::broadcast::Receiver<AgentEvent>,
-        now: Duration,
-    ) {
-        use tokio::sync::broadcast::error::TryRecvError;
-        loop {
-            let (severity, text) = match receiver.try_recv() {
-                Ok(event) => {
-                    if let Some(recorder) = self.recorder.as_mut() {
-                        recorder.record_agent_event(&event);
-                    }
-                    describe_agent_event(&event)
-                }
-                Err(TryRecvError::Lagged(missed)) => (
-                    Severity::Warning,
-                    format!("{missed} agent events were missed (the station fell behind)"),
-                ),
-                Err(TryRecvError::Empty | TryRecvError::Closed) => return,
-            };
+impl LiveSinks {
+    /// Show and record what the robot reported since the last cycle.
+    fn take_news(&mut self, news: &News, now: Duration) {
+        for (command, outcome) in &news.outcomes {
+            self.report_outcome(command, outcome, now);
+        }
+        for event in &news.agent_events {
+            if let Some(recorder) = self.recorder.as_mut() {
+                recorder.record_agent_event(event);
+            }
+            let (severity, text) = describe_agent_event(event);
             self.snapshot
                 .update(|snapshot| push_event(snapshot, now, severity, text));
         }
+        if news.missed_agent_events > 0 {
+            let text = format!(
+                "{} agent events were missed (the station fell behind)",
+                news.missed_agent_events
+            );
+            self.snapshot
+                .update(|snapshot| push_event(snapshot, now, Severity::Warning, text));
+        }
     }
 
-    /// Record on `/events` every event the operator was shown since `seen`; returns the new count.
-    fn record_new_events(&mut self, seen: u64) -> u64 {
+    /// Record the cycle: the step, the simulator's truth, the pad, the link and the events shown.
+    fn record(
+        &mut self,
+        tick: &Tick<'_>,
+        output: &StepOutput,
+        pad_step: &super::live_pad::PadStep,
+        statistics: Option<&link::LinkStatistics>,
+        truth: Option<&sim::GroundTruth>,
+        now: Duration,
+    ) {
+        self.record_new_events();
         let Some(recorder) = self.recorder.as_mut() else {
-            return self.snapshot.read(|snapshot| snapshot.events.total());
+            return;
         };
-        self.snapshot.read(|snapshot| {
+        recorder.record_step(tick.sensors, tick, output);
+        if let (Some(frame), Some(truth)) = (tick.sensors, truth) {
+            recorder.record_truth(truth, frame.sequence);
+        }
+        // Every step while a pad is connected; once a second otherwise, so the log shows none.
+        if pad_step.sample.connected || now >= self.next_pad_record {
+            recorder.record_pad(now, pad_step);
+            self.next_pad_record = now + LINK_RECORD_PERIOD;
+        }
+        // Once a second, and at once whenever the link goes up, is lost or comes back.
+        if let Some(statistics) = statistics
+            && (now >= self.next_link_record || Some(statistics.health.state) != self.recorded_link_state)
+        {
+            recorder.record_link(statistics);
+            self.next_link_record = now + LINK_RECORD_PERIOD;
+            self.recorded_link_state = Some(statistics.health.state);
+        }
+    }
+
+    /// Record on `/events` every event the operator was shown since the last call.
+    fn record_new_events(&mut self) {
+        let seen = self.recorded_events;
+        let Some(recorder) = self.recorder.as_mut() else {
+            self.recorded_events = self.snapshot.read(|snapshot| snapshot.events.total());
+            return;
+        };
+        self.recorded_events = self.snapshot.read(|snapshot| {
             for entry in snapshot.events.since(seen) {
                 recorder.record_event(entry.severity, &entry.text);
             }
             snapshot.events.total()
-        })
-    }
-
-    fn send(&mut self, output: &StepOutput, commands: &Sender<Command>, now: Duration) {
-        let allowed = self.link.control() == ControlState::Allowed;
-        for command in &output.commands {
-            if !allowed {
-                let text = format!(
-                    "{command:?} not sent: the agent is not under control ({:?})",
-                    self.link.control()
-                );
-                self.snapshot
-                    .update(|snapshot| push_event(snapshot, now, Severity::Warning, text));
-                continue;
-            }
-            if commands.send(command.clone()).is_err() {
-                break;
-            }
-        }
-        for datagram in &output.datagrams {
-            // The link sends its own heartbeats, with the timing its round-trip statistics need.
-            if matches!(datagram, StationDatagram::Correction { .. }) && allowed {
-                let _ = self.link.send_datagram(datagram);
-            }
-        }
+        });
     }
 
     fn report_outcome(&mut self, command: &Command, outcome: &Result<Reply, String>, now: Duration) {
@@ -332,7 +331,13 @@ impl LiveLoop {
         }
     }
 
-    fn runtime_action(&mut self, action: &OperatorAction, now: Duration, pad: &mut LivePad) {
+    fn runtime_action(
+        &mut self,
+        action: &OperatorAction,
+        now: Duration,
+        pad: &mut LivePad,
+        session: &mut Session<LiveRobot, WallClock>,
+    ) {
         let text = match action {
             OperatorAction::CalibrationStarted => {
                 pad.set_calibrating(true);
@@ -357,8 +362,8 @@ impl LiveLoop {
                 None => {
                     match super::record::LiveRecorder::start_with(
                         None,
-                        self.session.clone(),
-                        self.station.config(),
+                        self.log_session.clone(),
+                        session.station().config(),
                     ) {
                         Ok(recorder) => {
                             let text = format!("recording to {}", recorder.path().display());
@@ -369,21 +374,21 @@ impl LiveLoop {
                     }
                 }
             },
-            OperatorAction::ChangeTerrain(terrain) => match &self.simulator {
+            OperatorAction::ChangeTerrain(terrain) => match session.robot_mut().simulator() {
                 Some(simulator) => {
                     let course = match terrain {
                         TerrainClass::Flat => Course::flat(),
                         TerrainClass::Uphill => Course::slope(LIVE_SLOPE_DEGREES),
                         TerrainClass::Downhill => Course::slope(-LIVE_SLOPE_DEGREES),
                     };
-                    simulator.request(SimRequest::SetCourse(course));
+                    simulator.set_course(course);
                     format!("simulator terrain set to {terrain:?}")
                 }
                 None => "terrain changes need the simulator".to_owned(),
             },
-            OperatorAction::Push => match &self.simulator {
+            OperatorAction::Push => match session.robot_mut().simulator() {
                 Some(simulator) => {
-                    simulator.request(SimRequest::Push(LIVE_PUSH_NEWTON_SECONDS));
+                    simulator.push(LIVE_PUSH_NEWTON_SECONDS);
                     format!(
                         "pushed the simulated robot ({} N·s sideways)",
                         LIVE_PUSH_NEWTON_SECONDS[1]
@@ -397,21 +402,26 @@ impl LiveLoop {
             .update(|snapshot| push_event(snapshot, now, Severity::Info, text));
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn publish(
         &self,
         frame: Option<&SensorFrame>,
         output: &StepOutput,
         now: Duration,
         pad: &LivePad,
-        statistics: &link::LinkStatistics,
+        statistics: Option<&link::LinkStatistics>,
         truth: Option<&sim::GroundTruth>,
+        identity: Option<protocol::RobotIdentity>,
+        gaits: &control::station::GaitChoices,
     ) {
         let pad_status = pad.status();
-        let robot = self.link.robot();
         let recording = self.recorder.as_ref().map(super::record::LiveRecorder::status);
         self.snapshot.update(|snapshot| {
             snapshot.session_time = now;
-            apply_link(snapshot, statistics);
+            match statistics {
+                Some(statistics) => apply_link(snapshot, statistics),
+                None => snapshot.link.state = crate::ui::snapshot::LinkState::InProcess,
+            }
             if let Some(frame) = frame
                 && snapshot.apply_frame(frame).is_err()
             {
@@ -425,7 +435,7 @@ impl LiveLoop {
             let entry_before = snapshot.gait.entry;
             apply_step(snapshot, output, now);
             if snapshot.gait.entry != entry_before || snapshot.gait.entry_detail.is_empty() {
-                snapshot.gait.entry_detail = entry_detail(&self.station.config().gaits, snapshot.gait.entry);
+                snapshot.gait.entry_detail = entry_detail(gaits, snapshot.gait.entry);
             }
             if let Some(truth) = truth {
                 snapshot.terrain.ground_truth = Some(match truth.segment_kind {
@@ -436,8 +446,8 @@ impl LiveLoop {
             }
             snapshot.recording = recording.unwrap_or_default();
             snapshot.pad = pad_status;
-            if let Some(robot) = robot {
-                snapshot.robot.body_id = robot.config.body_id;
+            if let Some(identity) = identity {
+                snapshot.robot.body_id = identity.config.body_id;
             }
         });
     }

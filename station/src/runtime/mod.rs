@@ -1,8 +1,8 @@
 //! Live sessions: the link, the gamepad and the terminal around the pure core.
 //!
 //! The terminal UI runs on the main thread and only renders snapshots; the control loop runs on its own
-//! thread at the LoLA cycle and publishes them. Without `--robot`, an agent on the simulator body is
-//! started in this process and reached over QUIC on 127.0.0.1, the same path as a real robot.
+//! thread at the LoLA cycle and publishes them. Without `--robot`, the simulator and the robot core run in
+//! this process, driven by the same session driver as a real robot's link.
 
 pub mod connect;
 pub mod headless;
@@ -14,9 +14,7 @@ pub mod signals;
 pub mod snapshot_update;
 
 use std::process::ExitCode;
-use std::sync::Arc;
 
-use agent::body::sim::SimBody;
 use control::station::Station;
 
 use crate::cli::Cli;
@@ -31,21 +29,15 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     }
     recover_earlier_logs();
     let disturbances = cli.disturbances.config()?;
-    let (connection, simulator) = match &cli.robot {
-        Some(robot) => (connect::connect_robot(robot)?, None),
-        None => {
-            let course = sim::Course::parse(&cli.terrain)?;
-            let body = SimBody::new(sim::SimConfig {
-                course,
-                seed: cli.seed,
-                disturbances,
-                ..sim::SimConfig::default()
-            })?;
-            let handle = body.handle();
-            (connect::connect_loopback(Box::new(body))?, Some(handle))
-        }
+    let connection = match &cli.robot {
+        Some(robot) => connect::connect_robot(robot)?,
+        None => connect::loopback(sim::SimConfig {
+            course: sim::Course::parse(&cli.terrain)?,
+            seed: cli.seed,
+            disturbances,
+            ..sim::SimConfig::default()
+        })?,
     };
-    let link = Arc::new(connection.link);
     let mut initial = UiSnapshot::default();
     initial.robot.kind = connection.kind;
     let snapshot = SharedSnapshot::new(initial);
@@ -64,18 +56,11 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
             }
         };
     signals::finish_on_signal(recorder.as_ref().map(record::LiveRecorder::finish_handle))?;
-    let running = live::LiveLoop::spawn(
-        Arc::clone(&link),
-        station,
-        snapshot.clone(),
-        recorder,
-        session,
-        simulator,
-    )?;
+    let running = live::LiveLoop::spawn(connection.robot, station, snapshot.clone(), recorder, session)?;
     let bindings = crate::ui::load_bindings_or_default(crate::ui::default_config_path().as_deref());
     let ui_result = crate::ui::run(snapshot, running.actions.clone(), bindings);
     let loop_result = running.stop();
-    drop(connection.loopback_agent);
+    drop(connection.link);
     ui_result?;
     loop_result?;
     Ok(ExitCode::SUCCESS)

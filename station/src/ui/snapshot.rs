@@ -24,6 +24,8 @@ pub enum LinkState {
     Lost,
     /// Connected, but version or schema differ: telemetry only, no control.
     TelemetryOnly,
+    /// No link: the robot is simulated in this process (the loopback simulator).
+    InProcess,
 }
 
 /// Link statistics.

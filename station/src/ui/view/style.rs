@@ -38,6 +38,7 @@ pub fn arm_badge(arm: ArmState, latched: bool) -> (&'static str, Style) {
 pub fn link_badge(state: LinkState) -> (&'static str, Style) {
     match state {
         LinkState::Connected => (" LINK OK ", Style::new().fg(Color::Black).bg(Color::Green)),
+        LinkState::InProcess => (" LOCAL SIM ", Style::new().fg(Color::Black).bg(Color::Green)),
         LinkState::Connecting => (" CONNECTING ", Style::new().fg(Color::Black).bg(Color::Yellow)),
         LinkState::Lost => (" LINK LOST ", EMERGENCY_STYLE),
         LinkState::TelemetryOnly => (
