@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Fail if a pure crate (`control`, `robot`) depends, directly or transitively through normal dependencies, on a
+"""Fail if a pure crate (`nao`, `control`, `robot`) depends, directly or transitively through normal dependencies, on a
 crate that would let it touch the world: an async runtime, the network, the terminal, the gamepad, the log
 format or the physics engine; or if the station depends on the robot-side `agent` crate.
 
@@ -14,8 +14,8 @@ import pathlib
 import subprocess
 import sys
 
-# The pure crates: the decision core and the robot's own logic. Neither may reach the world.
-PURE_CRATES = ["control", "robot"]
+# The pure crates: the NAO model, the decision core and the robot's own logic. None may reach the world.
+PURE_CRATES = ["nao", "control", "robot"]
 FORBIDDEN = {"tokio", "quinn", "ratatui", "crossterm", "gilrs", "mcap", "rapier3d"}
 # Crates that must never depend on another workspace crate, whatever the path: the operator's station
 # runs the robot core in-process and never links the robot-side binary crate.

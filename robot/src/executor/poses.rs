@@ -1,5 +1,5 @@
-//! The agent's fixed poses (stand and sit) and stiffness profiles, plus the smooth interpolation between
-//! poses used for standing up and sitting down.
+//! The executor's fixed poses (stand and sit, from the one NAO model in the `nao` crate) and stiffness
+//! profiles, plus the smooth interpolation between poses used for standing up and sitting down.
 //!
 //! The stand pose is a slightly crouched stance with arms down; the sit pose is the NAO's crouched rest
 //! position. Both lie inside the joint limits (tested). The stand pose is the walk engine's own, so walking
@@ -7,65 +7,18 @@
 
 use std::time::Duration;
 
-use protocol::{Arm, Joints, Leg, LegJoints};
+use protocol::{Joints, LegJoints};
 
-fn arms(shoulder_pitch: f32, shoulder_roll: f32, elbow_yaw: f32, elbow_roll: f32) -> (Arm<f32>, Arm<f32>) {
-    let left = Arm {
-        shoulder_pitch,
-        shoulder_roll,
-        elbow_yaw,
-        elbow_roll,
-        wrist_yaw: 0.0,
-        hand: 0.0,
-    };
-    let right = Arm {
-        shoulder_roll: -shoulder_roll,
-        elbow_yaw: -elbow_yaw,
-        elbow_roll: -elbow_roll,
-        ..left
-    };
-    (left, right)
-}
-
-fn symmetric_legs(hip_pitch: f32, knee_pitch: f32, ankle_pitch: f32) -> LegJoints<f32> {
-    let leg = Leg {
-        hip_roll: 0.0,
-        hip_pitch,
-        knee_pitch,
-        ankle_pitch,
-        ankle_roll: 0.0,
-    };
-    LegJoints {
-        left: leg,
-        right: leg,
-    }
-}
-
-/// The stand pose: the walk engine's crouched stance (the default gait's posture), arms hanging.
+/// The stand pose: the walk engine's crouched stance (the default gait's posture), arms hanging
+/// (`nao::poses::stand`).
 pub fn stand_pose() -> Joints<f32> {
-    let (left_arm, right_arm) = arms(1.5, 0.15, -1.2, -0.1);
-    Joints {
-        head_yaw: 0.0,
-        head_pitch: 0.0,
-        left_arm,
-        right_arm,
-        hip_yaw_pitch: 0.0,
-        // The walk engine's stand, so walking starts without a jump.
-        legs: control::walk::WalkEngine::stand_pose().map(|value| value as f32),
-    }
+    // The walk engine's stand, so walking starts without a jump.
+    nao::poses::stand(control::walk::WalkEngine::stand_pose().map(|value| value as f32))
 }
 
-/// The sit (crouch) pose from which stiffness can safely be removed.
+/// The sit (crouch) pose from which stiffness can safely be removed (`nao::poses::SIT`).
 pub fn sit_pose() -> Joints<f32> {
-    let (left_arm, right_arm) = arms(0.9, 0.1, -1.2, -0.5);
-    Joints {
-        head_yaw: 0.0,
-        head_pitch: 0.0,
-        left_arm,
-        right_arm,
-        hip_yaw_pitch: 0.0,
-        legs: symmetric_legs(-0.9, 2.1, -1.18),
-    }
+    nao::poses::SIT
 }
 
 /// Stiffness while the joints are driven: legs fully stiff, head and arms softer.
