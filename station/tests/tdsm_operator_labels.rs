@@ -12,6 +12,7 @@ use control::tdsm::Terrain;
 use control::tdsm::synthetic::{SyntheticSettings, SyntheticWalker};
 use protocol::GaitTag;
 use station::runtime::record::LiveRecorder;
+use station::session::record::RecordedCycle;
 use station::setup::{WalkChoice, station_config};
 
 const PERIODS: u32 = 8;
@@ -43,10 +44,19 @@ fn record(path: &Path, seed: u64, slope: f64, terrain: Option<Terrain>) {
         };
         output.clear();
         station.step(&tick, &mut output);
-        recorder.record_step(Some(&frame), &tick, &output);
+        recorder.record_cycle(&RecordedCycle {
+            time,
+            frame: Some(&frame),
+            events,
+            demonstration: None,
+            output: &output,
+            truth: None,
+            outcomes: &[],
+            agent_events: &[],
+        });
         time += Duration::from_nanos(settings.frame_interval_ns);
     }
-    assert!(recorder.finish().is_some());
+    recorder.finish().unwrap();
 }
 
 fn station_command(arguments: &[&str]) -> std::process::Output {

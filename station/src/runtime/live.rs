@@ -9,11 +9,12 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender};
 use std::time::Duration;
 
-use control::station::{OperatorEvent, Station, StepOutput, Tick};
+use control::station::{OperatorEvent, Station, StepOutput};
 use protocol::{Command, Reply, SensorFrame};
 
 use super::live_pad::LivePad;
 use super::snapshot_update::{apply_link, apply_step, describe_agent_event, entry_detail, push_event};
+use crate::session::record::RecordedCycle;
 use crate::session::{News, RobotPort, Session, WallClock};
 use sim::Course;
 
@@ -196,12 +197,6 @@ impl LiveLoop {
             let identity = session.robot().identity();
             let gaits = session.station().config().gaits.clone();
             let cycle = session.step(&events, pad_step.demonstration);
-            let tick = Tick {
-                time: cycle.time,
-                sensors: cycle.frame,
-                demonstration: pad_step.demonstration,
-                events: &events,
-            };
             // Read once: the simulator's truth is shown and recorded from the same value.
             let truth = cycle.truth;
             sinks.take_news(cycle.news, now);
@@ -215,17 +210,21 @@ impl LiveLoop {
                 identity,
                 &gaits,
             );
-            sinks.record(
-                &tick,
-                cycle.output,
-                &pad_step,
-                statistics.as_ref(),
-                truth.as_ref(),
-                now,
-            );
+            let recorded = RecordedCycle {
+                time: cycle.time,
+                frame: cycle.frame,
+                events: &events,
+                demonstration: pad_step.demonstration,
+                output: cycle.output,
+                truth: truth.as_ref(),
+                outcomes: &cycle.news.outcomes,
+                agent_events: &cycle.news.agent_events,
+            };
+            sinks.record(&recorded, &pad_step, statistics.as_ref(), now);
         }
         if let Some(recorder) = sinks.recorder.take() {
-            recorder.finish();
+            // A failed finish raised the recorder's alert, which the operator saw.
+            let _ = recorder.finish();
         }
         Ok(LiveOutcome {
             body_cycles: session.robot().body_cycles(),
@@ -247,9 +246,6 @@ impl LiveSinks {
             self.report_outcome(command, outcome, now);
         }
         for event in &news.agent_events {
-            if let Some(recorder) = self.recorder.as_mut() {
-                recorder.record_agent_event(event);
-            }
             let (severity, text) = describe_agent_event(event);
             self.snapshot
                 .update(|snapshot| push_event(snapshot, now, severity, text));
@@ -264,24 +260,20 @@ impl LiveSinks {
         }
     }
 
-    /// Record the cycle: the step, the simulator's truth, the pad, the link and the events shown.
+    /// Record the cycle: the step, the simulator's truth, the robot's news, the pad, the link and the
+    /// events shown.
     fn record(
         &mut self,
-        tick: &Tick<'_>,
-        output: &StepOutput,
+        cycle: &RecordedCycle<'_>,
         pad_step: &super::live_pad::PadStep,
         statistics: Option<&link::LinkStatistics>,
-        truth: Option<&sim::GroundTruth>,
         now: Duration,
     ) {
         self.record_new_events();
         let Some(recorder) = self.recorder.as_mut() else {
             return;
         };
-        recorder.record_step(tick.sensors, tick, output);
-        if let (Some(frame), Some(truth)) = (tick.sensors, truth) {
-            recorder.record_truth(truth, frame.sequence);
-        }
+        recorder.record_cycle(cycle);
         // Every step while a pad is connected; once a second otherwise, so the log shows none.
         if pad_step.sample.connected || now >= self.next_pad_record {
             recorder.record_pad(now, pad_step);
@@ -326,9 +318,6 @@ impl LiveSinks {
         };
         self.snapshot
             .update(|snapshot| push_event(snapshot, now, severity, text));
-        if let (Some(recorder), Ok(reply)) = (self.recorder.as_mut(), outcome) {
-            recorder.record_reply(reply);
-        }
     }
 
     fn runtime_action(
@@ -352,13 +341,10 @@ impl LiveSinks {
                 Err(error) => format!("pad calibration not saved: {error}"),
             },
             OperatorAction::ToggleRecording => match self.recorder.take() {
-                Some(recorder) => {
-                    let path = recorder.finish();
-                    format!(
-                        "recording stopped: {}",
-                        path.map_or("failed".into(), |p| p.display().to_string())
-                    )
-                }
+                Some(recorder) => match recorder.finish() {
+                    Ok(path) => format!("recording stopped: {}", path.display()),
+                    Err(error) => format!("recording stopped, but the file could not be finished: {error}"),
+                },
                 None => {
                     match super::record::LiveRecorder::start_with(
                         None,

@@ -17,6 +17,7 @@
 
 pub mod clock;
 pub mod local;
+pub mod record;
 pub mod remote;
 
 use std::time::Duration;

@@ -1,0 +1,317 @@
+//! The one session recorder: every topic a session writes, for every kind of session, with one
+//! back-pressure rule that follows the session's clock.
+//!
+//! - On a virtual clock (lockstep) the recorder waits for queue space. Waiting costs no session time, and
+//!   the log must hold every message, or it could not be replayed.
+//! - On the wall clock (live sessions) it never waits: the control loop must keep its 12 ms cycle. A full
+//!   queue drops the message; drops are counted in the recorder's statistics, shown in the header and
+//!   written into the log's summary when it is finished.
+//!
+//! Message times follow the clock too: a virtual session is stamped from a fixed epoch plus session time,
+//! so two runs with one seed write identical files; a live one from the station's monotonic clock anchored
+//! to Unix time, with sensor frames' publish times mapped from the robot's clock.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, SystemTime};
+
+use logs::recorder::{MessageTime, Recorded, RecorderOptions};
+use logs::{FIXED_EPOCH_UNIX_NS, LogsError, MonotonicClock, PublishTimeMapper, Recorder, SessionInfo, Topic};
+use protocol::{AgentEvent, HipCorrection, SensorFrame};
+use serde::Serialize;
+use sim::GroundTruth;
+
+use control::station::{OperatorEvent, StationConfig, StepOutput};
+
+use super::CommandOutcome;
+use crate::topics::{
+    LinkStatisticsRecord, PadSampleRecord, StepInputRecord, StepOutputRecord, StickValues, Topics,
+};
+use crate::ui::snapshot::RecordingStatus;
+
+/// What the recorder does when its queue is full.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Backpressure {
+    /// Wait for space (virtual clock).
+    Wait,
+    /// Drop and count (wall clock).
+    DropAndCount,
+}
+
+#[derive(Debug)]
+enum Stamping {
+    Virtual(logs::VirtualClock),
+    Wall(PublishTimeMapper),
+}
+
+/// Everything one cycle produced, as the recorder writes it.
+#[derive(Debug, Clone, Copy)]
+pub struct RecordedCycle<'a> {
+    /// Session time of the cycle.
+    pub time: Duration,
+    /// The frame the core stepped on, if a new one came.
+    pub frame: Option<&'a SensorFrame>,
+    /// The operator's events of the cycle.
+    pub events: &'a [OperatorEvent],
+    /// The demonstration correction of the cycle.
+    pub demonstration: Option<HipCorrection>,
+    /// What the core decided.
+    pub output: &'a StepOutput,
+    /// The simulator's truth, when the robot is simulated here.
+    pub truth: Option<&'a GroundTruth>,
+    /// Replies (and failures) the robot reported.
+    pub outcomes: &'a [CommandOutcome],
+    /// Events the robot reported.
+    pub agent_events: &'a [AgentEvent],
+}
+
+/// Records a session to one MCAP file.
+pub struct SessionRecorder {
+    recorder: Recorder,
+    topics: Topics,
+    stamping: Stamping,
+    backpressure: Backpressure,
+    not_recorded: u64,
+}
+
+/// The log record of the simulator's truth for the frame `sequence`.
+pub fn truth_record(truth: &GroundTruth, sequence: u64) -> crate::topics::GroundTruthRecord {
+    crate::topics::GroundTruthRecord {
+        time_s: truth.time.as_secs_f64(),
+        distance_m: truth.distance,
+        segment: truth.segment,
+        terrain: terrain_label(truth.segment_kind),
+        slope_deg: truth.slope.to_degrees(),
+        torso_roll: truth.torso.roll,
+        torso_pitch: truth.torso.pitch,
+        fallen: truth.fallen,
+        sequence,
+        pushes: truth.pushes,
+        last_push: truth.last_push.as_ref().map(crate::topics::PushRecord::of),
+    }
+}
+
+/// The terrain label of a course segment kind.
+pub fn terrain_label(kind: sim::SegmentKind) -> crate::topics::TerrainLabel {
+    use crate::topics::TerrainLabel;
+    match kind {
+        sim::SegmentKind::Flat => TerrainLabel::Flat,
+        sim::SegmentKind::Uphill => TerrainLabel::Uphill,
+        sim::SegmentKind::Downhill => TerrainLabel::Downhill,
+    }
+}
+
+impl SessionRecorder {
+    /// Record a virtual-clock session to `path` (which must not exist), beginning with the station's
+    /// configuration so replay can rebuild the same core. Until it is finished, a SIGINT or SIGTERM
+    /// finishes it.
+    pub fn create(path: &Path, session: &SessionInfo, config: &StationConfig) -> Result<Self, LogsError> {
+        let clock = logs::VirtualClock::starting_at(FIXED_EPOCH_UNIX_NS);
+        let recorder = Recorder::create(path, session, RecorderOptions::default(), clock.clone())?;
+        SessionRecorder::begin(recorder, Stamping::Virtual(clock), Backpressure::Wait, config)
+    }
+
+    /// Record a wall-clock session to `path`, or to a new file in the default log directory named after
+    /// the date, time, robot and mode.
+    pub fn start_with(
+        path: Option<&Path>,
+        session: SessionInfo,
+        config: &StationConfig,
+    ) -> Result<Self, LogsError> {
+        let path = match path {
+            Some(path) => path.to_owned(),
+            None => logs::default_log_path(&session, SystemTime::now())?,
+        };
+        let recorder = Recorder::create(&path, &session, RecorderOptions::default(), MonotonicClock::new())?;
+        let stamping = Stamping::Wall(PublishTimeMapper::new());
+        SessionRecorder::begin(recorder, stamping, Backpressure::DropAndCount, config)
+    }
+
+    /// [`SessionRecorder::start_with`] for a live session on `robot`.
+    pub fn start(path: Option<&Path>, robot: &str, config: &StationConfig) -> Result<Self, LogsError> {
+        SessionRecorder::start_with(path, SessionInfo::new("live", robot), config)
+    }
+
+    fn begin(
+        recorder: Recorder,
+        stamping: Stamping,
+        backpressure: Backpressure,
+        config: &StationConfig,
+    ) -> Result<Self, LogsError> {
+        let start = match &stamping {
+            Stamping::Virtual(_) => FIXED_EPOCH_UNIX_NS,
+            Stamping::Wall(_) => recorder.now_unix_ns(),
+        };
+        let mut this = SessionRecorder {
+            recorder,
+            topics: Topics::default(),
+            stamping,
+            backpressure,
+            not_recorded: 0,
+        };
+        let topic = this.topics.config.clone();
+        this.put(&topic, config, MessageTime::at(start));
+        if let Some(file) = crate::topics::config_as_loaded_file(config) {
+            this.recorder.record_loaded_file(&file)?;
+        }
+        crate::runtime::signals::set_current_recording(Some(this.recorder.finish_handle()));
+        Ok(this)
+    }
+
+    /// How the recorder handles a full queue.
+    pub fn backpressure(&self) -> Backpressure {
+        self.backpressure
+    }
+
+    /// Messages that could not be recorded: dropped on a full queue, refused, or sent after a stop.
+    pub fn rejected(&self) -> u64 {
+        self.not_recorded
+    }
+
+    /// A handle that finishes the file from another thread (the signal handler).
+    pub fn finish_handle(&self) -> logs::FinishHandle {
+        self.recorder.finish_handle()
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        self.recorder.path()
+    }
+
+    /// What the header shows.
+    pub fn status(&self) -> RecordingStatus {
+        let stats = self.recorder.stats();
+        RecordingStatus {
+            file: Some(self.recorder.path().to_owned()),
+            bytes: std::fs::metadata(self.recorder.path())
+                .map(|m| m.len())
+                .unwrap_or(0),
+            dropped_messages: stats.dropped_queue_full + stats.dropped_stopped,
+            alert: self.recorder.alert().map(|alert| format!("{alert:?}")),
+        }
+    }
+
+    fn put<T: Serialize>(&mut self, topic: &Topic<T>, message: &T, time: MessageTime) {
+        let outcome = match self.backpressure {
+            Backpressure::Wait => self.recorder.record_waiting(topic, message, time),
+            Backpressure::DropAndCount => self.recorder.try_record_at(topic, message, time),
+        };
+        if outcome != Recorded::Queued {
+            self.not_recorded += 1;
+        }
+    }
+
+    /// Unix time of session time `time`: the fixed epoch on a virtual clock, the station's clock now on
+    /// the wall clock.
+    fn unix_ns(&self, time: Duration) -> u64 {
+        match &self.stamping {
+            Stamping::Virtual(clock) => {
+                clock.set_elapsed(time);
+                FIXED_EPOCH_UNIX_NS.saturating_add(nanoseconds(time))
+            }
+            Stamping::Wall(_) => self.recorder.now_unix_ns(),
+        }
+    }
+
+    /// Record one cycle: the frame, the truth, the core's inputs and outputs, replies and robot events.
+    pub fn record_cycle(&mut self, cycle: &RecordedCycle<'_>) {
+        let now = self.unix_ns(cycle.time);
+        let plain = MessageTime::at(now);
+        let topics = self.topics.clone();
+        if let Some(frame) = cycle.frame {
+            let publish = match &mut self.stamping {
+                Stamping::Virtual(_) => now,
+                Stamping::Wall(mapper) => mapper.map(frame.robot_time_ns, now),
+            };
+            let stamped = MessageTime {
+                log_time_unix_ns: now,
+                publish_time_unix_ns: publish,
+                sequence: (frame.sequence & u64::from(u32::MAX)) as u32,
+            };
+            self.put(&topics.sensors, frame, stamped);
+            if let Some(truth) = cycle.truth {
+                let truth_time = MessageTime {
+                    publish_time_unix_ns: now,
+                    ..stamped
+                };
+                self.put(
+                    &topics.ground_truth,
+                    &truth_record(truth, frame.sequence),
+                    truth_time,
+                );
+            }
+        }
+        let time_ns = nanoseconds(cycle.time);
+        // Every cycle, even an empty one: the core schedules heartbeats and keep-alives from tick times,
+        // so replay needs them all to recompute the same outputs.
+        let input = StepInputRecord {
+            time_ns,
+            sensor_sequence: cycle.frame.map(|frame| frame.sequence),
+            demonstration: cycle.demonstration,
+            events: cycle.events.to_vec(),
+        };
+        self.put(&topics.inputs, &input, plain);
+        let output = StepOutputRecord::from_output(time_ns, cycle.output);
+        self.put(&topics.outputs, &output, plain);
+        for (_, outcome) in cycle.outcomes {
+            if let Ok(reply) = outcome {
+                self.put(&topics.replies, reply, plain);
+            }
+        }
+        for event in cycle.agent_events {
+            self.put(&topics.agent_events, event, plain);
+        }
+    }
+
+    /// Record the link's health (once a second is enough: its figures are windowed already).
+    pub fn record_link(&mut self, statistics: &link::LinkStatistics) {
+        let record = LinkStatisticsRecord::from_statistics(statistics);
+        let time = MessageTime::at(self.recorder.now_unix_ns());
+        let topic = self.topics.link.clone();
+        self.put(&topic, &record, time);
+    }
+
+    /// Record the pad's part of the cycle at session time `now`.
+    pub fn record_pad(&mut self, now: Duration, step: &crate::runtime::live_pad::PadStep) {
+        let sample = &step.sample;
+        let record = PadSampleRecord {
+            time_ns: nanoseconds(now),
+            sample_time_ns: nanoseconds(sample.time),
+            connected: sample.connected,
+            calibrated: sample.calibrated,
+            deadman_held: sample.deadman_held,
+            emergency_stop: sample.emergency_stop,
+            raw: StickValues::of(&sample.raw),
+            calibrated_tilt: StickValues::of(&sample.handles),
+            correction: step.demonstration,
+        };
+        let time = MessageTime::at(self.unix_ns(now));
+        let topic = self.topics.pad.clone();
+        self.put(&topic, &record, time);
+    }
+
+    /// Record an event the operator was shown, on `/events` (`foxglove.Log`), so Foxglove's Log panel and
+    /// `logs info` list what the operator saw.
+    pub fn record_event(&mut self, severity: crate::ui::events::Severity, text: &str) {
+        let level = match severity {
+            crate::ui::events::Severity::Info => logs::LogLevel::Info,
+            crate::ui::events::Severity::Warning => logs::LogLevel::Warning,
+            crate::ui::events::Severity::Critical => logs::LogLevel::Error,
+        };
+        if self.recorder.try_log(level, "station", text) != Recorded::Queued {
+            self.not_recorded += 1;
+        }
+    }
+
+    /// Write the summary and close the file; returns its path.
+    pub fn finish(self) -> Result<PathBuf, LogsError> {
+        let path = self.recorder.path().to_owned();
+        let finished = self.recorder.finish();
+        crate::runtime::signals::set_current_recording(None);
+        finished?;
+        Ok(path)
+    }
+}
+
+fn nanoseconds(time: Duration) -> u64 {
+    u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
+}
