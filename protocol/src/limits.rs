@@ -1,6 +1,6 @@
 //! Joint position limits of the NAO V5/V6 (H25), in radians.
 //!
-//! The leg limits are REFERENCE.md §2; the head and arm limits are Aldebaran's published ranges. The agent
+//! The leg, head and arm limits are Aldebaran's published ranges (docs/nao.md, "Body"). The agent
 //! clamps every target to these before it reaches a motor, and the simulator uses them as its joint stops.
 
 use crate::joints::{Arm, JointId, Joints, Leg, LegJoints};

@@ -1,10 +1,11 @@
 //! The simulator's configuration: course, seed, sensor noise, disturbances, friction, servo gains,
 //! timestep and fall thresholds, with the documented defaults and their validation.
 //!
-//! Noise defaults sit inside REFERENCE.md §2's assumed ranges. Disturbances follow §6's protocol (a 50 ms
-//! push about every 3 s); the impulse is tuned on this model so that the default open-loop walk falls now
-//! and then: with `control::gait::default_parameters()` on flat ground, 1.0 N·s felled 0 of 8 60-s runs,
-//! 1.1 N·s 1 of 8, 1.25 N·s (the default) 4 of 8 and 1.5 N·s 7 of 8 (docs/sim.md). Servo gains are §6's
+//! Noise defaults sit inside the assumed IMU ranges of docs/nao.md. Disturbances follow the rapier3d
+//! prototype's protocol (docs/experiments/rapier3d-prototype.md) (a 50 ms push about every 3 s); the impulse
+//! is tuned on this model so that the default open-loop walk falls now and then: with
+//! `control::gait::default_parameters()` on flat ground, 1.0 N·s felled 0 of 8 60-s runs, 1.1 N·s 1 of 8,
+//! 1.25 N·s (the default) 4 of 8 and 1.5 N·s 7 of 8 (docs/sim.md). Servo gains are the rapier3d prototype's
 //! force-based motor that walked.
 
 use std::time::Duration;

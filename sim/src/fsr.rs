@@ -2,7 +2,7 @@
 //! cycle's physics steps, shared out to the four FSR positions by bilinear weights and scaled so that the
 //! eight sensors sum to the ground's true normal force (from the robot's momentum balance).
 //!
-//! Values are reported in kilograms-force (N / 9.81): REFERENCE.md notes that sources disagree between N
+//! Values are reported in kilograms-force (N / 9.81): docs/nao.md notes that sources disagree between N
 //! and kg, and kg keeps a standing NAO's total near its 5.3 kg mass, which is what most team code expects.
 
 use protocol::sensors::{FootPressure, Fsr};

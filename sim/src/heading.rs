@@ -1,13 +1,13 @@
 //! The heading assist: a yaw-only stabilising torque on the torso that stands in for the heading
 //! controller a real walking robot has and this model lacks.
 //!
-//! The gait holds HipYawPitch at 0 and the simulator keeps it rigid, so nothing in the model can turn
-//! the robot back when small foot slips rotate it (REFERENCE §6: 1–24° per minute on flat ground, and on
-//! a slope the robot turns round and walks back down). A real NAO corrects heading through hip yaw and
-//! step placement; here a bounded PD torque about the world vertical does the same job. It touches no
-//! other axis, so pitch and roll (what the IMU terrain signature is made of) stay free, and it is
-//! bounded well below what the feet's friction can carry, so a push can still turn the robot for a
-//! moment. [`HeadingAssist::none`] turns it off.
+//! The gait holds HipYawPitch at 0 and the simulator keeps it rigid, so nothing in the model can turn the
+//! robot back when small foot slips rotate it (docs/experiments/rapier3d-prototype.md: 1–24° per minute on
+//! flat ground, and on a slope the robot turns round and walks back down). A real NAO corrects heading
+//! through hip yaw and step placement; here a bounded PD torque about the world vertical does the same job.
+//! It touches no other axis, so pitch and roll (what the IMU terrain signature is made of) stay free, and it
+//! is bounded well below what the feet's friction can carry, so a push can still turn the robot for a moment.
+//! [`HeadingAssist::none`] turns it off.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +26,7 @@ pub struct HeadingAssist {
 }
 
 impl HeadingAssist {
-    /// No assist: the open-loop walk drifts as REFERENCE §6 describes.
+    /// No assist: the open-loop walk drifts as docs/experiments/rapier3d-prototype.md describes.
     pub fn none() -> Self {
         HeadingAssist {
             stiffness: 0.0,

@@ -81,7 +81,7 @@ impl Simulation {
         };
         let parameters = &mut world.integration_parameters;
         parameters.dt = config.timestep.as_secs_f32();
-        // Without friction in the bias pass the feet creep and a standing robot turns (REFERENCE §6).
+        // Without friction in the bias pass the feet creep and a standing robot turns (docs/experiments/rapier3d-prototype.md).
         parameters.friction_in_bias_pass = true;
         let friction = config.friction as f32;
         body::build_ground(&mut world, &profile, friction);

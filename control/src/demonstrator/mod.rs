@@ -15,7 +15,8 @@
 //!   prevent this simulator's push falls (see "The gain").
 //! - `push_gain` beyond `push_threshold` adds a harder push against a real lean, and `pitch_rate_gain`
 //!   answers the pitch rate (gyroscope Y) seen with the same delay. Both are 0 by default: the laws they
-//!   stand for did no better than the linear one on the dev seeds (docs/demonstration.md, "Step 5").
+//!   stand for did no better than the linear one on the dev seeds
+//!   (docs/experiments/nonlinear-and-rate-laws.md).
 //! - With `perception_time_constant` above zero it sees the tilt through a first-order low-pass (the lean
 //!   rather than each step's wobble). It is off by default, because it did not help.
 //! - Its hand adds Gaussian noise (`noise`, in handle units, seeded) and moves with a first-order lag of
@@ -34,12 +35,12 @@
 //! robot is mostly on one foot, where the hip term rights the torso directly.
 //!
 //! # The gain
-//! Measured in the frozen simulator on seeds that no benchmark uses (docs/demonstration.md, steps 1 and 2).
-//! Undelayed hip-pitch feedback of 0.5–1.0 rad/rad on torso pitch lets 9 of 10 pushed 120 s walks finish.
-//! Roll feedback of either sign makes falls more frequent. With the 250 ms delay, 0.75 and 1.0 rad/rad pump
-//! the step wobble and fall in every session. The default pitch gain of 5 handle units per rad, times
-//! γ = 0.1, gives 0.5 rad/rad. It fell in 4 of 10 sessions, against 9 of 10 for open-loop on the same
-//! seeds.
+//! Measured in the frozen simulator on seeds that no benchmark uses
+//! (docs/experiments/torso-feedback-gains.md, demonstrator-pitch-gain.md). Undelayed hip-pitch feedback of
+//! 0.5–1.0 rad/rad on torso pitch lets 9 of 10 pushed 120 s walks finish. Roll feedback of either sign makes
+//! falls more frequent. With the 250 ms delay, 0.75 and 1.0 rad/rad pump the step wobble and fall in every
+//! session. The default pitch gain of 5 handle units per rad, times γ = 0.1, gives 0.5 rad/rad. It fell in 4
+//! of 10 sessions, against 9 of 10 for open-loop on the same seeds.
 
 mod model;
 mod noise;

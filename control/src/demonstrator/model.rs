@@ -15,10 +15,10 @@ const HISTORY: usize = 512;
 /// The default pitch gain, handle units per radian: through γ = 0.1 a hip pitch of 0.5 rad per rad of
 /// torso pitch. Without delay 0.5–1.0 rad/rad prevents most push falls; with the 250 ms reaction delay
 /// 0.5 is the most that stays stable (0.75 and 1.0 oscillate and fall in every session), see
-/// docs/demonstration.md, "Step 1".
+/// docs/experiments/torso-feedback-gains.md.
 pub const PITCH_GAIN: f32 = 5.0;
 
-/// The default perception time constant (docs/demonstration.md, "Step 2").
+/// The default perception time constant (docs/experiments/demonstrator-pitch-gain.md).
 pub const PERCEPTION_TIME_CONSTANT: Duration = Duration::from_millis(0);
 
 /// One virtual handle: roll (positive = rolled right) and pitch (positive = tilted forward), in −1..1.
@@ -74,8 +74,8 @@ impl Default for DemonstratorConfig {
     fn default() -> Self {
         DemonstratorConfig {
             reaction_delay: Duration::from_millis(250),
-            // Step 1 of docs/demonstration.md: hip feedback on torso pitch prevents the push falls, feedback
-            // on roll (either sign) causes more of them, so a competent operator answers pitch only.
+            // docs/experiments/torso-feedback-gains.md: hip feedback on torso pitch prevents the push falls,
+            // feedback on roll (either sign) causes more of them, so a competent operator answers pitch only.
             roll_gain: 0.0,
             pitch_gain: PITCH_GAIN,
             dead_zone: 0.01,

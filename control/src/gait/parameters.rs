@@ -60,7 +60,7 @@ pub fn paper_parameters() -> GaitParameters {
 }
 
 /// The default walk for ordinary use: the paper's stride at a 0.4 s half cycle (T = 40 samples of 10 ms),
-/// with lower steps, less sway to suit the faster cadence (REFERENCE.md §6) and a slight forward lean.
+/// with lower steps, less sway to suit the faster cadence (docs/experiments/rapier3d-prototype.md) and a slight forward lean.
 /// Tuned in the lockstep simulator (docs/gait.md): it walked 60 s on flat ground and on ±4° and ±5°.
 pub fn default_parameters() -> GaitParameters {
     GaitParameters {

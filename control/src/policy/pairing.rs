@@ -10,7 +10,7 @@
 //! angles instead (roll → rolls, pitch → pitches, binned over ±[`ANGLE_RANGE`]): in this project's
 //! simulator the walk's own accelerations (±2.5 m/s² along X at the 0.5 s half cycle) swamp the tilt's share
 //! of the specific force (g·0.02 rad ≈ 0.2 m/s²), so an accelerometer-indexed table cannot see the tilt the
-//! demonstrator answers (docs/demonstration.md, "Why the accelerometer pairings learn a constant").
+//! demonstrator answers (docs/experiments/learned-policy-pairing.md).
 
 use protocol::{HipTerms, PolicyInput};
 

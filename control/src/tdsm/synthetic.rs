@@ -1,5 +1,5 @@
 //! A seeded synthetic walker for tests, benches and examples: sensor frames whose IMU signature of a slope
-//! follows the rapier3d prototype's numbers (REFERENCE §6), phase-locked gait oscillation, step impacts,
+//! follows the rapier3d prototype's numbers (docs/experiments/rapier3d-prototype.md), phase-locked gait oscillation, step impacts,
 //! per-recording bias and white noise.
 //!
 //! It is *not* the simulator and proves nothing about the real robot; it exists so that the TDSM machinery

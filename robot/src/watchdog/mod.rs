@@ -7,7 +7,7 @@
 //! - No valid setpoint for [`WatchdogConfig::setpoint_timeout`] while walking → `HoldingStand`.
 //! - No heartbeat for [`WatchdogConfig::heartbeat_timeout`] while the joints are stiff → `SittingDown`,
 //!   which after [`WatchdogConfig::sit_duration`] becomes `Seated` (stiffness 0). Timeout plus sit fit in
-//!   the 3 s budget of REFERENCE.md §3, measured from the last heartbeat.
+//!   the 3 s budget of docs/nao.md ("Conventions from comparable systems"), measured from the last heartbeat.
 //! - Nothing leaves a fallback except [`Watchdog::arm`]: motion never resumes by itself.
 
 use std::time::Duration;
