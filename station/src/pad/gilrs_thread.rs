@@ -14,9 +14,9 @@ use calibration::pad::PadCalibrations;
 use protocol::Imu;
 
 use super::buttons::{PadButton, PadButtons, StickAxis};
-use super::sample::{PadProblems, PadSample};
-use super::source::PadSource;
 use super::state::{PadEvent, PadState};
+use control::pad::PadSource;
+use control::pad::{PadProblems, PadSample};
 
 const POLL: Duration = Duration::from_millis(10);
 

@@ -1,6 +1,7 @@
 //! The gamepad: a gilrs thread publishing the latest calibrated sample, behind the [`PadSource`] seam.
 //!
-//! Everything that decides lives in small pure pieces so that tests need no device:
+//! Everything that decides lives in small pure pieces so that tests need no device (the sample, the
+//! source seam, the corrector and the scripted pad are in `control::pad`, shared with the batch tools):
 //! - [`PadState`] turns pad events (connect, disconnect, axis, button) into the latest [`PadSample`],
 //!   applying the per-controller calibration and ignoring NaN, out-of-range and hot-plug-settling values;
 //! - [`PadCorrector`] turns a sample into what the station sends: nothing for an uncalibrated pad, a latched
@@ -12,22 +13,17 @@
 //! scripted demonstrator from `control`, [`NoPad`] stands in when there is no pad or no udev.
 
 mod buttons;
-mod corrector;
 mod files;
 mod gilrs_thread;
 pub mod motion;
-mod sample;
-mod scripted;
-mod source;
 mod state;
 #[cfg(test)]
 mod tests;
 
 pub use buttons::{PadButton, PadButtons, StickAxis};
-pub use corrector::{PadCorrector, PadMapping, PadOutput};
+pub use control::pad::{
+    NoPad, PadCorrector, PadMapping, PadOutput, PadProblems, PadSample, PadSource, ScriptedPad,
+};
 pub use files::{CALIBRATION_FILE, default_calibration_path, load_calibrations};
 pub use gilrs_thread::{GilrsPad, PadUnavailable};
-pub use sample::{PadProblems, PadSample};
-pub use scripted::ScriptedPad;
-pub use source::{NoPad, PadSource};
 pub use state::{PadEvent, PadState, SETTLING_TIME};

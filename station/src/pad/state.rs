@@ -9,7 +9,7 @@ use calibration::pad::{AxisValueError, PadCalibration, PadCalibrations};
 use control::demonstrator::HandleTilts;
 
 use super::buttons::{PadButton, PadButtons, StickAxis};
-use super::sample::{PadProblems, PadSample};
+use control::pad::{PadProblems, PadSample};
 
 /// How long after a pad connects its axis values are ignored: pads report extreme values while they
 /// enumerate, and a stick must never jump the robot on hot-plug.

@@ -10,8 +10,8 @@ use protocol::Imu;
 use super::axes::MotionDevice;
 use super::evtest::MotionEvent;
 use super::tracker::{MotionConfig, MotionTracker};
-use crate::pad::sample::{PadProblems, PadSample};
-use crate::pad::source::PadSource;
+use control::pad::PadSource;
+use control::pad::{PadProblems, PadSample};
 
 const EV_SYN: u16 = 0;
 const EV_ABS: u16 = 3;

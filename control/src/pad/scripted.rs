@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use control::demonstrator::{Demonstrator, DemonstratorConfig, DemonstratorError, HandleTilts};
+use crate::demonstrator::{Demonstrator, DemonstratorConfig, DemonstratorError, HandleTilts};
 use protocol::Imu;
 
 use super::sample::PadSample;

@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use control::demonstrator::HandleTilts;
+use crate::demonstrator::HandleTilts;
 use serde::{Deserialize, Serialize};
 
 /// What the pad looks like right now.

@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use control::policy::{CorrectionClamp, PAPER_GAMMA};
+use crate::policy::{CorrectionClamp, PAPER_GAMMA};
 use protocol::HipCorrection;
 use serde::{Deserialize, Serialize};
 
