@@ -113,7 +113,8 @@ impl GaitDatabase {
     }
 }
 
-/// Where the shipped database lives in the source tree.
+/// Where the shipped database lives in the source tree, for tests and tools that edit it. A binary must
+/// not read it (an installed one has no source tree): it uses [`crate::source::GAIT_DATABASE`].
 pub fn shipped_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("data")

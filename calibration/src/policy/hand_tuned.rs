@@ -3,7 +3,7 @@
 use protocol::{CorrectionPolicy, HipTerms, LinearTerm};
 use serde::{Deserialize, Serialize};
 
-use crate::file::{self, FileError, Versioned};
+use crate::file::{FileError, Versioned};
 
 /// C = A·X + B for each of the four hip joints, applied every `interval` body cycles.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -14,8 +14,6 @@ pub struct HandTunedPolicy {
     /// Correction interval m (Algorithm 1).
     pub interval: u32,
 }
-
-const SHIPPED: &[u8] = include_bytes!("../../data/policy_hand_tuned.json");
 
 impl HandTunedPolicy {
     /// The executable policy.
@@ -29,10 +27,7 @@ impl HandTunedPolicy {
     /// The parameters shipped in `calibration/data/policy_hand_tuned.json`, compiled in so that a fresh
     /// build has them wherever it runs.
     pub fn shipped() -> Result<Self, FileError> {
-        file::parse(
-            std::path::Path::new("calibration/data/policy_hand_tuned.json"),
-            SHIPPED,
-        )
+        crate::source::embedded(&crate::source::HAND_TUNED_POLICY)
     }
 }
 
@@ -48,6 +43,7 @@ impl Versioned for HandTunedPolicy {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::file;
     use protocol::PolicyInput;
     use std::path::Path;
 
@@ -69,7 +65,7 @@ mod tests {
 
     #[test]
     fn a_zero_interval_or_nan_gain_is_refused_with_the_field() {
-        let text = std::str::from_utf8(SHIPPED).unwrap();
+        let text = std::str::from_utf8(crate::source::HAND_TUNED_POLICY.bytes).unwrap();
         let zero = text.replace("\"interval\": 1", "\"interval\": 0");
         assert_ne!(zero, text, "the shipped file is expected to use interval 1");
         let message = file::parse::<HandTunedPolicy>(Path::new("p.json"), zero.as_bytes())

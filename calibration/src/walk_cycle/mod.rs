@@ -52,7 +52,8 @@ impl WalkCycleFile {
     }
 }
 
-/// The directory of shipped walk cycles in the source tree.
+/// The directory of shipped walk cycles in the source tree, for tests and tools that regenerate them. A
+/// binary must not read it (an installed one has no source tree): it uses [`crate::source::WALK_CYCLE`].
 pub fn shipped_directory() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("data")
