@@ -40,6 +40,9 @@ pub struct Cli {
     /// `--push-rate 0` gives a calm walk to practise demonstrating on.
     #[command(flatten)]
     pub disturbances: commands::disturbances::DisturbanceArgs,
+    /// The operator session's gait database and terrain model, when not the user's or the embedded ones.
+    #[command(flatten)]
+    pub calibration: crate::setup::CalibrationArgs,
     /// What to do; omit for the operator UI.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -69,10 +72,14 @@ pub enum Command {
 }
 
 /// Parse the command line. Bad arguments print one line naming the problem and exit with status 2;
-/// `--help` and `--version` print as usual and exit 0.
+/// `--help` and `--version` print as usual and exit 0. The top-level calibration flags are recorded for
+/// the sessions `runtime` builds (`setup::use_for_process`); nothing is read until a session starts.
 pub fn parse() -> Cli {
     match Cli::try_parse() {
-        Ok(cli) => cli,
+        Ok(cli) => {
+            crate::setup::use_for_process(cli.calibration.clone());
+            cli
+        }
         Err(error) => match error.kind() {
             clap::error::ErrorKind::DisplayHelp
             | clap::error::ErrorKind::DisplayVersion

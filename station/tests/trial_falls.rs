@@ -19,11 +19,12 @@ fn seed_103(limit: f64) -> TrialArgs {
         runs: 1,
         seed: 103,
         limit,
-        walk_cycle: workspace_file("calibration/data/walk_cycles/flat.json"),
+        walk_cycle: Some(workspace_file("calibration/data/walk_cycles/flat.json")),
         json: true,
         plot: None,
         record_dir: None,
         disturbances: Default::default(),
+        calibration: Default::default(),
     }
 }
 

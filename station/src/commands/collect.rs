@@ -14,7 +14,7 @@ use protocol::GaitTag;
 use super::CommandResult;
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
-use crate::setup::{WalkChoice, gait_tag, paper_gait_choices, station_config};
+use crate::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice, gait_tag};
 use control::station::OperatorEvent;
 
 /// Arguments of `station collect`.
@@ -38,32 +38,10 @@ pub struct CollectArgs {
     /// Output directory for the MCAP logs.
     #[arg(long)]
     pub out: PathBuf,
-    /// The gait database whose `flat-paper`, `uphill-paper` and `downhill-paper` entries are walked
-    /// (default: the shipped `calibration/data/gaits.json`); for tuning those entries.
-    #[arg(long, value_name = "FILE")]
-    pub gait_database: Option<PathBuf>,
-}
-
-/// The paper-timing gaits (`flat-paper`, `uphill-paper`, `downhill-paper`) of the database at `path`, or
-/// of the shipped database.
-pub fn paper_gaits(
-    path: Option<&std::path::Path>,
-) -> Result<control::station::GaitChoices, Box<dyn std::error::Error + Send + Sync>> {
-    let Some(path) = path else {
-        return paper_gait_choices();
-    };
-    let database = calibration::gait_database::GaitDatabase::load(path)?;
-    let entry = |name: &str| {
-        database
-            .by_name(name)
-            .map(|entry| entry.parameters)
-            .ok_or_else(|| format!("{}: no gait named {name:?}", path.display()))
-    };
-    Ok(control::station::GaitChoices {
-        flat: entry("flat-paper")?,
-        uphill: entry("uphill-paper")?,
-        downhill: entry("downhill-paper")?,
-    })
+    /// The gait database whose `flat-paper`, `uphill-paper` and `downhill-paper` entries are walked (for
+    /// tuning those entries), and the terrain model; default: the user's overrides, else the embedded ones.
+    #[command(flatten)]
+    pub calibration: CalibrationArgs,
 }
 
 /// Run `station collect`.
@@ -85,7 +63,7 @@ pub fn run(args: CollectArgs) -> CommandResult {
     if args.sets == 0 || args.periods == 0 {
         return Err("--sets and --periods must be at least 1".into());
     }
-    let paper = paper_gaits(args.gait_database.as_deref())?;
+    let calibration = Calibration::load(&args.calibration)?;
     std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
     let mut index = 0u64;
     let mut failures = 0u32;
@@ -100,7 +78,7 @@ pub fn run(args: CollectArgs) -> CommandResult {
                     gait_name(*gait)
                 );
                 let path = args.out.join(name);
-                let summary = collect_one(terrain, *gait, &paper, seed, args.periods, &path)?;
+                let summary = collect_one(terrain, *gait, &calibration, seed, args.periods, &path)?;
                 let status = if summary.fell { "FELL" } else { "ok" };
                 if summary.fell {
                     failures += 1;
@@ -134,13 +112,12 @@ fn gait_name(tag: GaitTag) -> &'static str {
 fn collect_one(
     terrain: &str,
     gait: GaitTag,
-    paper: &control::station::GaitChoices,
+    calibration: &Calibration,
     seed: u64,
     periods: u32,
     path: &std::path::Path,
 ) -> Result<crate::lockstep::walk::WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
-    let mut station = station_config(&WalkChoice::Gait)?;
-    station.gaits = paper.clone();
+    let station = calibration.station_config_at(&WalkChoice::Gait, GaitTiming::Paper)?;
     let period = station.gaits.flat.period_seconds();
     let config = LockstepConfig::with_simulator(sim::Course::parse(terrain)?, seed, station);
     let mut session = logs::SessionInfo::new("lockstep-collect", "sim").with_seed(seed);

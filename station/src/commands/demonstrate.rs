@@ -14,7 +14,7 @@ use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
 use crate::lockstep::demonstration::ScriptedDemonstration;
 use crate::lockstep::walk::{WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
-use crate::setup::{WalkChoice, station_config};
+use crate::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice};
 
 /// Arguments of `station demonstrate`.
 #[derive(Debug, Args)]
@@ -23,8 +23,9 @@ pub struct DemonstrateArgs {
     /// demonstrates from the UI with a pad).
     #[arg(long)]
     pub scripted: bool,
-    /// The walk, `playback:FILE` (or `gait`).
-    #[arg(long, default_value = "playback:calibration/data/walk_cycles/flat.json")]
+    /// The walk: `playback` (the shipped walk cycle, or the user's `walk_cycle.json` override),
+    /// `playback:FILE`, or `gait`.
+    #[arg(long, default_value = "playback")]
     pub walk: String,
     /// Simulated seconds per session.
     #[arg(long, default_value_t = 600.0)]
@@ -72,6 +73,9 @@ pub struct DemonstrateArgs {
     /// The pushes and actuation errors; the defaults are the frozen benchmark's profile.
     #[command(flatten)]
     pub disturbances: DisturbanceArgs,
+    /// The gait database and terrain model; default: the user's overrides, else the embedded ones.
+    #[command(flatten)]
+    pub calibration: CalibrationArgs,
 }
 
 /// Run `station demonstrate`.
@@ -90,10 +94,11 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
     }
     let walk = WalkChoice::parse(&args.walk)?;
     let disturbances = args.disturbances.config()?;
+    let calibration = Calibration::load(&args.calibration)?;
     std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
     for session_index in 0..args.sessions.max(1) {
         let seed = args.seed + u64::from(session_index);
-        let station = station_config(&walk)?;
+        let station = calibration.station_config_at(&walk, GaitTiming::Ordinary)?;
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
             .with_disturbances(disturbances);
         let mut session = logs::SessionInfo::new("lockstep-demonstration", "sim").with_seed(seed);
@@ -142,16 +147,9 @@ mod tests {
     #[test]
     fn the_disturbance_flags_reach_the_session_metadata() {
         let out = std::env::temp_dir().join(format!("demonstrate-flags-{}", std::process::id()));
-        let walk = concat!(
-            "playback:",
-            env!("CARGO_MANIFEST_DIR"),
-            "/../calibration/data/walk_cycles/flat.json"
-        );
         let command = Command::parse_from([
             "demonstrate",
             "--scripted",
-            "--walk",
-            walk,
             "--duration",
             "0.5",
             "--seed",

@@ -10,12 +10,12 @@ use super::CommandResult;
 use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
-use crate::setup::{WalkChoice, station_config};
+use crate::setup::{Calibration, WalkChoice};
 
 /// Arguments of `station run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// The walk: `gait` or `playback:FILE`.
+    /// The walk: `gait`, `playback` (the shipped walk cycle, or the user's override) or `playback:FILE`.
     #[arg(long, default_value = "gait")]
     pub walk: String,
     /// Terrain course, e.g. `uphill:4` or `flat:1.0,uphill:4:1.5,flat:1.0`.
@@ -25,12 +25,10 @@ pub struct RunArgs {
     /// period, the timing the shipped terrain model is trained at, so recognition switches gaits).
     #[arg(long, value_enum, default_value_t = Timing::Ordinary)]
     pub timing: Timing,
-    /// Terrain model (default: the shipped `calibration/data/tdsm_model.json`).
-    #[arg(long, value_name = "FILE")]
-    pub model: Option<PathBuf>,
-    /// Gait database for `--timing paper` (default: the shipped one).
-    #[arg(long, value_name = "FILE")]
-    pub gait_database: Option<PathBuf>,
+    /// The gait database and terrain model (lockstep only; default: the user's overrides, else the
+    /// embedded ones, see docs/calibration.md).
+    #[command(flatten)]
+    pub calibration: crate::setup::CalibrationArgs,
     /// Decision threshold (evidence in natural-log units) instead of the default.
     #[arg(long)]
     pub decider_threshold: Option<f64>,
@@ -78,8 +76,8 @@ pub use crate::setup::GaitTiming as Timing;
 fn realtime(args: &RunArgs) -> CommandResult {
     let lockstep_only = [
         (args.walk != "gait", "--walk playback:FILE"),
-        (args.model.is_some(), "--model"),
-        (args.gait_database.is_some(), "--gait-database"),
+        (args.calibration.tdsm_model.is_some(), "--tdsm-model/--model"),
+        (args.calibration.gait_database.is_some(), "--gait-database"),
         (
             args.decider_threshold.is_some()
                 || args.decider_cap.is_some()
@@ -91,7 +89,8 @@ fn realtime(args: &RunArgs) -> CommandResult {
     ];
     if let Some((_, option)) = lockstep_only.iter().find(|(given, _)| *given) {
         return Err(format!(
-            "{option} is a lockstep option; --realtime walks the shipped gaits on the loopback simulator"
+            "{option} is a lockstep option; --realtime walks the gaits of the user's calibration directory or \
+             the embedded ones on the loopback simulator"
         )
         .into());
     }
@@ -149,16 +148,7 @@ pub fn run(args: RunArgs) -> CommandResult {
         disturbances,
         ..sim::SimConfig::default()
     };
-    let mut station = station_config(&walk)?;
-    if args.timing == Timing::Paper {
-        station.gaits = super::collect::paper_gaits(args.gait_database.as_deref())?;
-    }
-    if let Some(path) = &args.model {
-        station.terrain = crate::setup::terrain_setup(path)?;
-        if station.terrain.is_none() {
-            return Err(format!("--model {}: no such file", path.display()).into());
-        }
-    }
+    let mut station = Calibration::load(&args.calibration)?.station_config_at(&walk, args.timing)?;
     if let Some(terrain) = station.terrain.as_mut() {
         let decider = &mut terrain.decider;
         decider.evidence_threshold = args.decider_threshold.unwrap_or(decider.evidence_threshold);

@@ -119,9 +119,9 @@ pub struct TrainArgs {
 /// Arguments of `station tdsm eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// Model file.
-    #[arg(long)]
-    pub model: PathBuf,
+    /// Model file (default: the user's `tdsm_model.json` override, else the embedded shipped model).
+    #[arg(long = "tdsm-model", visible_alias = "model", value_name = "FILE")]
+    pub model: Option<PathBuf>,
     /// Directories of MCAP logs, comma separated (or the option repeated); their sets are numbered on
     /// in the order given.
     #[arg(long, value_delimiter = ',', required = true)]
@@ -270,13 +270,13 @@ fn train_command(
 
 fn eval_command(arguments: &EvalArgs) -> CommandResult {
     let (model_path, logs, json, split, label) = (
-        arguments.model.as_path(),
+        arguments.model.as_deref(),
         arguments.logs.as_slice(),
         arguments.json,
         arguments.split.as_str(),
         arguments.label,
     );
-    let file = tdsm_model::load(model_path)?;
+    let file = crate::setup::resolve_terrain_model(model_path)?.value;
     let (dataset, _) = load_directories(logs, &file.model.spec, label)?;
     let skipped = dataset.skipped;
     let test_set = match split {

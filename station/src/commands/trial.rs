@@ -21,7 +21,9 @@ use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
 use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
-use crate::setup::{WalkChoice, station_config};
+use crate::setup::{
+    Calibration, CalibrationArgs, GaitTiming, WalkChoice, resolve_hand_tuned_policy, resolve_learned_policy,
+};
 pub use falls::{
     FALL_CAUSE_WINDOW, FallCauses, TrialRun, first_double_push, pushes_before, time_after_pushes,
 };
@@ -30,11 +32,12 @@ pub use paired::{INTERVAL_CONFIDENCE, PairedComparison, TIE_TOLERANCE_M, compare
 /// Arguments of `station trial`.
 #[derive(Debug, Args)]
 pub struct TrialArgs {
-    /// `open-loop`, `hand-tuned` or `learned:POLICY`.
+    /// `open-loop`, `hand-tuned[:POLICY]` or `learned[:POLICY]`; without a file, the user's override or the
+    /// embedded shipped policy (docs/calibration.md).
     #[arg(long, required_unless_present = "compare", conflicts_with = "compare")]
     pub method: Option<String>,
     /// Several methods, comma-separated, each run with the same seeds (e.g.
-    /// `open-loop,hand-tuned,learned:calibration/data/policy_learned.json`).
+    /// `open-loop,hand-tuned,learned` or `open-loop,learned:my_policy.json`).
     #[arg(long, value_delimiter = ',')]
     pub compare: Vec<String>,
     /// Number of runs.
@@ -46,9 +49,10 @@ pub struct TrialArgs {
     /// Simulated time limit per run, seconds.
     #[arg(long, default_value_t = 120.0)]
     pub limit: f64,
-    /// The walk cycle to play back.
-    #[arg(long, default_value = "calibration/data/walk_cycles/flat.json")]
-    pub walk_cycle: PathBuf,
+    /// The walk cycle to play back (default: the user's `walk_cycle.json` override, else the embedded
+    /// shipped one).
+    #[arg(long, value_name = "FILE")]
+    pub walk_cycle: Option<PathBuf>,
     /// Print one JSON object per method, one per line.
     #[arg(long)]
     pub json: bool,
@@ -62,6 +66,9 @@ pub struct TrialArgs {
     /// The pushes and actuation errors; the defaults are the frozen benchmark's profile.
     #[command(flatten)]
     pub disturbances: DisturbanceArgs,
+    /// The gait database and terrain model; default: the user's overrides, else the embedded ones.
+    #[command(flatten)]
+    pub calibration: CalibrationArgs,
 }
 
 impl TrialArgs {
@@ -106,19 +113,25 @@ pub struct TrialReport {
     pub paired: Vec<PairedComparison>,
 }
 
-/// The policy a method names.
+/// The policy a method names: `hand-tuned` and `learned` alone are the user's override or the embedded
+/// shipped policy, `hand-tuned:FILE` and `learned:FILE` a file of one's own.
 pub fn method_policy(
     method: &str,
 ) -> Result<Option<CorrectionPolicy>, Box<dyn std::error::Error + Send + Sync>> {
     match method.split_once(':') {
         None if method == "open-loop" => Ok(None),
-        None if method == "hand-tuned" => {
-            Ok(Some(calibration::policy::HandTunedPolicy::shipped()?.to_policy()))
+        None if method == "hand-tuned" => Ok(Some(resolve_hand_tuned_policy(None)?.value)),
+        None if method == "learned" => Ok(Some(resolve_learned_policy(None)?.value)),
+        Some(("hand-tuned", file)) if !file.is_empty() => {
+            Ok(Some(resolve_hand_tuned_policy(Some(Path::new(file)))?.value))
         }
-        Some(("learned", file)) if !file.is_empty() => Ok(Some(calibration::policy::load_policy(
-            std::path::Path::new(file),
-        )?)),
-        _ => Err(format!("--method {method:?}: expected open-loop, hand-tuned or learned:POLICY").into()),
+        Some(("learned", file)) if !file.is_empty() => {
+            Ok(Some(resolve_learned_policy(Some(Path::new(file)))?.value))
+        }
+        _ => Err(
+            format!("--method {method:?}: expected open-loop, hand-tuned[:POLICY] or learned[:POLICY]")
+                .into(),
+        ),
     }
 }
 
@@ -145,13 +158,18 @@ pub fn trials(
     }
     let disturbances = args.disturbances.config()?;
     let policy = method_policy(method)?;
+    let calibration = Calibration::load(&args.calibration)?;
+    let walk = match &args.walk_cycle {
+        Some(path) => WalkChoice::Playback(path.clone()),
+        None => WalkChoice::ShippedPlayback,
+    };
     let mut distances = Vec::new();
     let mut falls = 0;
     let mut details = Vec::new();
     let (mut walked_s, mut after_pushes_s) = (0.0, 0.0);
     for run in 0..args.runs {
         let seed = args.seed + u64::from(run);
-        let mut station = station_config(&WalkChoice::Playback(args.walk_cycle.clone()))?;
+        let mut station = calibration.station_config_at(&walk, GaitTiming::Ordinary)?;
         station.policy = policy.clone();
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
             .with_disturbances(disturbances);
