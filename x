@@ -11,7 +11,6 @@ ensure_system_packages() {
   pkg-config --exists libudev 2>/dev/null || missing+=(libudev-dev pkg-config)
   command -v tmux >/dev/null 2>&1 || missing+=(tmux)
   command -v cc >/dev/null 2>&1 || missing+=(build-essential)
-  [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing+=(fonts-dejavu-core)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "x: installing ${missing[*]}" >&2
     need_root apt-get update -qq

@@ -435,13 +435,7 @@ mod tests {
                 }];
                 assert!(line_panels(&temporary("panels.png"), "panels", &panels, 2).is_ok());
             }
-            Err(PlotError::Font { .. }) => {
-                // Without the font the chart degrades to an error, which is the contract; with it, no excuse.
-                assert!(
-                    !Path::new(super::super::FONT_PATH).exists(),
-                    "the font exists but was refused"
-                );
-            }
+            // The font is embedded, so there is no machine on which a chart may fail for want of it.
             Err(error) => panic!("{error}"),
         }
         for name in ["line.png", "bar.png", "box.png", "scatter.png", "panels.png"] {

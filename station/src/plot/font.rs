@@ -1,14 +1,20 @@
-//! Loading DejaVu Sans once per process and registering it with plotters as "sans-serif".
+//! DejaVu Sans, embedded in the binary and registered once per process with plotters as "sans-serif".
+//!
+//! The font is compiled in (station/assets/fonts, with its Bitstream Vera licence) rather than read from a
+//! system path, so charts draw the same on any machine an installed station runs on, with no font package.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::OnceLock;
 
 use plotters::style::FontStyle;
 
 use super::PlotError;
 
-/// Where Debian's `fonts-dejavu-core` puts the font.
-pub const FONT_PATH: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+/// The embedded font file, DejaVu Sans 2.37 (licence: station/assets/fonts/LICENSE-DejaVu.txt).
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// What the embedded font is, for error messages.
+pub const FONT_NAME: &str = "DejaVu Sans (embedded, station/assets/fonts/DejaVuSans.ttf)";
 
 /// The family name charts ask for.
 pub(crate) const FAMILY: &str = "sans-serif";
@@ -16,10 +22,7 @@ pub(crate) const FAMILY: &str = "sans-serif";
 static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
 
 fn register() -> Result<(), String> {
-    let bytes = std::fs::read(FONT_PATH).map_err(|error| error.to_string())?;
-    // plotters keeps fonts for the process's lifetime; leaking the one copy is what 'static asks for.
-    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-    plotters::style::register_font(FAMILY, FontStyle::Normal, bytes)
+    plotters::style::register_font(FAMILY, FontStyle::Normal, FONT)
         .map_err(|_| "not a valid TrueType font".to_owned())
 }
 
@@ -30,7 +33,7 @@ pub(crate) fn ensure_font(chart: &Path) -> Result<(), PlotError> {
         .clone()
         .map_err(|reason| PlotError::Font {
             path: chart.to_owned(),
-            font: PathBuf::from(FONT_PATH),
+            font: FONT_NAME,
             reason,
         })
 }

@@ -1,9 +1,14 @@
 //! Small PNG charts for the project's figures: line charts (single or in panels), bar charts, box plots
 //! and scatter plots with error bars, drawn with plotters' bitmap backend.
 //!
-//! Text is rendered with DejaVu Sans from Debian's `fonts-dejavu-core` (installed by `./x`), loaded once
-//! per process. A missing font, empty or non-finite data, or an unwritable file is a [`PlotError`] naming
-//! the file, never a panic. This module only draws: the numbers come from the callers.
+//! Text is rendered with DejaVu Sans, embedded in the binary (`station/assets/fonts`) and registered once
+//! per process, so no font package is needed. A font that does not load, empty or non-finite data, or an
+//! unwritable file is a [`PlotError`] naming the file, never a panic. This module only draws: the numbers
+//! come from the callers.
+//!
+//! `figures` (tests only) regenerates `docs/figures/sim_signals_*.png` in the source tree; it is a
+//! developer's documented run (`cargo test -p station --release plot::figures -- --ignored`), not part of
+//! any binary, which is why it may find `docs/` through `CARGO_MANIFEST_DIR`.
 
 mod charts;
 mod font;
@@ -12,7 +17,7 @@ mod font;
 mod figures;
 
 pub use charts::{bar_chart, box_plot, line_chart, line_panels, scatter_with_bars};
-pub use font::FONT_PATH;
+pub use font::FONT_NAME;
 
 use std::path::PathBuf;
 
@@ -99,13 +104,13 @@ pub struct ErrorSeries {
 /// Why a chart could not be written.
 #[derive(Debug, Error)]
 pub enum PlotError {
-    /// The font file is missing or unreadable.
-    #[error("cannot draw {path}: font {font} is unavailable ({reason}); install fonts-dejavu-core")]
+    /// The embedded font could not be registered.
+    #[error("cannot draw {path}: the font {font} did not load ({reason})")]
     Font {
         /// The chart being drawn.
         path: PathBuf,
-        /// The font file looked for.
-        font: PathBuf,
+        /// Which font.
+        font: &'static str,
         /// What went wrong.
         reason: String,
     },
