@@ -65,14 +65,18 @@ fn resolve<T: calibration::file::Versioned>(
     Ok(resolved)
 }
 
-/// The gait database: `flag`, else the user's `gaits.json`, else the embedded one.
+/// The gait database: `flag`, else the one given before the subcommand (`station --gait-database F
+/// run`), else the user's `gaits.json`, else the embedded one.
 pub fn resolve_gait_database(flag: Option<&Path>) -> Result<Resolved<GaitDatabase>, SetupError> {
-    resolve(&source::GAIT_DATABASE, flag)
+    let top = PROCESS_ARGS.get().and_then(|top| top.gait_database.as_deref());
+    resolve(&source::GAIT_DATABASE, flag.or(top))
 }
 
-/// The terrain model: `flag`, else the user's `tdsm_model.json`, else the embedded one.
+/// The terrain model: `flag`, else the one given before the subcommand, else the user's
+/// `tdsm_model.json`, else the embedded one.
 pub fn resolve_terrain_model(flag: Option<&Path>) -> Result<Resolved<TdsmModelFile>, SetupError> {
-    resolve(&source::TDSM_MODEL, flag)
+    let top = PROCESS_ARGS.get().and_then(|top| top.tdsm_model.as_deref());
+    resolve(&source::TDSM_MODEL, flag.or(top))
 }
 
 /// The walk cycle to play back: `flag`, else the user's `walk_cycle.json`, else the embedded flat one.
