@@ -12,7 +12,7 @@ use control::tdsm::Terrain;
 use control::tdsm::synthetic::{SyntheticSettings, SyntheticWalker};
 use protocol::GaitTag;
 use station::runtime::record::LiveRecorder;
-use station::session::record::RecordedCycle;
+use session::record::RecordedCycle;
 use station::setup::{WalkChoice, station_config};
 
 const PERIODS: u32 = 8;

@@ -15,7 +15,7 @@ use control::station::{OperatorEvent, Station};
 use link::{BlockingStationLink, ControlState, Identity, Role, TrustStore};
 use protocol::{ProgramKind, WatchdogState};
 use robot::executor::ExecutorConfig;
-use station::session::{RemoteRobot, Session, WallClock};
+use session::{RemoteRobot, Session, WallClock};
 use station::setup::{GaitTiming, WalkChoice, station_config_at};
 
 /// The time the agent may take to stop a walk after the control loop's last cycle.

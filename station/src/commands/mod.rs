@@ -3,7 +3,6 @@
 
 pub mod collect;
 pub mod demonstrate;
-pub mod disturbances;
 pub mod logs;
 pub mod pad;
 pub mod pair;
@@ -11,6 +10,8 @@ pub mod policy;
 pub mod run;
 pub mod tdsm;
 pub mod trial;
+
+pub use session::disturbances;
 
 use std::process::ExitCode;
 

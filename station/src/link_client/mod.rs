@@ -9,7 +9,6 @@ use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 
 use link::{ClientSettings, HeartbeatSource, Identity, LinkError, Role, TrustStore};
-use protocol::{Hello, PROTOCOL_VERSION, schema_hash};
 
 pub use link::{BlockingStationLink as LinkClient, ControlState, LinkState, LinkStatistics};
 
@@ -24,14 +23,7 @@ pub enum LinkClientError {
     NoConfigDirectory,
 }
 
-/// The station's `Hello`.
-pub fn station_hello() -> Hello {
-    Hello {
-        protocol_version: PROTOCOL_VERSION,
-        schema_hash: schema_hash(),
-        software: format!("station {}", env!("CARGO_PKG_VERSION")),
-    }
-}
+pub use session::hello::station_hello;
 
 /// The station's configuration directory (`~/.config/nao-station` on Linux).
 pub fn default_config_dir() -> Result<PathBuf, LinkClientError> {

@@ -11,8 +11,8 @@ use robot::executor::ExecutorConfig;
 
 use super::live::LiveRobot;
 use crate::link_client;
-use crate::session::{Hold, LocalRobot, RemoteRobot};
 use crate::ui::snapshot::RobotKind;
+use session::{Hold, LocalRobot, RemoteRobot};
 
 /// Errors while connecting, naming what failed.
 pub type ConnectError = Box<dyn std::error::Error + Send + Sync>;

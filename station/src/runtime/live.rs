@@ -1,4 +1,4 @@
-//! The live control loop: every 12 ms one cycle of the session driver ([`crate::session::Session`]) on
+//! The live control loop: every 12 ms one cycle of the session driver ([`session::Session`]) on
 //! the wall clock, with the pad and the operator's actions as inputs and the UI snapshot, the event log and
 //! the recorder as sinks. The robot is either in this process (the simulator and the robot core) or across
 //! the link; the loop never waits on the network: commands go to a sender thread, frames are read from the
@@ -14,8 +14,8 @@ use protocol::{Command, Reply, SensorFrame};
 
 use super::live_pad::LivePad;
 use super::snapshot_update::{apply_link, apply_step, describe_agent_event, entry_detail, push_event};
-use crate::session::record::RecordedCycle;
-use crate::session::{News, RobotPort, Session, WallClock};
+use session::record::RecordedCycle;
+use session::{News, RobotPort, Session, WallClock};
 use sim::Course;
 
 use crate::ui::OperatorAction;
@@ -33,7 +33,7 @@ pub const LIVE_SLOPE_DEGREES: f64 = 4.0;
 pub const LIVE_PUSH_NEWTON_SECONDS: [f64; 3] = [0.0, 1.0, 0.0];
 
 /// The control loop's period: one LoLA cycle.
-pub const LOOP_PERIOD: Duration = crate::session::CYCLE;
+pub const LOOP_PERIOD: Duration = session::CYCLE;
 
 /// How often the link's health goes to the recording (`/link/statistics`).
 pub const LINK_RECORD_PERIOD: Duration = Duration::from_secs(1);
@@ -94,7 +94,7 @@ pub struct RunningLoop {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LiveOutcome {
     /// The body's cycles, when the robot was in this process.
-    pub body_cycles: Option<crate::session::BodyCycles>,
+    pub body_cycles: Option<session::BodyCycles>,
     /// Control-loop cycles that started more than a cycle late.
     pub late_cycles: u64,
     /// The simulator's truth at the end, when the robot was simulated in this process.
@@ -276,7 +276,7 @@ impl LiveSinks {
         recorder.record_cycle(cycle);
         // Every step while a pad is connected; once a second otherwise, so the log shows none.
         if pad_step.sample.connected || now >= self.next_pad_record {
-            recorder.record_pad(now, pad_step);
+            recorder.record_pad(now, &pad_step.sample, pad_step.demonstration);
             self.next_pad_record = now + LINK_RECORD_PERIOD;
         }
         // Once a second, and at once whenever the link goes up, is lost or comes back.
@@ -298,7 +298,7 @@ impl LiveSinks {
         };
         self.recorded_events = self.snapshot.read(|snapshot| {
             for entry in snapshot.events.since(seen) {
-                recorder.record_event(entry.severity, &entry.text);
+                recorder.record_event(log_level(entry.severity), &entry.text);
             }
             snapshot.events.total()
         });
@@ -436,6 +436,15 @@ impl LiveSinks {
                 snapshot.robot.body_id = identity.config.body_id;
             }
         });
+    }
+}
+
+/// The log level an event the operator was shown is recorded with.
+fn log_level(severity: Severity) -> logs::LogLevel {
+    match severity {
+        Severity::Info => logs::LogLevel::Info,
+        Severity::Warning => logs::LogLevel::Warning,
+        Severity::Critical => logs::LogLevel::Error,
     }
 }
 

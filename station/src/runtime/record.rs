@@ -1,10 +1,10 @@
-//! Recording a live session: the one session recorder ([`crate::session::record::SessionRecorder`]) on the
+//! Recording a live session: the one session recorder ([`session::record::SessionRecorder`]) on the
 //! wall clock, which never blocks the control loop (a full queue drops and counts) and stamps with the
 //! station's monotonic clock anchored to Unix time.
 
 use logs::SessionInfo;
 
-pub use crate::session::record::SessionRecorder;
+pub use session::record::SessionRecorder;
 
 /// The recorder of live sessions: [`SessionRecorder::start_with`] makes one on the wall clock.
 pub type LiveRecorder = SessionRecorder;

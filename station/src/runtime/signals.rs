@@ -1,83 +1,20 @@
-//! SIGINT and SIGTERM end any station process cleanly: the recording open at that moment is finished
-//! (summary written, synced) and, in a live session, the terminal restored before the process exits with
-//! 128 + the signal number, so a `kill` from a shell loses nothing. Live sessions and batch tools
-//! (`run`, `collect`, `demonstrate`) share one watcher; each recording registers itself while it is open
-//! ([`set_current_recording`]). In the UI, Ctrl-C arrives as a key and asks for confirmation like `q`; a
-//! real SIGINT comes from outside.
-
-use std::sync::Mutex;
-use std::time::Duration;
+//! SIGINT and SIGTERM end any station process cleanly: the recording open at that moment is finished and,
+//! in a live session, the terminal restored before the process exits with 128 + the signal number. The
+//! watcher itself is `session::signals`, shared with the lab's batch tools; this adds the operator UI's
+//! terminal.
 
 use logs::FinishHandle;
 
-/// How long finishing the recording may take before the process exits anyway.
-pub const FINISH_TIMEOUT: Duration = Duration::from_secs(3);
-
-/// The recording a signal must finish: signals are process-wide, so this is too.
-static CURRENT_RECORDING: Mutex<Option<FinishHandle>> = Mutex::new(None);
-
-/// Whether the process owns a raw-mode terminal to restore.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Terminal {
-    /// The operator UI: leave raw mode and the alternate screen before exiting.
-    Restore,
-    /// A batch tool: stdout may be a JSON pipe, so write nothing to it.
-    Untouched,
-}
-
-/// Register the recording a signal should finish (`None` once it is finished).
-pub fn set_current_recording(handle: Option<FinishHandle>) {
-    let mut current = CURRENT_RECORDING
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    *current = handle;
-}
+pub use session::signals::{FINISH_TIMEOUT, Terminal, set_current_recording, watch_signals};
 
 /// Watch for SIGINT and SIGTERM on a thread of its own, for a live session: finish `handle`, restore the
 /// terminal and exit.
 pub fn finish_on_signal(handle: Option<FinishHandle>) -> std::io::Result<()> {
     set_current_recording(handle);
-    watch_signals(Terminal::Restore)
+    watch_signals(Terminal::Restore(restore_terminal))
 }
 
-/// Watch for SIGINT and SIGTERM on a thread of its own. On either, finish the current recording, restore
-/// the terminal if asked, and exit with 128 + the signal number.
-pub fn watch_signals(terminal: Terminal) -> std::io::Result<()> {
-    let runtime = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()?;
-    std::thread::Builder::new()
-        .name("station-signals".into())
-        .spawn(move || {
-            use tokio::signal::unix::{SignalKind, signal};
-            let received = runtime.block_on(async {
-                let (Ok(mut terminate), Ok(mut interrupt)) =
-                    (signal(SignalKind::terminate()), signal(SignalKind::interrupt()))
-                else {
-                    return None;
-                };
-                tokio::select! {
-                    _ = terminate.recv() => Some(15),
-                    _ = interrupt.recv() => Some(2),
-                }
-            });
-            let Some(number) = received else { return };
-            let handle = CURRENT_RECORDING
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner)
-                .take();
-            let finished = handle.map(|handle| handle.finish_and_wait(FINISH_TIMEOUT));
-            if terminal == Terminal::Restore {
-                let _ = crate::ui::terminal::restore_terminal();
-            }
-            match finished {
-                Some(Ok(report)) => eprintln!("station: signal {number}: recording finished ({report:?})"),
-                Some(Err(error)) => {
-                    eprintln!("station: signal {number}: the recording could not be finished: {error}")
-                }
-                None => eprintln!("station: signal {number}"),
-            }
-            std::process::exit(128 + number);
-        })?;
-    Ok(())
+fn restore_terminal() {
+    // Exiting anyway: a terminal that cannot be restored is all the operator could be told about.
+    let _ = crate::ui::terminal::restore_terminal();
 }

@@ -1,7 +1,6 @@
 //! [`UiSnapshot`]: everything the screen shows, as plain data. The runtime fills it and publishes it; the
 //! view only reads it, so the UI never waits on the network and a replay can drive the same screen.
 
-use std::path::PathBuf;
 use std::time::Duration;
 
 use protocol::{AgentState, JointId, LegJoints, SensorFrame, TorsoAngles};
@@ -76,18 +75,7 @@ pub struct RobotStatus {
     pub hottest_joint: Option<JointHeat>,
 }
 
-/// The recorder as the operator should see it.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct RecordingStatus {
-    /// The file being written, if recording.
-    pub file: Option<PathBuf>,
-    /// Bytes written so far.
-    pub bytes: u64,
-    /// Messages dropped because the recorder's queue was full.
-    pub dropped_messages: u64,
-    /// A write error or other problem the operator must know about.
-    pub alert: Option<String>,
-}
+pub use session::record::RecordingStatus;
 
 /// The measured pose the stick figures are drawn from.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -14,6 +14,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime};
 
+use control::pad::PadSample;
 use logs::recorder::{MessageTime, Recorded, RecorderOptions};
 use logs::{FIXED_EPOCH_UNIX_NS, LogsError, MonotonicClock, PublishTimeMapper, Recorder, SessionInfo, Topic};
 use protocol::{AgentEvent, HipCorrection, SensorFrame};
@@ -26,7 +27,19 @@ use super::CommandOutcome;
 use crate::topics::{
     LinkStatisticsRecord, PadSampleRecord, StepInputRecord, StepOutputRecord, StickValues, Topics,
 };
-use crate::ui::snapshot::RecordingStatus;
+
+/// The recorder as the operator should see it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RecordingStatus {
+    /// The file being written, if recording.
+    pub file: Option<PathBuf>,
+    /// Bytes written so far.
+    pub bytes: u64,
+    /// Messages dropped because the recorder's queue was full.
+    pub dropped_messages: u64,
+    /// A write error or other problem the operator must know about.
+    pub alert: Option<String>,
+}
 
 /// What the recorder does when its queue is full.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -153,7 +166,7 @@ impl SessionRecorder {
         if let Some(file) = crate::topics::config_as_loaded_file(config) {
             this.recorder.record_loaded_file(&file)?;
         }
-        crate::runtime::signals::set_current_recording(Some(this.recorder.finish_handle()));
+        crate::signals::set_current_recording(Some(this.recorder.finish_handle()));
         Ok(this)
     }
 
@@ -186,7 +199,7 @@ impl SessionRecorder {
                 .map(|m| m.len())
                 .unwrap_or(0),
             dropped_messages: stats.dropped_queue_full + stats.dropped_stopped,
-            alert: self.recorder.alert().map(|alert| format!("{alert:?}")),
+            alert: self.recorder.alert().map(|alert| alert.to_string()),
         }
     }
 
@@ -270,9 +283,8 @@ impl SessionRecorder {
         self.put(&topic, &record, time);
     }
 
-    /// Record the pad's part of the cycle at session time `now`.
-    pub fn record_pad(&mut self, now: Duration, step: &crate::runtime::live_pad::PadStep) {
-        let sample = &step.sample;
+    /// Record the pad's `sample` and the `correction` it gave at session time `now`.
+    pub fn record_pad(&mut self, now: Duration, sample: &PadSample, correction: Option<HipCorrection>) {
         let record = PadSampleRecord {
             time_ns: nanoseconds(now),
             sample_time_ns: nanoseconds(sample.time),
@@ -282,7 +294,7 @@ impl SessionRecorder {
             emergency_stop: sample.emergency_stop,
             raw: StickValues::of(&sample.raw),
             calibrated_tilt: StickValues::of(&sample.handles),
-            correction: step.demonstration,
+            correction,
         };
         let time = MessageTime::at(self.unix_ns(now));
         let topic = self.topics.pad.clone();
@@ -291,12 +303,7 @@ impl SessionRecorder {
 
     /// Record an event the operator was shown, on `/events` (`foxglove.Log`), so Foxglove's Log panel and
     /// `logs info` list what the operator saw.
-    pub fn record_event(&mut self, severity: crate::ui::events::Severity, text: &str) {
-        let level = match severity {
-            crate::ui::events::Severity::Info => logs::LogLevel::Info,
-            crate::ui::events::Severity::Warning => logs::LogLevel::Warning,
-            crate::ui::events::Severity::Critical => logs::LogLevel::Error,
-        };
+    pub fn record_event(&mut self, level: logs::LogLevel, text: &str) {
         if self.recorder.try_log(level, "station", text) != Recorded::Queued {
             self.not_recorded += 1;
         }
@@ -306,7 +313,7 @@ impl SessionRecorder {
     pub fn finish(self) -> Result<PathBuf, LogsError> {
         let path = self.recorder.path().to_owned();
         let finished = self.recorder.finish();
-        crate::runtime::signals::set_current_recording(None);
+        crate::signals::set_current_recording(None);
         finished?;
         Ok(path)
     }

@@ -1,7 +1,7 @@
 //! Lockstep sessions: the simulator, the agent's executor and the station's core in one loop on a virtual
 //! clock, with no network — faster than real time and bit-for-bit deterministic for a seed.
 //!
-//! It is the one session driver ([`crate::session::Session`]) with a [`LocalRobot`] (the simulator as the
+//! It is the one session driver ([`crate::Session`]) with a [`LocalRobot`] (the simulator as the
 //! body, the robot core's executor) on a [`VirtualClock`]: the station's commands and datagrams are handed
 //! to the executor directly. Every 12 ms cycle: the body is read, the executor runs, the station steps on
 //! the new frame, and its output is delivered before the next cycle.
@@ -17,12 +17,12 @@ use protocol::{AgentEvent, SensorFrame};
 use robot::executor::ExecutorConfig;
 use sim::{GroundTruth, SimConfig, SimError, Simulation};
 
-use crate::session::{CommandOutcome, Hold, LocalRobot, RobotPort, Session, VirtualClock};
+use crate::{CommandOutcome, Hold, LocalRobot, RobotPort, Session, VirtualClock};
 
 pub use record::{LockstepRecorder, truth_record};
 
 /// The LoLA cycle the loop advances by.
-pub const CYCLE: Duration = crate::session::CYCLE;
+pub const CYCLE: Duration = crate::CYCLE;
 
 /// Everything a lockstep session is built from.
 #[derive(Debug, Clone)]

@@ -8,7 +8,7 @@ use control::demonstrator::{DemonstratorConfig, DemonstratorError};
 use protocol::{HipCorrection, SensorFrame};
 
 use super::walk::Corrector;
-use crate::pad::{PadCorrector, PadMapping, PadOutput, PadSource, ScriptedPad};
+use control::pad::{PadCorrector, PadMapping, PadOutput, PadSource, ScriptedPad};
 
 /// The scripted demonstrator behind the real pad path.
 pub struct ScriptedDemonstration {

@@ -5,8 +5,8 @@ use control::station::OperatorEvent;
 use protocol::HipCorrection;
 
 use super::CycleReport;
-pub use crate::session::record::truth_record;
-use crate::session::record::{RecordedCycle, SessionRecorder};
+pub use crate::record::truth_record;
+use crate::record::{RecordedCycle, SessionRecorder};
 
 /// The recorder of lockstep sessions: [`SessionRecorder::create`] makes one on a virtual clock.
 pub type LockstepRecorder = SessionRecorder;

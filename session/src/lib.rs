@@ -1,4 +1,11 @@
-//! One session driver for every way the station runs a robot.
+//! Sessions: how the station runs a robot, whatever the robot and the clock, and what it writes down.
+//!
+//! The operator's app (`station`) and the research tools (`lab`) both build on this crate: the session
+//! driver below, [`lockstep`] (the driver on a virtual clock, with scripted walks), the one recorder
+//! ([`record`]) and the log's topics ([`topics`]), the simulator's disturbances as command-line
+//! arguments ([`disturbances`]), and the signal watcher that finishes an open recording ([`signals`]).
+//!
+//! # The session driver
 //!
 //! A [`Session`] runs the data path once per 12 ms LoLA cycle, always in the same order: the robot's
 //! sensors in ([`RobotPort::sense`]), one step of the station's core, the core's commands and datagrams out
@@ -16,9 +23,14 @@
 //! so a stalled control loop starves the agent's watchdog whatever the network task does.
 
 pub mod clock;
+pub mod disturbances;
+pub mod hello;
 pub mod local;
+pub mod lockstep;
 pub mod record;
 pub mod remote;
+pub mod signals;
+pub mod topics;
 
 use std::time::Duration;
 

@@ -44,7 +44,7 @@ impl LocalRobot {
         executor.connection_opened();
         executor.handle_message(
             Duration::ZERO,
-            StationMessage::Hello(crate::link_client::station_hello()),
+            StationMessage::Hello(crate::hello::station_hello()),
         );
         Ok(LocalRobot {
             simulation,
