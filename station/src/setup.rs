@@ -1,10 +1,10 @@
 //! Building a session's configuration from the command line and the calibration files.
 //!
-//! Every calibration comes through [`sources`]: a file named by a flag, else the user's override in
-//! `~/.config/nao-station/calibration/`, else the copy built into the binary (docs/calibration.md). The
-//! free functions here (`station_config`, `gait_choices`, ...) use the process's calibration, which is what
-//! `runtime`, the benches and the tests build sessions with; commands that take calibration flags use the
-//! methods of their own [`Calibration`].
+//! Every calibration comes through `calibration::source`: a file named by a flag, else the user's
+//! override in `~/.config/nao-station/calibration/`, else the copy built into the binary
+//! (docs/calibration.md). The free functions here (`station_config`, `gait_choices`, ...) use the
+//! process's calibration, which is what `runtime`, the benches and the tests build sessions with; commands
+//! that take calibration flags use the methods of their own [`Calibration`].
 
 mod sources;
 
@@ -100,7 +100,7 @@ impl Calibration {
     }
 }
 
-/// The process's gait database (embedded unless overridden, see [`sources`]).
+/// The process's gait database (embedded unless overridden, see docs/calibration.md).
 pub fn gait_database() -> Result<GaitDatabase, SetupError> {
     Ok(process_calibration()?.gaits.value.clone())
 }

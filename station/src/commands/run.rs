@@ -89,8 +89,8 @@ fn realtime(args: &RunArgs) -> CommandResult {
     ];
     if let Some((_, option)) = lockstep_only.iter().find(|(given, _)| *given) {
         return Err(format!(
-            "{option} is a lockstep option; --realtime walks the gaits of the user's calibration directory or \
-             the embedded ones on the loopback simulator"
+            "{option} is a lockstep option; --realtime walks the gaits of the user's calibration \
+             directory or the embedded ones on the loopback simulator"
         )
         .into());
     }
