@@ -278,6 +278,19 @@ fn a_broken_gait_database_override_is_refused_with_the_file_named() {
     assert_eq!(missing.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("missing.json"), "{stderr}");
 
+    // Before the subcommand the flag counts too.
+    let top_level = sandbox.station(&[
+        "--gait-database",
+        "broken.json",
+        "run",
+        "--duration",
+        "1",
+        "--no-record",
+    ]);
+    let stderr = String::from_utf8_lossy(&top_level.stderr);
+    assert_eq!(top_level.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("broken.json"), "{stderr}");
+
     let user = sandbox.user_calibration().join("gaits.json");
     std::fs::create_dir_all(sandbox.user_calibration()).expect("user calibration directory");
     std::fs::write(&user, "not json at all").expect("write the broken override");
