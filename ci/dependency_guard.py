@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Fail if a pure crate (`nao`, `control`, `robot`) depends, directly or transitively through normal dependencies, on a
 crate that would let it touch the world: an async runtime, the network, the terminal, the gamepad, the log
-format or the physics engine; or if the station depends on the robot-side `agent` crate.
+format or the physics engine; if the station depends on the robot-side `agent` crate; or if the station's
+operator path (anything but its command line) imports the `lab` crate.
 
     python3 ci/dependency_guard.py --manifest-path Cargo.toml   # check a workspace
     python3 ci/dependency_guard.py --self-test                   # prove the guard fails on the fixture
@@ -17,9 +18,17 @@ import sys
 # The pure crates: the NAO model, the decision core and the robot's own logic. None may reach the world.
 PURE_CRATES = ["nao", "control", "robot"]
 FORBIDDEN = {"tokio", "quinn", "ratatui", "crossterm", "gilrs", "mcap", "rapier3d"}
-# Crates that must never depend on another workspace crate, whatever the path: the operator's station
-# runs the robot core in-process and never links the robot-side binary crate.
-FORBIDDEN_EDGES = {"station": {"agent"}}
+# The layers, bottom up: nao, protocol -> control -> robot -> session -> nao-lab -> station, with link, logs,
+# calibration and sim beside them and agent (the robot-side binary) on top of robot. No crate may depend,
+# by any path, on one above it; in particular the station runs the robot core in-process and never links
+# the robot-side agent crate.
+FORBIDDEN_EDGES = {
+    "station": {"agent"},
+    "nao-lab": {"station", "agent"},
+    "session": {"station", "nao-lab", "agent"},
+    "robot": {"agent", "session", "nao-lab", "station", "sim", "link", "logs"},
+    "control": {"robot", "agent", "session", "nao-lab", "station"},
+}
 HERE = pathlib.Path(__file__).resolve().parent
 
 
@@ -75,9 +84,33 @@ def nao_build_has_physics(manifest: pathlib.Path) -> bool:
     return linked
 
 
+# The station's operator path (UI, pad, link, live sessions) must not import the lab; only the command
+# line (which offers the lab's tools as subcommands) and `main` may.
+OPERATOR_PATH_EXEMPT = {"cli.rs", "main.rs"}
+
+
+def operator_path_imports_lab(manifest: pathlib.Path) -> list[str]:
+    """Lines of `station/src` outside the command line that name the `lab` crate."""
+    source = manifest.parent / "station" / "src"
+    if not source.is_dir():
+        return []
+    found = []
+    for path in sorted(source.rglob("*.rs")):
+        if path.relative_to(source).as_posix() in OPERATOR_PATH_EXEMPT:
+            continue
+        for number, line in enumerate(path.read_text().splitlines(), start=1):
+            code = line.split("//")[0]
+            if "lab::" in code and "nao_lab" not in code:
+                found.append(f"{path.relative_to(manifest.parent)}:{number}: {line.strip()}")
+    return found
+
+
 def check(manifest: pathlib.Path) -> int:
     meta = metadata(manifest)
     failed = False
+    for line in operator_path_imports_lab(manifest):
+        print(f"dependency guard: the station's operator path must not import the lab: {line}")
+        failed = True
     if any(package["name"] == "agent" for package in meta["packages"]):
         failed = nao_build_has_physics(manifest)
     for crate in PURE_CRATES:

@@ -3,7 +3,9 @@
 //! The operator's app (`station`) and the research tools (`lab`) both build on this crate: the session
 //! driver below, [`lockstep`] (the driver on a virtual clock, with scripted walks), the one recorder
 //! ([`record`]) and the log's topics ([`topics`]), the simulator's disturbances as command-line
-//! arguments ([`disturbances`]), and the signal watcher that finishes an open recording ([`signals`]).
+//! arguments ([`disturbances`]), the calibration a session is configured from ([`setup`]: embedded
+//! defaults, user overrides, flags), and the signal watcher that finishes an open recording
+//! ([`signals`]).
 //!
 //! # The session driver
 //!
@@ -29,6 +31,7 @@ pub mod local;
 pub mod lockstep;
 pub mod record;
 pub mod remote;
+pub mod setup;
 pub mod signals;
 pub mod topics;
 

@@ -53,16 +53,9 @@ pub struct Cli {
 pub enum Command {
     /// Headless session: lockstep by default, `--realtime` for the live loopback path.
     Run(commands::run::RunArgs),
-    /// Record terrain data sets in the simulator.
-    Collect(commands::collect::CollectArgs),
-    /// Terrain recognition models: train and evaluate.
-    Tdsm(commands::tdsm::TdsmArgs),
-    /// Correction policies learned from demonstrations.
-    Policy(commands::policy::PolicyArgs),
-    /// Record demonstration sessions in lockstep with the scripted demonstrator.
-    Demonstrate(commands::demonstrate::DemonstrateArgs),
-    /// Repeated walks until a fall, per correction method.
-    Trial(commands::trial::TrialArgs),
+    /// The lab's research tools (also the `lab` binary).
+    #[command(flatten)]
+    Lab(lab::LabCommand),
     /// Log review: info, check, recover, export, cut and replay.
     Logs(commands::logs::LogsArgs),
     /// Pairing keys between this station and an agent.

@@ -8,11 +8,9 @@ pub mod cli;
 pub mod commands;
 pub mod link_client;
 pub mod pad;
-pub mod plot;
 pub mod replay;
 pub mod runtime;
-pub mod setup;
 pub mod ui;
 
 // Lockstep sessions and the log's topics live in the `session` crate, shared with the lab's tools.
-pub use session::{lockstep, topics};
+pub use session::{lockstep, setup, topics};

@@ -28,21 +28,15 @@ fn exit_quietly_on_broken_pipe() {
 fn main() -> ExitCode {
     exit_quietly_on_broken_pipe();
     let cli = cli::parse();
-    let batch = matches!(
-        cli.command,
-        Some(Command::Run(_) | Command::Collect(_) | Command::Demonstrate(_) | Command::Trial(_))
-    );
+    let batch = matches!(cli.command, Some(Command::Run(_)))
+        || matches!(&cli.command, Some(Command::Lab(tool)) if tool.records_logs());
     // Batch tools record lockstep logs; a SIGINT or SIGTERM finishes the open one before exiting.
     if batch && let Err(error) = station::runtime::signals::watch_signals(Terminal::Untouched) {
         eprintln!("station: cannot watch for signals ({error}); a kill leaves an unfinished log");
     }
     let result: CommandResult = match cli.command {
         Some(Command::Run(args)) => commands::run::run(args),
-        Some(Command::Collect(args)) => commands::collect::run(args),
-        Some(Command::Tdsm(args)) => commands::tdsm::run(args),
-        Some(Command::Policy(args)) => commands::policy::run(args),
-        Some(Command::Demonstrate(args)) => commands::demonstrate::run(args),
-        Some(Command::Trial(args)) => commands::trial::run(args),
+        Some(Command::Lab(tool)) => tool.run(),
         Some(Command::Logs(args)) => commands::logs::run(args),
         Some(Command::Pair(args)) => commands::pair::run(args),
         Some(Command::Pad(args)) => commands::pad::run(args),

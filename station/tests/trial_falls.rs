@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use station::commands::trial::{FALL_CAUSE_WINDOW, TrialArgs, trials};
+use lab::trial::{FALL_CAUSE_WINDOW, TrialArgs, trials};
 
 fn workspace_file(relative: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

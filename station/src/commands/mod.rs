@@ -1,15 +1,10 @@
-//! The subcommands of the station binary, one file each. Every handler returns an exit code or an error
+//! The station's own subcommands, one file each (the lab's tools are in the `lab` crate). Every handler returns an exit code or an error
 //! whose message names the file, field or value involved; `main` prints it on one line.
 
-pub mod collect;
-pub mod demonstrate;
 pub mod logs;
 pub mod pad;
 pub mod pair;
-pub mod policy;
 pub mod run;
-pub mod tdsm;
-pub mod trial;
 
 pub use session::disturbances;
 

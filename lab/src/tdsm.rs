@@ -20,7 +20,7 @@ use control::tdsm::{
 };
 use protocol::GaitTag;
 
-use super::CommandResult;
+use crate::CommandResult;
 
 /// Arguments of `station tdsm`.
 #[derive(Debug, Args)]
@@ -276,7 +276,7 @@ fn eval_command(arguments: &EvalArgs) -> CommandResult {
         arguments.split.as_str(),
         arguments.label,
     );
-    let file = crate::setup::resolve_terrain_model(model_path)?.value;
+    let file = session::setup::resolve_terrain_model(model_path)?.value;
     let (dataset, _) = load_directories(logs, &file.model.spec, label)?;
     let skipped = dataset.skipped;
     let test_set = match split {

@@ -14,7 +14,7 @@ use protocol::SensorFrame;
 use super::TerrainArgument;
 use control::station::OperatorEvent;
 
-use crate::topics::{GroundTruthRecord, StepInputRecord, TerrainLabel, Topics};
+use session::topics::{GroundTruthRecord, StepInputRecord, TerrainLabel, Topics};
 
 /// An error for the command's caller to print.
 type BoxError = Box<dyn std::error::Error + Send + Sync>;

@@ -16,18 +16,18 @@ use clap::Args;
 use protocol::CorrectionPolicy;
 use serde::Serialize;
 
-use super::CommandResult;
-use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
-use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
-use crate::lockstep::{LockstepConfig, LockstepRecorder};
+use crate::CommandResult;
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
-use crate::setup::{
-    Calibration, CalibrationArgs, GaitTiming, WalkChoice, resolve_hand_tuned_policy, resolve_learned_policy,
-};
 pub use falls::{
     FALL_CAUSE_WINDOW, FallCauses, TrialRun, first_double_push, pushes_before, time_after_pushes,
 };
 pub use paired::{INTERVAL_CONFIDENCE, PairedComparison, TIE_TOLERANCE_M, compare};
+use session::disturbances::{DisturbanceArgs, DisturbanceRecord};
+use session::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use session::lockstep::{LockstepConfig, LockstepRecorder};
+use session::setup::{
+    Calibration, CalibrationArgs, GaitTiming, WalkChoice, resolve_hand_tuned_policy, resolve_learned_policy,
+};
 
 /// Arguments of `station trial`.
 #[derive(Debug, Args)]

@@ -11,11 +11,11 @@ use std::time::Duration;
 use clap::Args;
 use protocol::GaitTag;
 
-use super::CommandResult;
-use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
-use crate::lockstep::{LockstepConfig, LockstepRecorder};
-use crate::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice, gait_tag};
+use crate::CommandResult;
 use control::station::OperatorEvent;
+use session::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use session::lockstep::{LockstepConfig, LockstepRecorder};
+use session::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice, gait_tag};
 
 /// Arguments of `station collect`.
 #[derive(Debug, Args)]
@@ -116,7 +116,7 @@ fn collect_one(
     seed: u64,
     periods: u32,
     path: &std::path::Path,
-) -> Result<crate::lockstep::walk::WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
+) -> Result<session::lockstep::walk::WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
     let station = calibration.station_config_at(&WalkChoice::Gait, GaitTiming::Paper)?;
     let period = station.gaits.flat.period_seconds();
     let config = LockstepConfig::with_simulator(sim::Course::parse(terrain)?, seed, station);
@@ -126,7 +126,7 @@ fn collect_one(
     let recorder = LockstepRecorder::create(path, &session, &config.station)?;
     let plan = WalkPlan {
         duration: Duration::from_secs_f64(
-            crate::lockstep::walk::WALK_AFTER.as_secs_f64() + period * (f64::from(periods) + 1.0),
+            session::lockstep::walk::WALK_AFTER.as_secs_f64() + period * (f64::from(periods) + 1.0),
         ),
         periods: Some(u64::from(periods)),
         setup: vec![OperatorEvent::ForceGait(gait)],

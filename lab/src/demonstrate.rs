@@ -9,12 +9,12 @@ use std::time::Duration;
 use clap::Args;
 use control::demonstrator::DemonstratorConfig;
 
-use super::CommandResult;
-use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
-use crate::lockstep::demonstration::ScriptedDemonstration;
-use crate::lockstep::walk::{WalkPlan, run_walk};
-use crate::lockstep::{LockstepConfig, LockstepRecorder};
-use crate::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice};
+use crate::CommandResult;
+use session::disturbances::{DisturbanceArgs, DisturbanceRecord};
+use session::lockstep::demonstration::ScriptedDemonstration;
+use session::lockstep::walk::{WalkPlan, run_walk};
+use session::lockstep::{LockstepConfig, LockstepRecorder};
+use session::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice};
 
 /// Arguments of `station demonstrate`.
 #[derive(Debug, Args)]

@@ -20,7 +20,7 @@ use control::policy::{
 };
 use protocol::{CorrectionPolicy, HipTerms, PolicyInput};
 
-use super::CommandResult;
+use crate::CommandResult;
 
 mod operator;
 mod pairing;

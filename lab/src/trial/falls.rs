@@ -8,8 +8,8 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use crate::lockstep::walk::WalkSummary;
-use crate::topics::PushRecord;
+use session::lockstep::walk::WalkSummary;
+use session::topics::PushRecord;
 
 /// Pushes that started at most this long before a fall are named as its likely cause. A backward push
 /// took 1.16 and 1.25 s to bring the torso past the simulator's fall tilt in the two falls traced (learned

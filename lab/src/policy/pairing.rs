@@ -214,7 +214,7 @@ mod tests {
         let recorder =
             Recorder::create(&path, &session, RecorderOptions::default(), VirtualClock::new()).unwrap();
         let sensors = Topic::<SensorFrame>::new(SENSORS_TOPIC);
-        let inputs = Topic::<crate::topics::StepInputRecord>::new(INPUTS_TOPIC);
+        let inputs = Topic::<session::topics::StepInputRecord>::new(INPUTS_TOPIC);
         for sequence in 0..20_u64 {
             let mut frame = SensorFrame {
                 sequence,
@@ -227,7 +227,7 @@ mod tests {
                 right_pitch: 0.03,
                 ..HipCorrection::default()
             });
-            let input = crate::topics::StepInputRecord {
+            let input = session::topics::StepInputRecord {
                 time_ns: sequence * 12_000_000,
                 sensor_sequence: Some(sequence),
                 demonstration,
