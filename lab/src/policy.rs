@@ -76,7 +76,8 @@ pub enum PolicyAction {
         reaction_lag_ms: u64,
         /// Estimate the operator from the logs (reaction delay, and per joint the hand's first-order lag)
         /// and learn what they aimed at rather than what their hand had reached: see
-        /// docs/demonstration.md, steps 6 and 8. The shipped learned policy is learned with it.
+        /// docs/demonstration.md ("The operator model") and docs/experiments/operator-model-estimator.md.
+        /// The shipped learned policy is learned with it.
         #[arg(long)]
         operator_model: bool,
     },

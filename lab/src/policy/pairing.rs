@@ -7,7 +7,7 @@
 //! reading `lag` earlier: the one the operator was answering. A human reacts some 200–300 ms late, so the
 //! in-sync pairing teaches the table what the operator did about a torso that has moved on since; in this
 //! simulator the torso pitch wobbles at the step rate and a 250 ms lag is close to half a wobble, so the
-//! in-sync table even learns the wrong slope (docs/demonstration.md, "Step 4").
+//! in-sync table even learns the wrong slope (docs/experiments/learned-policy-pairing.md).
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -14,7 +14,7 @@ use session::topics::PushRecord;
 /// Pushes that started at most this long before a fall are named as its likely cause. A backward push
 /// took 1.16 and 1.25 s to bring the torso past the simulator's fall tilt in the two falls traced (learned
 /// policy, seeds 7 and 13, `--record-dir`), and a pushed torso was seen to lean for 0.4–1.1 s before it went
-/// (docs/demonstration.md, step 5).
+/// (docs/experiments/fall-causes.md).
 pub const FALL_CAUSE_WINDOW: Duration = Duration::from_millis(1500);
 
 /// One run of a trial.
