@@ -10,8 +10,10 @@ use std::time::Duration;
 
 use clap::Args;
 use protocol::GaitTag;
+use serde::{Deserialize, Serialize};
 
 use crate::CommandResult;
+use crate::shard::{self, ShardArgs};
 use control::station::OperatorEvent;
 use session::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
 use session::lockstep::{LockstepConfig, LockstepRecorder};
@@ -42,6 +44,81 @@ pub struct CollectArgs {
     /// tuning those entries), and the terrain model; default: the user's overrides, else the embedded ones.
     #[command(flatten)]
     pub calibration: CalibrationArgs,
+    /// Record one shard of the data sets and keep each one's summary for `merge` (docs/lab.md).
+    #[command(flatten)]
+    pub shard: ShardArgs,
+}
+
+/// Everything that decides which data sets a collection records: every shard of one collection must have
+/// the same.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CollectSweep {
+    /// The terrains, in order.
+    pub terrains: Vec<String>,
+    /// The gaits each terrain is walked with, in order.
+    pub gaits: Vec<GaitTag>,
+    /// Data sets per terrain and gait.
+    pub sets: u32,
+    /// Walk periods per data set.
+    pub periods: u32,
+    /// Seed of the first set.
+    pub seed: u64,
+    /// Where the logs go.
+    pub out: PathBuf,
+    /// The gait database file, when not the user's or the embedded one.
+    pub gait_database: Option<PathBuf>,
+    /// The terrain model file, when not the user's or the embedded one.
+    pub tdsm_model: Option<PathBuf>,
+}
+
+/// One recorded data set, as the report lists it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CollectItem {
+    /// The log.
+    pub path: PathBuf,
+    /// The gait it was walked with.
+    pub gait: String,
+    /// Its seed.
+    pub seed: u64,
+    /// Whether the robot fell.
+    pub fell: bool,
+    /// Simulated time walked, s.
+    pub duration_s: f64,
+    /// Distance walked, m.
+    pub distance_m: f64,
+}
+
+impl CollectItem {
+    fn line(&self) -> String {
+        format!(
+            "{} {} ({} gait, seed {}): {:.1} s, {:.2} m",
+            if self.fell { "FELL" } else { "ok" },
+            self.path.display(),
+            self.gait,
+            self.seed,
+            self.duration_s,
+            self.distance_m
+        )
+    }
+}
+
+fn summary_line(sweep: &CollectSweep, items: &[CollectItem]) -> String {
+    format!(
+        "{} data sets in {}; {} ended in a fall",
+        items.len(),
+        sweep.out.display(),
+        items.iter().filter(|item| item.fell).count()
+    )
+}
+
+/// `merge` of collection shards: the lines one `collect` process would have printed.
+pub fn merge(directories: &[PathBuf]) -> CommandResult {
+    let (sweep, items): (CollectSweep, Vec<CollectItem>) = shard::read_results(directories, "collect")?;
+    for item in &items {
+        println!("{}", item.line());
+    }
+    println!("{}", summary_line(&sweep, &items));
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Run `station collect`.
@@ -63,40 +140,63 @@ pub fn run(args: CollectArgs) -> CommandResult {
     if args.sets == 0 || args.periods == 0 {
         return Err("--sets and --periods must be at least 1".into());
     }
+    args.shard.check()?;
+    let sweep = CollectSweep {
+        terrains: terrains.iter().map(|terrain| (*terrain).to_owned()).collect(),
+        gaits,
+        sets: args.sets,
+        periods: args.periods,
+        seed: args.seed,
+        out: args.out.clone(),
+        gait_database: args.calibration.gait_database.clone(),
+        tdsm_model: args.calibration.tdsm_model.clone(),
+    };
+    let total = sweep.terrains.len() as u64 * sweep.gaits.len() as u64 * u64::from(sweep.sets);
+    let shard = args.shard.shard;
     let calibration = Calibration::load(&args.calibration)?;
     std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
     let mut index = 0u64;
-    let mut failures = 0u32;
-    for terrain in &terrains {
-        for gait in &gaits {
-            for set in 0..args.sets {
-                let seed = args.seed + index;
+    let mut items = Vec::new();
+    for terrain in &sweep.terrains {
+        for gait in &sweep.gaits {
+            for set in 0..sweep.sets {
+                let seed = sweep.seed + index;
+                let number = index;
                 index += 1;
+                if !shard.takes(number) {
+                    continue;
+                }
                 let name = format!(
                     "{}_{}gait_set{set:02}.mcap",
                     terrain.replace(':', ""),
                     gait_name(*gait)
                 );
                 let path = args.out.join(name);
-                let summary = collect_one(terrain, *gait, &calibration, seed, args.periods, &path)?;
-                let status = if summary.fell { "FELL" } else { "ok" };
-                if summary.fell {
-                    failures += 1;
+                let summary = collect_one(terrain, *gait, &calibration, seed, sweep.periods, &path)?;
+                let item = CollectItem {
+                    path,
+                    gait: gait_name(*gait).to_owned(),
+                    seed,
+                    fell: summary.fell,
+                    duration_s: summary.duration_s,
+                    distance_m: summary.distance_m,
+                };
+                println!("{}", item.line());
+                if let Some(directory) = &args.shard.results {
+                    shard::write_result(directory, "collect", &sweep, total, number, &item)?;
                 }
-                println!(
-                    "{status} {} ({} gait, seed {seed}): {:.1} s, {:.2} m",
-                    path.display(),
-                    gait_name(*gait),
-                    summary.duration_s,
-                    summary.distance_m
-                );
+                items.push(item);
             }
         }
     }
-    println!(
-        "{index} data sets in {}; {failures} ended in a fall",
-        args.out.display()
-    );
+    if shard.is_whole() {
+        println!("{}", summary_line(&sweep, &items));
+    } else {
+        println!(
+            "collect shard {shard}: {} of {total} data sets recorded; `merge` them with the other shards",
+            items.len()
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -6,7 +6,8 @@
 //! - [`demonstrate`]: demonstration sessions with the scripted demonstrator on the real pad path;
 //! - [`tdsm`]: terrain recognition models, trained and evaluated;
 //! - [`policy`]: correction policies learned from demonstrations, and their plots;
-//! - [`plot`]: the charts, drawn with an embedded font.
+//! - [`plot`]: the charts, drawn with an embedded font;
+//! - [`shard`]: `--shard K/N` and `--results DIR` for sweeps across machines, and `merge`.
 //!
 //! Every tool is a [`LabCommand`]; the `station` binary offers them as subcommands, the `lab` binary too.
 //! Nothing in the station's operator path (UI, pad, link, live sessions) imports this crate: it builds on
@@ -16,6 +17,7 @@ pub mod collect;
 pub mod demonstrate;
 pub mod plot;
 pub mod policy;
+pub mod shard;
 pub mod tdsm;
 pub mod trial;
 
@@ -39,6 +41,38 @@ pub enum LabCommand {
     Demonstrate(demonstrate::DemonstrateArgs),
     /// Repeated walks until a fall, per correction method.
     Trial(trial::TrialArgs),
+    /// Combine the `--results` of the shards of one `trial` or `collect` sweep into the report one
+    /// process would have printed.
+    Merge(MergeArgs),
+}
+
+/// Arguments of `merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// The shards' `--results` directories (one shared directory is enough).
+    #[arg(required = true, value_name = "DIR")]
+    pub directories: Vec<std::path::PathBuf>,
+    /// Print a trial's reports as JSON, one object per method, as `trial --json` does.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw a trial's box plot to this PNG, as `trial --plot` does.
+    #[arg(long, value_name = "PNG")]
+    pub plot: Option<std::path::PathBuf>,
+}
+
+/// Merge the shards in `args.directories`, whichever tool wrote them.
+fn merge(args: &MergeArgs) -> CommandResult {
+    let tools = shard::tools_in(&args.directories)?;
+    match tools.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+        ["trial"] => trial::merge(&args.directories, args.json, args.plot.as_deref()),
+        ["collect"] => collect::merge(&args.directories),
+        [] => Err("merge: no trial or collect result files in the directories given".into()),
+        several => Err(format!(
+            "merge: result files of several tools ({}) in the directories given; merge one sweep at a time",
+            several.join(", ")
+        )
+        .into()),
+    }
 }
 
 impl LabCommand {
@@ -59,6 +93,7 @@ impl LabCommand {
             LabCommand::Policy(args) => policy::run(args),
             LabCommand::Demonstrate(args) => demonstrate::run(args),
             LabCommand::Trial(args) => trial::run(args),
+            LabCommand::Merge(args) => merge(&args),
         }
     }
 }

@@ -14,10 +14,11 @@ use std::time::Duration;
 
 use clap::Args;
 use protocol::CorrectionPolicy;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::CommandResult;
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
+use crate::shard::{self, ShardArgs};
 pub use falls::{
     FALL_CAUSE_WINDOW, FallCauses, TrialRun, first_double_push, pushes_before, time_after_pushes,
 };
@@ -69,6 +70,9 @@ pub struct TrialArgs {
     /// The gait database and terrain model; default: the user's overrides, else the embedded ones.
     #[command(flatten)]
     pub calibration: CalibrationArgs,
+    /// Run one shard of the runs and keep each run's result for `merge` (docs/lab.md).
+    #[command(flatten)]
+    pub shard: ShardArgs,
 }
 
 impl TrialArgs {
@@ -145,62 +149,155 @@ fn median(sorted: &[f64]) -> f64 {
     }
 }
 
-/// Run the trials of one method with the seeds, limit and walk cycle of `args`.
-pub fn trials(
+/// Everything that decides a trial sweep's results: every shard of one sweep must have the same, and
+/// `merge` refuses to mix sweeps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialSweep {
+    /// The methods, in order.
+    pub methods: Vec<String>,
+    /// Runs per method.
+    pub runs: u32,
+    /// Seed of the first run.
+    pub seed: u64,
+    /// Simulated time limit per run, s.
+    pub limit_s: f64,
+    /// The walk cycle file, when not the user's or the embedded one.
+    pub walk_cycle: Option<PathBuf>,
+    /// The gait database file, when not the user's or the embedded one.
+    pub gait_database: Option<PathBuf>,
+    /// The terrain model file, when not the user's or the embedded one.
+    pub tdsm_model: Option<PathBuf>,
+    /// The pushes and actuation errors.
+    pub disturbances: sim::DisturbanceConfig,
+}
+
+impl TrialSweep {
+    /// The sweep `args` describe, checked.
+    pub fn of(args: &TrialArgs) -> Result<TrialSweep, Box<dyn std::error::Error + Send + Sync>> {
+        if args.runs == 0 {
+            return Err("--runs must be at least 1".into());
+        }
+        if !(args.limit.is_finite() && args.limit > 0.0) {
+            return Err(format!("--limit {} must be a positive number of seconds", args.limit).into());
+        }
+        Ok(TrialSweep {
+            methods: args.methods(),
+            runs: args.runs,
+            seed: args.seed,
+            limit_s: args.limit,
+            walk_cycle: args.walk_cycle.clone(),
+            gait_database: args.calibration.gait_database.clone(),
+            tdsm_model: args.calibration.tdsm_model.clone(),
+            disturbances: args.disturbances.config()?,
+        })
+    }
+
+    /// Items in the sweep: every run of every method.
+    pub fn items(&self) -> u64 {
+        self.methods.len() as u64 * u64::from(self.runs)
+    }
+
+    fn calibration(&self) -> CalibrationArgs {
+        CalibrationArgs {
+            gait_database: self.gait_database.clone(),
+            tdsm_model: self.tdsm_model.clone(),
+        }
+    }
+}
+
+/// One run's result, as the report needs it (and as `--results` keeps it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialItem {
+    /// The method, as given.
+    pub method: String,
+    /// The run, from 0 (its seed is the sweep's seed plus this).
+    pub run: u32,
+    /// Whether it fell.
+    pub fell: bool,
+    /// Simulated time walked, s.
+    pub duration_s: f64,
+    /// Time within [`FALL_CAUSE_WINDOW`] after a push, s.
+    pub after_pushes_s: f64,
+    /// The run as the report lists it.
+    pub detail: TrialRun,
+}
+
+/// Runs `runs` of `method` in `sweep` (the others are another shard's), recorded to `record_dir` if given.
+fn run_items(
+    sweep: &TrialSweep,
     method: &str,
-    args: &TrialArgs,
-) -> Result<TrialReport, Box<dyn std::error::Error + Send + Sync>> {
-    if args.runs == 0 {
-        return Err("--runs must be at least 1".into());
-    }
-    if !(args.limit.is_finite() && args.limit > 0.0) {
-        return Err(format!("--limit {} must be a positive number of seconds", args.limit).into());
-    }
-    let disturbances = args.disturbances.config()?;
+    runs: impl Iterator<Item = u32>,
+    record_dir: Option<&Path>,
+) -> Result<Vec<TrialItem>, Box<dyn std::error::Error + Send + Sync>> {
     let policy = method_policy(method)?;
-    let calibration = Calibration::load(&args.calibration)?;
-    let walk = match &args.walk_cycle {
+    let calibration = Calibration::load(&sweep.calibration())?;
+    let walk = match &sweep.walk_cycle {
         Some(path) => WalkChoice::Playback(path.clone()),
         None => WalkChoice::ShippedPlayback,
     };
-    let mut distances = Vec::new();
-    let mut falls = 0;
-    let mut details = Vec::new();
-    let (mut walked_s, mut after_pushes_s) = (0.0, 0.0);
-    for run in 0..args.runs {
-        let seed = args.seed + u64::from(run);
+    let mut items = Vec::new();
+    for run in runs {
+        let seed = sweep.seed + u64::from(run);
         let mut station = calibration.station_config_at(&walk, GaitTiming::Ordinary)?;
         station.policy = policy.clone();
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
-            .with_disturbances(disturbances);
-        let plan = WalkPlan::for_duration(Duration::from_secs_f64(args.limit));
-        let recorder = match &args.record_dir {
+            .with_disturbances(sweep.disturbances);
+        let plan = WalkPlan::for_duration(Duration::from_secs_f64(sweep.limit_s));
+        let recorder = match record_dir {
             Some(directory) => Some(trial_recorder(directory, method, seed, &config)?),
             None => None,
         };
         let summary = run_walk(config, &plan, recorder, &mut NoCorrection)?;
-        falls += u32::from(summary.fell);
-        distances.push(summary.distance_m.max(0.0));
-        walked_s += summary.duration_s;
-        after_pushes_s += time_after_pushes(&summary.pushes, summary.duration_s, FALL_CAUSE_WINDOW);
-        details.push(TrialRun::of(&summary));
+        items.push(TrialItem {
+            method: method.to_owned(),
+            run,
+            fell: summary.fell,
+            duration_s: summary.duration_s,
+            after_pushes_s: time_after_pushes(&summary.pushes, summary.duration_s, FALL_CAUSE_WINDOW),
+            detail: TrialRun::of(&summary),
+        });
+    }
+    Ok(items)
+}
+
+/// The report of `method` from its runs in `sweep`, in run order. The same function serves one process
+/// and a merge of shards, which is what makes their reports identical.
+pub fn report_of(method: &str, sweep: &TrialSweep, items: &[TrialItem]) -> TrialReport {
+    let distances: Vec<f64> = items.iter().map(|item| item.detail.distance_m.max(0.0)).collect();
+    let falls = items.iter().map(|item| u32::from(item.fell)).sum();
+    let details: Vec<TrialRun> = items.iter().map(|item| item.detail.clone()).collect();
+    let (mut walked_s, mut after_pushes_s) = (0.0, 0.0);
+    for item in items {
+        walked_s += item.duration_s;
+        after_pushes_s += item.after_pushes_s;
     }
     let fall_causes = FallCauses::of(&details, walked_s, after_pushes_s);
     let mut sorted = distances.clone();
     sorted.sort_by(f64::total_cmp);
-    Ok(TrialReport {
+    TrialReport {
         method: method.to_owned(),
-        min_m: sorted[0],
-        median_m: median(&sorted),
-        max_m: sorted[sorted.len() - 1],
+        min_m: sorted.first().copied().unwrap_or(0.0),
+        median_m: if sorted.is_empty() { 0.0 } else { median(&sorted) },
+        max_m: sorted.last().copied().unwrap_or(0.0),
         runs: distances,
         falls,
-        seeds: [args.seed, args.seed + u64::from(args.runs) - 1],
+        seeds: [sweep.seed, sweep.seed + u64::from(sweep.runs.max(1)) - 1],
         details,
         fall_causes,
-        disturbances: DisturbanceRecord::of(&disturbances),
+        disturbances: DisturbanceRecord::of(&sweep.disturbances),
         paired: Vec::new(),
-    })
+    }
+}
+
+/// Run the trials of one method with the seeds, limit and walk cycle of `args` (all runs, whatever the
+/// shard).
+pub fn trials(
+    method: &str,
+    args: &TrialArgs,
+) -> Result<TrialReport, Box<dyn std::error::Error + Send + Sync>> {
+    let sweep = TrialSweep::of(args)?;
+    let items = run_items(&sweep, method, 0..sweep.runs, args.record_dir.as_deref())?;
+    Ok(report_of(method, &sweep, &items))
 }
 
 /// The recorder of one trial run, in `directory` (created if missing), named by method and seed.
@@ -293,62 +390,121 @@ fn probability(p: f64) -> String {
 
 /// Run `station trial`.
 pub fn run(args: TrialArgs) -> CommandResult {
-    let methods = args.methods();
-    if methods.is_empty() {
+    args.shard.check()?;
+    let sweep = TrialSweep::of(&args)?;
+    if sweep.methods.is_empty() {
         return Err("--compare names no method".into());
     }
-    // Check every method and flag before the first (long) run, so a typo in the last one fails at once.
-    let disturbances = DisturbanceRecord::of(&args.disturbances.config()?);
-    if !args.json && !disturbances.frozen_benchmark {
-        println!("disturbances: {}", disturbances.describe());
-    }
-    for method in &methods {
+    // Check every method before the first (long) run, so a typo in the last one fails at once.
+    for method in &sweep.methods {
         method_policy(method)?;
     }
-    let mut reports = Vec::new();
-    for method in &methods {
-        let mut report = trials(method, &args)?;
+    let shard = args.shard.shard;
+    let keep = |index: usize, items: &[TrialItem]| -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+        if let Some(directory) = &args.shard.results {
+            for item in items {
+                let number = index as u64 * u64::from(sweep.runs) + u64::from(item.run);
+                shard::write_result(directory, "trial", &sweep, sweep.items(), number, item)?;
+            }
+        }
+        Ok(())
+    };
+    if !shard.is_whole() {
+        let mut written = 0;
+        for (index, method) in sweep.methods.iter().enumerate() {
+            let first = index as u64 * u64::from(sweep.runs);
+            let runs = (0..sweep.runs).filter(|run| shard.takes(first + u64::from(*run)));
+            let items = run_items(&sweep, method, runs, args.record_dir.as_deref())?;
+            keep(index, &items)?;
+            written += items.len();
+        }
+        let directory = args
+            .shard
+            .results
+            .as_deref()
+            .map_or_else(String::new, |d| d.display().to_string());
+        println!(
+            "trial shard {shard}: {written} of {} runs written to {directory}; `merge` them with the other shards",
+            sweep.items()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    print_reports(&sweep, args.json, args.plot.as_deref(), |index, method| {
+        let items = run_items(&sweep, method, 0..sweep.runs, args.record_dir.as_deref())?;
+        keep(index, &items)?;
+        Ok(report_of(method, &sweep, &items))
+    })
+}
+
+/// `merge` of trial shards: the report one `trial` process would have printed.
+pub fn merge(directories: &[PathBuf], json: bool, plot: Option<&Path>) -> CommandResult {
+    let (sweep, items): (TrialSweep, Vec<TrialItem>) = shard::read_results(directories, "trial")?;
+    let runs = sweep.runs as usize;
+    print_reports(&sweep, json, plot, |index, method| {
+        let of_method = items.get(index * runs..(index + 1) * runs).unwrap_or_default();
+        Ok(report_of(method, &sweep, of_method))
+    })
+}
+
+/// Print every method's report in order (with its paired comparisons against the methods before it),
+/// then draw the plot if asked. `report` gives the report of method number `index`.
+fn print_reports(
+    sweep: &TrialSweep,
+    json: bool,
+    plot: Option<&Path>,
+    mut report: impl FnMut(usize, &str) -> Result<TrialReport, Box<dyn std::error::Error + Send + Sync>>,
+) -> CommandResult {
+    let disturbances = DisturbanceRecord::of(&sweep.disturbances);
+    if !json && !disturbances.frozen_benchmark {
+        println!("disturbances: {}", disturbances.describe());
+    }
+    let mut reports: Vec<TrialReport> = Vec::new();
+    for (index, method) in sweep.methods.iter().enumerate() {
+        let mut report = report(index, method)?;
         report.paired = reports
             .iter()
-            .filter_map(|earlier: &TrialReport| compare(&earlier.method, &report.runs, &earlier.runs))
+            .filter_map(|earlier| compare(&earlier.method, &report.runs, &earlier.runs))
             .collect();
-        if args.json {
+        if json {
             println!("{}", serde_json::to_string(&report)?);
         } else {
-            println!(
-                "{}: {} runs, {} falls; distance min {:.2} m, median {:.2} m, max {:.2} m",
-                report.method,
-                report.runs.len(),
-                report.falls,
-                report.min_m,
-                report.median_m,
-                report.max_m
-            );
-            let causes = &report.fall_causes;
-            println!(
-                "  pushes in the {:.1} s before each fall: one before {}, two or more before {} ({} at \
-                 the run's first double push), none before {}; {:.0} % of all instants have a push that \
-                 close before them",
-                FALL_CAUSE_WINDOW.as_secs_f64(),
-                causes.after_one_push,
-                causes.after_several_pushes,
-                causes.at_first_double_push,
-                causes.without_push,
-                100.0 * causes.chance_of_a_push_in_the_window
-            );
-            for comparison in &report.paired {
-                println!("  {}", describe_comparison(comparison));
-            }
+            print_text(&report);
         }
         reports.push(report);
     }
-    if let Some(path) = &args.plot {
+    if let Some(path) = plot {
         plot_reports(path, &reports)?;
-        if !args.json {
+        if !json {
             println!("wrote {}", path.display());
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn print_text(report: &TrialReport) {
+    println!(
+        "{}: {} runs, {} falls; distance min {:.2} m, median {:.2} m, max {:.2} m",
+        report.method,
+        report.runs.len(),
+        report.falls,
+        report.min_m,
+        report.median_m,
+        report.max_m
+    );
+    let causes = &report.fall_causes;
+    println!(
+        "  pushes in the {:.1} s before each fall: one before {}, two or more before {} ({} at the run's \
+         first double push), none before {}; {:.0} % of all instants have a push that close before them",
+        FALL_CAUSE_WINDOW.as_secs_f64(),
+        causes.after_one_push,
+        causes.after_several_pushes,
+        causes.at_first_double_push,
+        causes.without_push,
+        100.0 * causes.chance_of_a_push_in_the_window
+    );
+    for comparison in &report.paired {
+        println!("  {}", describe_comparison(comparison));
+    }
 }
 
 #[cfg(test)]

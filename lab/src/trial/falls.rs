@@ -18,7 +18,7 @@ use session::topics::PushRecord;
 pub const FALL_CAUSE_WINDOW: Duration = Duration::from_millis(1500);
 
 /// One run of a trial.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct TrialRun {
     /// The run's seed.
     pub seed: u64,

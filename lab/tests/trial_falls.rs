@@ -25,6 +25,7 @@ fn seed_103(limit: f64) -> TrialArgs {
         record_dir: None,
         disturbances: Default::default(),
         calibration: Default::default(),
+        shard: Default::default(),
     }
 }
 
