@@ -232,3 +232,15 @@ fn the_operators_terrain_label_shows_beside_the_truth_or_in_its_place() {
     assert!(find(buffer, "label    downhill").is_some());
     assert!(find(buffer, "(real robot)").is_none());
 }
+
+#[test]
+fn the_loopback_simulator_says_it_has_no_link_at_80x24() {
+    let mut snapshot = walking_snapshot();
+    snapshot.link.state = station::ui::snapshot::LinkState::InProcess;
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert_eq!(background_at(buffer, "LOCAL SIM"), Color::Green);
+    let header = row(buffer, 0);
+    assert!(header.contains("simulator and robot core in this process"), "{header}");
+    assert!(!header.contains("RTT"), "{header}");
+}

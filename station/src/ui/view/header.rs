@@ -45,12 +45,17 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
         Span::styled(arm_word, arm_style),
         Span::raw(" "),
         Span::styled(link_word, link_style),
-        Span::raw(format!(
-            " frame {} ago · RTT {}/{} p50/p99 · loss {loss}",
-            optional_duration(link.since_last_frame),
-            optional_duration(link.round_trip_median),
-            optional_duration(link.round_trip_p99),
-        )),
+        Span::raw(if link.state == LinkState::InProcess {
+            // No link to measure: the simulator and the robot core run in this process.
+            " simulator and robot core in this process".to_owned()
+        } else {
+            format!(
+                " frame {} ago · RTT {}/{} p50/p99 · loss {loss}",
+                optional_duration(link.since_last_frame),
+                optional_duration(link.round_trip_median),
+                optional_duration(link.round_trip_p99),
+            )
+        }),
         Span::styled(" · watchdog ", DIM_STYLE),
         Span::styled(watchdog_word(watchdog), watchdog_style),
     ]);
