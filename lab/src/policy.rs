@@ -81,13 +81,12 @@ pub enum PolicyAction {
         #[arg(long)]
         operator_model: bool,
     },
-    /// Print a policy and plot it.
+    /// Print a policy, and plot a learned one with `--plot`.
     Show {
         /// Policy file.
         policy: std::path::PathBuf,
-        /// Where the Fig. 7 PNG of a learned policy goes (default: `<policy file stem>.png` in the current
-        /// directory).
-        #[arg(long)]
+        /// Draw the Fig. 7 PNG of a learned policy to this file; nothing is drawn without it.
+        #[arg(long, value_name = "PNG")]
         plot: Option<std::path::PathBuf>,
     },
 }
@@ -129,8 +128,7 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             learn_command(&logs, &out, config, operator_model)
         }
         PolicyAction::Show { policy, plot } => {
-            let plot = plot.unwrap_or_else(|| default_plot_path(&policy));
-            show_command(&policy, &plot)
+            show_command(&policy, plot.as_deref())
         }
     }
 }
@@ -258,15 +256,6 @@ fn print_fits(fits: &HipTerms<JointFit>) {
     }
 }
 
-/// `<policy file stem>.png` in the current directory, so showing a shipped policy never writes into
-/// `calibration/`.
-fn default_plot_path(policy: &Path) -> PathBuf {
-    let stem = policy
-        .file_stem()
-        .map_or_else(|| "policy".to_owned(), |stem| stem.to_string_lossy().into_owned());
-    PathBuf::from(format!("{stem}.png"))
-}
-
 /// The counterpart of the paper's Fig. 7: for every joint, each bin with data as its mean correction at the
 /// bin's centre, with a bar of ± one standard deviation.
 pub fn plot_fits(path: &Path, fits: &HipTerms<JointFit>) -> Result<(), PlotError> {
@@ -316,7 +305,7 @@ fn axis_label(fits: &HipTerms<JointFit>) -> &'static str {
     }
 }
 
-fn show_command(path: &Path, plot: &Path) -> CommandResult {
+fn show_command(path: &Path, plot: Option<&Path>) -> CommandResult {
     let bytes = std::fs::read(path).map_err(|error| format!("{}: {error}", path.display()))?;
     if let Ok(learned) = file::parse::<LearnedPolicyFile>(path, &bytes) {
         println!("learned policy from {}", learned.source);
@@ -326,8 +315,10 @@ fn show_command(path: &Path, plot: &Path) -> CommandResult {
         );
         print_fits(&learned.learned.fits);
         print_binned(&learned.learned.policy, &learned.learned.fits);
-        plot_fits(plot, &learned.learned.fits)?;
-        println!("wrote {} (mean ± standard deviation per bin)", plot.display());
+        if let Some(plot) = plot {
+            plot_fits(plot, &learned.learned.fits)?;
+            println!("wrote {} (mean ± standard deviation per bin)", plot.display());
+        }
         return Ok(ExitCode::SUCCESS);
     }
     if let Ok(hand_tuned) = file::parse::<HandTunedPolicy>(path, &bytes) {
@@ -410,10 +401,6 @@ mod tests {
         let bytes = std::fs::read(&path).unwrap();
         std::fs::remove_file(&path).unwrap();
         assert!(bytes.starts_with(b"\x89PNG"));
-        assert_eq!(
-            default_plot_path(Path::new("calibration/data/policy_learned.json")),
-            PathBuf::from("policy_learned.png")
-        );
     }
 
     #[test]
@@ -430,7 +417,7 @@ mod tests {
             }
             load_policy(&path).unwrap();
             let plot = std::env::temp_dir().join(format!("shipped-{}-{shipped}.png", std::process::id()));
-            assert_eq!(show_command(&path, &plot).unwrap(), ExitCode::SUCCESS);
+            assert_eq!(show_command(&path, Some(&plot)).unwrap(), ExitCode::SUCCESS);
             let _ = std::fs::remove_file(&plot);
             shipped += 1;
         }

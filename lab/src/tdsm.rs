@@ -135,9 +135,10 @@ pub struct EvalArgs {
     /// Label every frame with this terrain instead of reading ground truth.
     #[arg(long, value_enum)]
     pub label: Option<TerrainArgument>,
-    /// Where to write the PNG of recognition rate per phase (the paper's Fig. 10).
-    #[arg(long, default_value = "tdsm_per_phase.png")]
-    pub png: PathBuf,
+    /// Write the PNG of recognition rate per phase (the paper's Fig. 10) to this file; nothing is drawn
+    /// without it.
+    #[arg(long, value_name = "PNG")]
+    pub png: Option<PathBuf>,
 }
 
 /// Run `station tdsm`.
@@ -317,13 +318,10 @@ fn eval_command(arguments: &EvalArgs) -> CommandResult {
             print_table("Conventional ANN (N = 1)", conventional);
         }
     }
-    write_per_phase_png(
-        &arguments.png,
-        file.model.spec.delays,
-        &tdsm_result,
-        conventional_result.as_ref(),
-    )?;
-    eprintln!("wrote {}", arguments.png.display());
+    if let Some(png) = &arguments.png {
+        write_per_phase_png(png, file.model.spec.delays, &tdsm_result, conventional_result.as_ref())?;
+        eprintln!("wrote {}", png.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 
