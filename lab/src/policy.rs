@@ -127,9 +127,7 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             };
             learn_command(&logs, &out, config, operator_model)
         }
-        PolicyAction::Show { policy, plot } => {
-            show_command(&policy, plot.as_deref())
-        }
+        PolicyAction::Show { policy, plot } => show_command(&policy, plot.as_deref()),
     }
 }
 

@@ -319,7 +319,12 @@ fn eval_command(arguments: &EvalArgs) -> CommandResult {
         }
     }
     if let Some(png) = &arguments.png {
-        write_per_phase_png(png, file.model.spec.delays, &tdsm_result, conventional_result.as_ref())?;
+        write_per_phase_png(
+            png,
+            file.model.spec.delays,
+            &tdsm_result,
+            conventional_result.as_ref(),
+        )?;
         eprintln!("wrote {}", png.display());
     }
     Ok(ExitCode::SUCCESS)

@@ -11,8 +11,8 @@ use control::station::{OperatorEvent, Station, StepOutput, Tick};
 use control::tdsm::Terrain;
 use control::tdsm::synthetic::{SyntheticSettings, SyntheticWalker};
 use protocol::GaitTag;
-use station::runtime::record::LiveRecorder;
 use session::record::RecordedCycle;
+use station::runtime::record::LiveRecorder;
 use station::setup::{WalkChoice, station_config};
 
 const PERIODS: u32 = 8;

@@ -241,6 +241,9 @@ fn the_loopback_simulator_says_it_has_no_link_at_80x24() {
     let buffer = terminal.backend().buffer();
     assert_eq!(background_at(buffer, "LOCAL SIM"), Color::Green);
     let header = row(buffer, 0);
-    assert!(header.contains("simulator and robot core in this process"), "{header}");
+    assert!(
+        header.contains("simulator and robot core in this process"),
+        "{header}"
+    );
     assert!(!header.contains("RTT"), "{header}");
 }
