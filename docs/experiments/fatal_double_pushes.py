@@ -17,7 +17,7 @@ import sys
 
 from mcap.reader import make_reader
 
-WINDOW_S = 1.5  # station::commands::trial::FALL_CAUSE_WINDOW
+WINDOW_S = 1.5  # lab::trial::FALL_CAUSE_WINDOW
 IMPULSE_WINDOW_S = 1.0
 SKIP_S = 3.0  # the stand-up before walking
 
