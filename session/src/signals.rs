@@ -65,16 +65,32 @@ pub fn watch_signals(terminal: Terminal) -> std::io::Result<()> {
             }
             match finished {
                 Some(Ok(report)) => eprintln!(
-                    "station: signal {number}: recording finished: {} messages in {}",
+                    "{}: signal {number}: recording finished: {} messages in {}",
+                    program_name(),
                     report.messages_written,
                     report.path.display()
                 ),
                 Some(Err(error)) => {
-                    eprintln!("station: signal {number}: the recording could not be finished: {error}")
+                    eprintln!(
+                        "{}: signal {number}: the recording could not be finished: {error}",
+                        program_name()
+                    )
                 }
-                None => eprintln!("station: signal {number}"),
+                None => eprintln!("{}: signal {number}", program_name()),
             }
             std::process::exit(128 + number);
         })?;
     Ok(())
+}
+
+/// The running binary's name (`station`, `lab`), for messages on stderr.
+fn program_name() -> String {
+    std::env::args_os()
+        .next()
+        .and_then(|path| {
+            std::path::Path::new(&path)
+                .file_name()
+                .map(|name| name.to_string_lossy().into_owned())
+        })
+        .unwrap_or_else(|| "station".to_owned())
 }

@@ -1,7 +1,7 @@
 //! Writes `docs/figures/sim_signals_{flat,uphill,downhill}.png`: the 7 IMU signals the terrain classifier
 //! reads (AngX, AngY, GyrX, GyrY, AccX, AccY, AccZ) over three walk periods of the default open-loop gait in
 //! the simulator, periods overlaid as in the TDSM paper's Fig. 5. A documented run, not a check:
-//! `cargo test -p station --release plot::figures -- --ignored`.
+//! `cargo test -p nao-lab --release plot::figures -- --ignored`.
 
 use std::path::PathBuf;
 use std::time::Duration;

@@ -7,7 +7,7 @@
 //! come from the callers.
 //!
 //! `figures` (tests only) regenerates `docs/figures/sim_signals_*.png` in the source tree; it is a
-//! developer's documented run (`cargo test -p station --release plot::figures -- --ignored`), not part of
+//! developer's documented run (`cargo test -p nao-lab --release plot::figures -- --ignored`), not part of
 //! any binary, which is why it may find `docs/` through `CARGO_MANIFEST_DIR`.
 
 mod charts;
