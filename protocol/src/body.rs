@@ -75,3 +75,14 @@ pub struct Actuation {
     /// Stiffness, 0..1.
     pub stiffness: Joints<f32>,
 }
+
+impl Actuation {
+    /// Whether any leg joint is stiffened: a simulated robot held upright at start-up is let go then.
+    pub fn legs_stiff(&self) -> bool {
+        self.stiffness
+            .legs
+            .to_array()
+            .iter()
+            .any(|stiffness| *stiffness > 0.0)
+    }
+}

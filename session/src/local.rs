@@ -80,14 +80,7 @@ impl RobotPort for LocalRobot {
     fn sense(&mut self, now: Duration) -> bool {
         let sensors = self.simulation.step(&self.actuation);
         let cycle = self.executor.cycle(now, &sensors);
-        let legs_stiff = cycle
-            .actuation
-            .stiffness
-            .legs
-            .to_array()
-            .iter()
-            .any(|stiffness| *stiffness > 0.0);
-        self.held &= !legs_stiff;
+        self.held &= !cycle.actuation.legs_stiff();
         if !self.held {
             self.actuation = cycle.actuation;
         }

@@ -103,13 +103,7 @@ impl Body for SimBody {
         // The simulated robot spawns standing. Until the agent first stiffens its legs (the operator arms),
         // it is held in that pose, as an operator holds a NAO they have just put down; a relaxed agent at
         // start-up would otherwise drop it before anyone could arm.
-        let legs_stiff = actuation
-            .stiffness
-            .legs
-            .to_array()
-            .iter()
-            .any(|stiffness| *stiffness > 0.0);
-        self.held &= !legs_stiff;
+        self.held &= !actuation.legs_stiff();
         if !self.held {
             self.pending = *actuation;
         }
