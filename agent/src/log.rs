@@ -82,12 +82,33 @@ pub fn gait_words(tag: GaitTag) -> &'static str {
     }
 }
 
-/// Log the executor events that change what the robot does (watchdog, falls, gait switches).
+/// Log the executor events that change what the robot does (watchdog, falls, gait switches, heat and
+/// battery levels).
 pub fn executor_event(event: &AgentEvent) {
     match event {
         AgentEvent::Watchdog(state) => line(format_args!("watchdog: {}", watchdog_words(*state))),
         AgentEvent::Fall => line(format_args!("fall detected: walking stopped, disarmed")),
         AgentEvent::GaitSwitched(tag) => line(format_args!("gait switched to {}", gait_words(*tag))),
+        AgentEvent::Heat { joint, level } => line(format_args!(
+            "heat: hottest joint {} is {}{}",
+            joint.name(),
+            level.word(),
+            match level {
+                protocol::HeatLevel::VeryHot => " (softened, walks refused)",
+                protocol::HeatLevel::Critical => " (sitting down, then relaxing)",
+                _ => "",
+            }
+        )),
+        AgentEvent::Battery { level, charge } => line(format_args!(
+            "battery: {} at {:.0} %{}",
+            level.word(),
+            100.0 * charge,
+            if *level == protocol::BatteryLevel::Critical {
+                " (sitting down, then relaxing)"
+            } else {
+                ""
+            }
+        )),
         _ => {}
     }
 }

@@ -93,6 +93,15 @@ pub enum NackReason {
     EmergencyStopLatched,
     /// The content is invalid (NaN, out of range, wrong shape), with the reason.
     Invalid(String),
+    /// A walk was requested while a joint is very hot or critical.
+    Overheated {
+        /// The hottest joint.
+        joint: crate::joints::JointId,
+        /// Its level.
+        level: crate::state::HeatLevel,
+    },
+    /// A walk was requested while the battery is critical.
+    BatteryCritical,
     /// The command arrived after its expiry; the station had already given up on it.
     Expired {
         /// The envelope's `expires_at_robot_ns`.
@@ -100,6 +109,44 @@ pub enum NackReason {
         /// The agent's robot time when it arrived.
         robot_time_ns: u64,
     },
+}
+
+impl std::fmt::Display for NackReason {
+    /// Why a command was refused, in words for the operator.
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NackReason::HandshakeRequired => write!(formatter, "no handshake on this connection yet"),
+            NackReason::VersionMismatch => {
+                write!(
+                    formatter,
+                    "the station and the agent run different versions: telemetry only"
+                )
+            }
+            NackReason::StaleIdentifier { last } => {
+                write!(formatter, "a replayed command (identifier not above {last})")
+            }
+            NackReason::NotArmed => write!(formatter, "the robot is not armed"),
+            NackReason::EmergencyStopLatched => {
+                write!(formatter, "the emergency stop is latched; disarm to clear it")
+            }
+            NackReason::Invalid(reason) => write!(formatter, "{reason}"),
+            NackReason::Overheated { joint, level } => write!(
+                formatter,
+                "{} is {}; let it cool down first",
+                joint.name(),
+                level.word()
+            ),
+            NackReason::BatteryCritical => write!(formatter, "the battery is critical; charge it first"),
+            NackReason::Expired {
+                expires_at_robot_ns,
+                robot_time_ns,
+            } => write!(
+                formatter,
+                "it arrived {} ms after it expired",
+                robot_time_ns.saturating_sub(*expires_at_robot_ns) / 1_000_000
+            ),
+        }
+    }
 }
 
 /// The answer to one command.
@@ -137,6 +184,20 @@ pub enum AgentEvent {
     GaitSwitched(GaitTag),
     /// A correction arrived that was not finite or beyond bounds and was dropped or clamped.
     CorrectionRejected(String),
+    /// The hottest joint's heat level changed (after hysteresis).
+    Heat {
+        /// The hottest joint.
+        joint: crate::joints::JointId,
+        /// Its new level.
+        level: crate::state::HeatLevel,
+    },
+    /// The battery level changed (after hysteresis).
+    Battery {
+        /// The new level.
+        level: crate::state::BatteryLevel,
+        /// The charge, 0..1.
+        charge: f32,
+    },
 }
 
 /// Agent → station on the reliable stream.

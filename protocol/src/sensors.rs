@@ -127,7 +127,10 @@ impl Fsr {
 }
 
 /// The battery, read in the layout most teams use: [charge, status, current, temperature].
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+///
+/// The default is a full battery at rest: what a body reports before its first reading, so that nothing
+/// reacts to a battery nobody has read.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Battery {
     /// State of charge, 0..1.
     pub charge: f32,
@@ -137,6 +140,17 @@ pub struct Battery {
     pub current: f32,
     /// Temperature in °C.
     pub temperature: f32,
+}
+
+impl Default for Battery {
+    fn default() -> Self {
+        Battery {
+            charge: 1.0,
+            status: 0.0,
+            current: 0.0,
+            temperature: 0.0,
+        }
+    }
 }
 
 /// Where the robot is within its walk: which period, which phase and how far into it.

@@ -247,3 +247,30 @@ fn the_loopback_simulator_says_it_has_no_link_at_80x24() {
     );
     assert!(!header.contains("RTT"), "{header}");
 }
+
+#[test]
+fn heat_and_battery_states_are_shown_in_colour_with_a_banner_when_they_stop_the_robot() {
+    let mut snapshot = walking_snapshot();
+    snapshot.agent.heat = protocol::HeatLevel::Hot;
+    snapshot.agent.battery = protocol::BatteryLevel::Low;
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    let header = row(buffer, 1);
+    assert!(header.contains("LKneePitch 48°C HOT"), "{header}");
+    let found = find(buffer, "LKneePitch 48°C HOT").unwrap_or_default();
+    assert_eq!(buffer[found].fg, Color::Yellow);
+    let battery = find(buffer, "battery ")
+        .map(|(x, y)| (x + 8, y))
+        .unwrap_or_default();
+    assert_eq!(buffer[battery].fg, Color::Yellow, "a low battery is yellow");
+
+    snapshot.agent.heat = protocol::HeatLevel::Critical;
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    let found = find(buffer, "LKneePitch 48°C CRITICAL").unwrap_or_default();
+    assert_eq!(buffer[found].fg, Color::Red);
+    let banner = (0..buffer.area.height)
+        .map(|y| row(buffer, y))
+        .find(|line| line.contains("JOINT CRITICAL"));
+    assert!(banner.is_some_and(|line| line.contains("sits down and relaxes")));
+}

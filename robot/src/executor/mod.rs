@@ -12,6 +12,7 @@
 pub mod correction;
 pub mod leds;
 pub mod poses;
+mod protection;
 pub mod session;
 pub mod validate;
 
@@ -27,6 +28,7 @@ use protocol::{
 use control::smoothing::ImuSmoother;
 use control::walk::{WalkEngine, WalkOutput};
 
+use crate::health::{Health, HealthConfig};
 use crate::watchdog::{Activity, Watchdog, WatchdogConfig};
 use correction::{CorrectionIssue, LiveCorrection};
 use poses::{PoseTransition, active_stiffness, sit_pose, stand_pose};
@@ -47,6 +49,8 @@ pub struct ExecutorConfig {
     pub limiter: LimiterConfig,
     /// How long standing up or a commanded sit takes.
     pub pose_transition: Duration,
+    /// Heat and battery thresholds.
+    pub health: HealthConfig,
 }
 
 impl Default for ExecutorConfig {
@@ -55,6 +59,7 @@ impl Default for ExecutorConfig {
             watchdog: WatchdogConfig::default(),
             limiter: LimiterConfig::default(),
             pose_transition: Duration::from_millis(1500),
+            health: HealthConfig::default(),
         }
     }
 }
@@ -117,6 +122,8 @@ pub struct Executor {
     smoothed_imu: protocol::Imu,
     ever_connected: bool,
     shutting_down: bool,
+    health: Health,
+    relax_when_seated: bool,
 }
 
 impl Executor {
@@ -150,6 +157,8 @@ impl Executor {
             last_cycle: None,
             ever_connected: false,
             shutting_down: false,
+            health: Health::new(config.health),
+            relax_when_seated: false,
         }
     }
 
@@ -241,6 +250,8 @@ impl Executor {
                 .as_ref()
                 .is_some_and(|policy| *policy != CorrectionPolicy::OpenLoop),
             clamp_count: self.total_clamps,
+            heat: self.health.hottest().1,
+            battery: self.health.battery(),
         }
     }
 
@@ -282,6 +293,11 @@ impl Executor {
         match command {
             Command::Arm if latched => Err(NackReason::EmergencyStopLatched),
             Command::Arm => {
+                // A critical joint or battery sat the robot down; it stays down while the cause lasts.
+                if let Some(reason) = self.health.refuse_arm() {
+                    return Err(reason);
+                }
+                self.relax_when_seated = false;
                 let was_fallback = self.watchdog.in_fallback();
                 self.watchdog.arm(now);
                 self.arm = ArmState::Armed;
@@ -357,6 +373,10 @@ impl Executor {
             || self.fall_detected
     }
 
+    fn refuse_if_unhealthy(&self) -> Result<(), NackReason> {
+        self.health.refuse_walk().map_or(Ok(()), Err)
+    }
+
     fn require_motion(&self) -> Result<(), NackReason> {
         if self.arm != ArmState::Armed || self.watchdog.in_fallback() {
             return Err(NackReason::NotArmed);
@@ -371,6 +391,7 @@ impl Executor {
             WalkProgram::Sit => self.begin_pose(now, ProgramKind::Sit),
             WalkProgram::Gait { tag, .. } => {
                 self.require_motion()?;
+                self.refuse_if_unhealthy()?;
                 self.walk
                     .set_program(program.clone())
                     .map_err(|error| NackReason::Invalid(error.to_string()))?;
@@ -382,6 +403,7 @@ impl Executor {
             }
             WalkProgram::Playback(_) => {
                 self.require_motion()?;
+                self.refuse_if_unhealthy()?;
                 self.walk
                     .set_program(program.clone())
                     .map_err(|error| NackReason::Invalid(error.to_string()))?;
@@ -443,15 +465,9 @@ impl Executor {
     pub fn cycle(&mut self, now: Duration, sensors: &BodySensors) -> CycleOutput {
         let mut events = std::mem::take(&mut self.pending_events);
         self.run_watchdog(now, &mut events);
-        if self.shutting_down
-            && self.program == ProgramKind::Sit
-            && self
-                .transition
-                .is_none_or(|transition| transition.progress(now) >= 1.0)
-        {
-            self.program = ProgramKind::Relaxed;
-            self.transition = None;
-        }
+        let health = self.health.update(now, &sensors.status, &sensors.battery);
+        self.react_to_health(now, health, &mut events);
+        self.relax_if_seated(now);
         self.detect_fall(now, sensors, &mut events);
         // The walk engine advances by the real time between body cycles (12 ms on LoLA), bounded so a stall
         // never makes the gait leap ahead.
@@ -474,7 +490,8 @@ impl Executor {
             self.gait = tag;
             events.push(AgentEvent::GaitSwitched(tag));
         }
-        let requested = self.requested_actuation(now, sensors);
+        let mut requested = self.requested_actuation(now, sensors);
+        self.health.limit_stiffness(&mut requested.stiffness);
         let limiter = self.limiter.get_or_insert_with(|| {
             ActuationLimiter::new(
                 &Actuation {

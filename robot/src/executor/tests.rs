@@ -1,7 +1,7 @@
 //! The executor on a virtual clock, fed by a stand-in body: handshake, failsafes, latches, corrections.
 
 use super::*;
-use protocol::JointId;
+use protocol::{BatteryLevel, HeatLevel, JointId};
 
 const CYCLE: Duration = Duration::from_millis(12);
 
@@ -419,4 +419,87 @@ fn a_shutdown_sits_down_then_relaxes_and_refuses_arming() {
         knee.is_some_and(|knee| knee > 1.9),
         "seated before relaxing: {knee:?}"
     );
+}
+
+fn with_status(rig: &mut Rig, joint: JointId, status: u8) {
+    let mut statuses = rig.sensors.status.to_lola_array();
+    statuses[joint.lola_index()] = status;
+    rig.sensors.status = Joints::from_lola_array(statuses);
+}
+
+#[test]
+fn a_very_hot_joint_is_softened_and_refuses_walks_and_a_critical_one_sits_and_relaxes() {
+    let mut rig = Rig::new();
+    assert!(acked(rig.command(Command::Arm)));
+    rig.run(Duration::from_secs(2), true, true);
+    with_status(&mut rig, JointId::LKneePitch, 1);
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().heat, HeatLevel::Hot);
+    assert!(rig.events.contains(&AgentEvent::Heat {
+        joint: JointId::LKneePitch,
+        level: HeatLevel::Hot
+    }));
+    with_status(&mut rig, JointId::LKneePitch, 2);
+    rig.run(Duration::from_millis(500), true, true);
+    let knee = rig
+        .last
+        .as_ref()
+        .map(|output| output.actuation.stiffness.legs.left.knee_pitch);
+    assert_eq!(knee, Some(0.6), "the very hot knee is softened");
+    assert!(matches!(
+        rig.command(Command::SetWalkProgram(gait())),
+        Reply::Nack {
+            reason: NackReason::Overheated {
+                joint: JointId::LKneePitch,
+                level: HeatLevel::VeryHot
+            },
+            ..
+        }
+    ));
+    with_status(&mut rig, JointId::LKneePitch, 3);
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().program, ProgramKind::Sit);
+    assert_eq!(rig.state().arm, ArmState::Disarmed);
+    assert!(matches!(
+        rig.command(Command::Arm),
+        Reply::Nack {
+            reason: NackReason::Overheated { .. },
+            ..
+        }
+    ));
+    rig.run(Duration::from_millis(1500), true, true);
+    assert_eq!(rig.state().program, ProgramKind::Relaxed);
+    assert_eq!(rig.stiffness_sum(), 0.0);
+    // Cooled down for longer than the hysteresis: arming works again.
+    with_status(&mut rig, JointId::LKneePitch, 0);
+    rig.run(Duration::from_secs(6), true, true);
+    assert_eq!(rig.state().heat, HeatLevel::Normal);
+    assert!(acked(rig.command(Command::Arm)));
+}
+
+#[test]
+fn a_critical_battery_stops_a_walk_and_sits_the_robot_down() {
+    let mut rig = Rig::new();
+    assert!(acked(rig.command(Command::Arm)));
+    rig.run(Duration::from_secs(2), true, true);
+    assert!(acked(rig.command(Command::SetWalkProgram(gait()))));
+    rig.run(Duration::from_secs(1), true, true);
+    rig.sensors.battery.current = -2.0;
+    rig.sensors.battery.charge = 0.15;
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().battery, BatteryLevel::Low);
+    assert_eq!(rig.state().program, ProgramKind::Gait, "low only warns");
+    rig.sensors.battery.charge = 0.03;
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.state().battery, BatteryLevel::Critical);
+    assert_eq!(rig.state().program, ProgramKind::Sit);
+    rig.run(Duration::from_millis(1500), true, true);
+    assert_eq!(rig.state().program, ProgramKind::Relaxed);
+    assert!(rig.events.iter().any(|event| matches!(
+        event,
+        AgentEvent::Battery {
+            level: BatteryLevel::Critical,
+            ..
+        }
+    )));
 }

@@ -309,7 +309,7 @@ impl LiveSinks {
             Ok(Reply::Ack { .. }) => (Severity::Info, format!("{} acknowledged", command_name(command))),
             Ok(Reply::Nack { reason, .. }) => (
                 Severity::Warning,
-                format!("{} refused: {reason:?}", command_name(command)),
+                format!("{} refused: {reason}", command_name(command)),
             ),
             Err(error) => (
                 Severity::Critical,

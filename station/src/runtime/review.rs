@@ -453,7 +453,7 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64) -> Result<Overview, LogsErro
             }
         } else if topic == topics.replies.name() {
             if let Reply::Nack { id, reason } = message.decode()? {
-                let text = format!("command {id} refused: {reason:?}");
+                let text = format!("command {id} refused: {reason}");
                 overview.events.push(entry(at, Severity::Warning, text));
             }
         } else if topic == logs::EVENTS_TOPIC {

@@ -90,7 +90,10 @@ pub fn describe_agent_event(event: &protocol::AgentEvent) -> (Severity, String) 
         AgentEvent::Watchdog(protocol::WatchdogState::Nominal) => {
             (Severity::Info, "agent: watchdog nominal again".to_owned())
         }
-        AgentEvent::Watchdog(state) => (Severity::Warning, format!("agent: watchdog {state:?}")),
+        AgentEvent::Watchdog(state) => (
+            Severity::Warning,
+            format!("agent: watchdog {}", watchdog_words(*state)),
+        ),
         AgentEvent::LimitClamps { count } => (
             Severity::Info,
             format!("agent: {count} joint targets clamped to the limits"),
@@ -106,6 +109,59 @@ pub fn describe_agent_event(event: &protocol::AgentEvent) -> (Severity, String) 
         AgentEvent::CorrectionRejected(reason) => {
             (Severity::Warning, format!("agent: correction rejected: {reason}"))
         }
+        AgentEvent::Heat { joint, level } => heat_event(*joint, *level),
+        AgentEvent::Battery { level, charge } => battery_event(*level, *charge),
+    }
+}
+
+fn watchdog_words(state: protocol::WatchdogState) -> &'static str {
+    match state {
+        protocol::WatchdogState::Nominal => "nominal",
+        protocol::WatchdogState::HoldingStand => "holding a stand (no setpoints from the station)",
+        protocol::WatchdogState::SittingDown => "sitting down (no heartbeats from the station)",
+        protocol::WatchdogState::Seated => "seated and relaxed; re-arm to continue",
+    }
+}
+
+fn heat_event(joint: protocol::JointId, level: protocol::HeatLevel) -> (Severity, String) {
+    use protocol::HeatLevel;
+    let name = joint.name();
+    match level {
+        HeatLevel::Normal => (
+            Severity::Info,
+            format!("agent: {name} has cooled down; all joints normal"),
+        ),
+        HeatLevel::Hot => (
+            Severity::Warning,
+            format!("agent: {name} is hot; let it rest soon"),
+        ),
+        HeatLevel::VeryHot => (
+            Severity::Warning,
+            format!("agent: {name} is very hot: softened, and new walks are refused until it cools"),
+        ),
+        HeatLevel::Critical => (
+            Severity::Critical,
+            format!("agent: {name} is critically hot: the robot sits down and relaxes"),
+        ),
+    }
+}
+
+fn battery_event(level: protocol::BatteryLevel, charge: f32) -> (Severity, String) {
+    use protocol::BatteryLevel;
+    let percent = 100.0 * charge;
+    match level {
+        BatteryLevel::Normal => (
+            Severity::Info,
+            format!("agent: battery back to normal ({percent:.0} %)"),
+        ),
+        BatteryLevel::Low => (
+            Severity::Warning,
+            format!("agent: battery low ({percent:.0} %); charge soon"),
+        ),
+        BatteryLevel::Critical => (
+            Severity::Critical,
+            format!("agent: battery critical ({percent:.0} %): the robot sits down and relaxes"),
+        ),
     }
 }
 

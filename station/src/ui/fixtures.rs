@@ -69,6 +69,7 @@ pub fn walking_snapshot() -> UiSnapshot {
             gait: GaitTag::Uphill,
             policy_active: false,
             clamp_count: 0,
+            ..AgentState::default()
         },
         recording: RecordingStatus {
             file: Some(PathBuf::from(

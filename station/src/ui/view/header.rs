@@ -1,7 +1,7 @@
 //! The header (arm state, link, robot, recording) and the one-line banner under it, which shows the most
 //! urgent of: emergency stop, link lost, recorder alert, fall, watchdog fallback, the UI's own notice.
 
-use protocol::{ArmState, WatchdogState};
+use protocol::{ArmState, BatteryLevel, HeatLevel, WatchdogState};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
@@ -22,6 +22,24 @@ fn watchdog_word(state: WatchdogState) -> &'static str {
         WatchdogState::HoldingStand => "HOLDING STAND",
         WatchdogState::SittingDown => "SITTING DOWN",
         WatchdogState::Seated => "SEATED",
+    }
+}
+
+/// Heat in colour: hot yellow, very hot and critical red on black.
+fn heat_style(level: HeatLevel) -> Style {
+    match level {
+        HeatLevel::Normal => Style::new(),
+        HeatLevel::Hot => Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
+        HeatLevel::VeryHot | HeatLevel::Critical => Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
+    }
+}
+
+/// The battery in colour: low yellow, critical red.
+fn battery_style(level: BatteryLevel) -> Style {
+    match level {
+        BatteryLevel::Normal => Style::new(),
+        BatteryLevel::Low => Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
+        BatteryLevel::Critical => Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
     }
 }
 
@@ -68,21 +86,37 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
     let battery = robot
         .battery_charge
         .map_or_else(|| "–".to_string(), |charge| format!("{:.0}%", charge * 100.0));
+    let heat = snapshot.agent.heat;
     let hottest = robot.hottest_joint.map_or_else(
         || "–".to_string(),
-        |heat| format!("{} {:.0}°C", heat.joint.name(), heat.temperature_celsius),
+        |hottest| {
+            let level = if heat == HeatLevel::Normal {
+                String::new()
+            } else {
+                format!(" {}", heat.word().to_uppercase())
+            };
+            format!(
+                "{} {:.0}°C{level}",
+                hottest.joint.name(),
+                hottest.temperature_celsius
+            )
+        },
     );
     let recording = &snapshot.recording;
     let mut second = vec![
         Span::styled(format!(" {kind} "), Style::new().add_modifier(Modifier::BOLD)),
         Span::raw(format!(
-            "{} · battery {battery} · hot {hottest}  ",
+            "{} · battery ",
             if robot.body_id.is_empty() {
                 "(no body ID)"
             } else {
                 &robot.body_id
             },
         )),
+        Span::styled(battery, battery_style(snapshot.agent.battery)),
+        Span::raw(" · hot "),
+        Span::styled(hottest, heat_style(heat)),
+        Span::raw("  "),
     ];
     match &recording.file {
         Some(file) => {
@@ -151,6 +185,22 @@ pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
                 " WATCHDOG {}: re-arm to continue",
                 watchdog_word(snapshot.agent.watchdog)
             ),
+            alarm,
+        )
+    } else if snapshot.agent.heat == HeatLevel::Critical {
+        (
+            " JOINT CRITICAL: the robot sits down and relaxes; it can be armed once the joint cools"
+                .to_owned(),
+            EMERGENCY_STYLE,
+        )
+    } else if snapshot.agent.battery == BatteryLevel::Critical {
+        (
+            " BATTERY CRITICAL: the robot sits down and relaxes; charge it before arming".to_owned(),
+            EMERGENCY_STYLE,
+        )
+    } else if snapshot.agent.heat == HeatLevel::VeryHot {
+        (
+            " JOINT VERY HOT: it is softened and new walks are refused until it cools".to_owned(),
             alarm,
         )
     } else if snapshot.link.state == LinkState::TelemetryOnly {
