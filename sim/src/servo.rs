@@ -20,10 +20,14 @@ pub const TORQUE_PER_AMPERE: f32 = 1.25;
 pub const IDLE_CURRENT: f32 = 0.03;
 /// Air temperature around the motors, °C.
 pub const AMBIENT_TEMPERATURE: f32 = 30.0;
-/// Steady-state temperature rise per squared ampere, °C/A².
-pub const HEATING_PER_SQUARED_AMPERE: f32 = 20.0;
-/// Thermal time constant of a motor, s.
-pub const THERMAL_TIME_CONSTANT: f32 = 120.0;
+/// Steady-state temperature rise per squared ampere, °C/A². No heating figures are published for the V6
+/// (docs/nao.md); this and [`THERMAL_TIME_CONSTANT`] are chosen so that the hottest joint of a continuous
+/// open-loop walk (the ankle pitch, about 7 A² in this model) settles near 90 °C and crosses the
+/// firmware's "hot" (about 76 °C) after about 20 minutes, as teams see in matches, while a standing robot
+/// stays below 40 °C (`cargo run -p sim --release --example heat`, docs/sim.md).
+pub const HEATING_PER_SQUARED_AMPERE: f32 = 8.5;
+/// Thermal time constant of a motor, s: heating and cooling over about a quarter of an hour.
+pub const THERMAL_TIME_CONSTANT: f32 = 900.0;
 
 /// Replace NaN or infinite values by the previous command's and clamp targets to the joint limits, so
 /// that bad input can never reach a motor.

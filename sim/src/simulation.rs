@@ -24,6 +24,11 @@ const GRAVITY: f32 = 9.81;
 const BATTERY_CAPACITY: f32 = 2.9;
 /// Current drawn by the electronics besides the motors, A.
 const ELECTRONICS_CURRENT: f32 = 1.2;
+/// The share of the model's motor currents the battery sees. The model's servos draw several times a real
+/// NAO's currents (about 19 A summed over the joints while walking, where a NAO's battery gives about
+/// 60 minutes of active use from 2.9 A·h, docs/nao.md), so the drain is scaled to that published autonomy:
+/// walking empties the battery in about 60 minutes, standing in about two hours.
+const MOTOR_DRAIN_SHARE: f32 = 0.09;
 /// What the sonars read with nothing in front, m.
 const SONAR_NOTHING: f32 = 2.55;
 
@@ -282,7 +287,8 @@ impl Simulation {
             .fsr
             .take(normal_force, &self.config.noise, &mut self.sensor_random);
 
-        let total_current: f32 = current.to_lola_array().iter().sum::<f32>() + ELECTRONICS_CURRENT;
+        let total_current: f32 =
+            MOTOR_DRAIN_SHARE * current.to_lola_array().iter().sum::<f32>() + ELECTRONICS_CURRENT;
         self.battery_charge =
             (self.battery_charge - total_current * cycle_seconds / (BATTERY_CAPACITY * 3600.0)).max(0.0);
         BodySensors {
