@@ -50,7 +50,9 @@ case "${1:-help}" in
     step cargo build --workspace --bins --locked
     step cargo test --workspace --locked
     RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --locked
-    step cargo bench --workspace --locked --no-run
+    # CI only proves the benchmarks build; the dev profile reuses the test build's (optimised) dependencies
+    # instead of a second, release build of the whole workspace. Measure with plain `cargo bench`.
+    step cargo bench --workspace --locked --no-run --profile dev
     # Replays every fuzz corpus and fuzzes each target briefly (installs cargo-fuzz on first use).
     FUZZ_SECONDS="${FUZZ_SECONDS:-15}" step bash ci/fuzz.sh
     echo; echo "x test: all steps passed in $(( $(date +%s) - start )) s"
