@@ -34,6 +34,6 @@ pub use error::LinkError;
 pub use fingerprint::Fingerprint;
 pub use health::{HealthSnapshot, LinkHealth, LinkState, RobotClock, RoundTrip};
 pub use identity::{Identity, Role};
-pub use server::{AgentConnection, AgentListener};
+pub use server::{AgentConnection, AgentListener, HandshakeLimits};
 pub use transport::DEFAULT_PORT;
 pub use trust::TrustStore;
