@@ -112,20 +112,15 @@ def check(manifest: pathlib.Path) -> int:
         print(f"dependency guard: the station's operator path must not import the lab: {line}")
         failed = True
     if any(package["name"] == "agent" for package in meta["packages"]):
-        failed = nao_build_has_physics(manifest)
-    for crate in PURE_CRATES:
-        bad = violations(meta, crate, FORBIDDEN)
-        for path in bad:
-            print(f"dependency guard: '{crate}' must not depend on '{path.split(' -> ')[-1]}': {path}")
-        if not bad:
-            print(f"dependency guard: '{crate}' is free of {', '.join(sorted(FORBIDDEN))}")
-        failed = failed or bool(bad)
-    for crate, forbidden in FORBIDDEN_EDGES.items():
+        failed = nao_build_has_physics(manifest) or failed
+    rules = [(crate, FORBIDDEN, "is free of") for crate in PURE_CRATES]
+    rules += [(crate, forbidden, "does not depend on") for crate, forbidden in FORBIDDEN_EDGES.items()]
+    for crate, forbidden, holds in rules:
         bad = violations(meta, crate, forbidden)
         for path in bad:
             print(f"dependency guard: '{crate}' must not depend on '{path.split(' -> ')[-1]}': {path}")
         if not bad:
-            print(f"dependency guard: '{crate}' does not depend on {', '.join(sorted(forbidden))}")
+            print(f"dependency guard: '{crate}' {holds} {', '.join(sorted(forbidden))}")
         failed = failed or bool(bad)
     return 1 if failed else 0
 

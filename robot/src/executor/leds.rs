@@ -33,31 +33,15 @@ pub enum LinkHealth {
     Stale,
 }
 
-const GREEN: Rgb = Rgb {
-    red: 0.0,
-    green: 1.0,
-    blue: 0.0,
-};
-const BLUE: Rgb = Rgb {
-    red: 0.0,
-    green: 0.0,
-    blue: 1.0,
-};
-const YELLOW: Rgb = Rgb {
-    red: 1.0,
-    green: 1.0,
-    blue: 0.0,
-};
-const PURPLE: Rgb = Rgb {
-    red: 1.0,
-    green: 0.0,
-    blue: 1.0,
-};
-const RED: Rgb = Rgb {
-    red: 1.0,
-    green: 0.0,
-    blue: 0.0,
-};
+const fn rgb(red: f32, green: f32, blue: f32) -> Rgb {
+    Rgb { red, green, blue }
+}
+
+const GREEN: Rgb = rgb(0.0, 1.0, 0.0);
+const BLUE: Rgb = rgb(0.0, 0.0, 1.0);
+const YELLOW: Rgb = rgb(1.0, 1.0, 0.0);
+const PURPLE: Rgb = rgb(1.0, 0.0, 1.0);
+const RED: Rgb = rgb(1.0, 0.0, 0.0);
 
 /// The chest colour for a state: the most urgent condition wins.
 pub fn chest_colour(state: &AgentState) -> Rgb {
