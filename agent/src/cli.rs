@@ -20,9 +20,9 @@ pub enum BodyKind {
 #[derive(Debug, Parser)]
 #[command(name = "agent", version, about)]
 pub struct AgentCli {
-    /// The body to drive.
-    #[arg(long, value_enum)]
-    pub body: BodyKind,
+    /// The body to drive (not needed with `--print-fingerprint`).
+    #[arg(long, value_enum, required_unless_present = "print_fingerprint")]
+    pub body: Option<BodyKind>,
     /// The LoLA socket (with `--body lola`).
     #[arg(long, value_name = "PATH", default_value = crate::body::lola::DEFAULT_SOCKET)]
     pub lola_socket: PathBuf,

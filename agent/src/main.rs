@@ -66,7 +66,10 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
             .save(&directory, Role::Station)
             .map_err(|error| error.to_string())?;
     }
-    let body: Box<dyn Body> = match cli.body {
+    let Some(kind) = cli.body else {
+        return Err("--body is required to run the agent (lola, sim or stand-in)".to_owned());
+    };
+    let body: Box<dyn Body> = match kind {
         BodyKind::Lola => Box::new(LolaBody::new(&cli.lola_socket)),
         BodyKind::Sim => simulator_body(&cli)?,
         BodyKind::StandIn => Box::new(agent::body::stand_in::StandInBody::new()),
