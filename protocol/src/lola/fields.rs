@@ -28,10 +28,20 @@ pub(crate) fn floats<const N: usize>(
     reader: &mut Reader<'_>,
     key: &'static str,
 ) -> Result<[f32; N], LolaError> {
+    finite_array(reader, key, Reader::float)
+}
+
+/// An array of exactly `N` finite values read by `read` (strict floats, or any numeric type), narrowed
+/// to f32.
+pub(crate) fn finite_array<'a, const N: usize>(
+    reader: &mut Reader<'a>,
+    key: &'static str,
+    read: fn(&mut Reader<'a>, Location) -> Result<f64, LolaError>,
+) -> Result<[f32; N], LolaError> {
     expect_array(reader, key, N)?;
     let mut values = [0.0f32; N];
     for (index, slot) in values.iter_mut().enumerate() {
-        let value = reader.float(Location::Element { key, index })?;
+        let value = read(reader, Location::Element { key, index })?;
         // Narrowing turns a float64 beyond the float32 range into infinity, which is then rejected too.
         let narrowed = value as f32;
         if !narrowed.is_finite() {

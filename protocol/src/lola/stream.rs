@@ -14,7 +14,7 @@ use crate::joints::{JOINT_COUNT, Joints};
 use crate::sensors::{Battery, Fsr, TorsoAngles, Vector3};
 
 use super::error::{Location, LolaError};
-use super::fields::{expect_array, expect_end};
+use super::fields::{expect_array, expect_end, finite_array};
 use super::reader::{Reader, complete_message_length};
 use super::sensor::{SENSOR_KEYS, SENSOR_MESSAGE_SIZE};
 
@@ -291,17 +291,7 @@ fn read_into(reader: &mut Reader<'_>, key: &'static str, sensors: &mut BodySenso
 
 /// An array of exactly `N` finite numbers of any MessagePack numeric type, narrowed to f32.
 fn numbers<const N: usize>(reader: &mut Reader<'_>, key: &'static str) -> Result<[f32; N], LolaError> {
-    expect_array(reader, key, N)?;
-    let mut values = [0.0f32; N];
-    for (index, slot) in values.iter_mut().enumerate() {
-        let value = reader.number(Location::Element { key, index })?;
-        let narrowed = value as f32;
-        if !narrowed.is_finite() {
-            return Err(LolaError::NonFinite { key, index, value });
-        }
-        *slot = narrowed;
-    }
-    Ok(values)
+    finite_array(reader, key, Reader::number)
 }
 
 fn robot_config_strings<'a>(reader: &mut Reader<'a>) -> Result<[&'a str; 4], LolaError> {
