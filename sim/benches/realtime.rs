@@ -1,7 +1,8 @@
 //! Real-time factor of the full-body simulator: one 12 ms LoLA cycle per iteration while the robot walks
 //! open-loop with `control::walk` (default sensor noise, actuation noise and backlash; no random pushes, so
 //! the robot stays on its feet and the measurement does not drift into lying-on-the-ground contacts).
-//! Real-time factor = 12 ms / time per cycle, printed after the criterion report.
+//! Real-time factor = 12 ms / time per cycle, printed after the criterion report, for the actuated arms
+//! (the default) and the rigid arms side by side, so one run shows what the arm joints cost.
 //! Run: `cargo bench -p sim --bench realtime`.
 
 use std::time::{Duration, Instant};
@@ -9,7 +10,7 @@ use std::time::{Duration, Instant};
 use control::walk::WalkEngine;
 use criterion::{Criterion, criterion_group, criterion_main};
 use protocol::{Actuation, GaitTag, WalkProgram};
-use sim::{DisturbanceConfig, SimConfig, Simulation};
+use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation};
 
 struct Walker {
     simulation: Simulation,
@@ -18,8 +19,9 @@ struct Walker {
 }
 
 impl Walker {
-    fn new() -> Option<Walker> {
+    fn new(arms: ArmModel) -> Option<Walker> {
         let config = SimConfig {
+            arms,
             disturbances: DisturbanceConfig {
                 push_rate: 0.0,
                 ..DisturbanceConfig::default()
@@ -53,7 +55,7 @@ impl Walker {
 }
 
 fn cycle(criterion: &mut Criterion) {
-    let Some(mut walker) = Walker::new() else {
+    let Some(mut walker) = Walker::new(ArmModel::Actuated) else {
         eprintln!("realtime: the default simulator or gait did not build");
         return;
     };
@@ -61,20 +63,34 @@ fn cycle(criterion: &mut Criterion) {
         bencher.iter(|| walker.cycle());
     });
 
-    // A direct measurement over 20 simulated seconds, for the real-time factor.
-    let Some(mut walker) = Walker::new() else { return };
-    let cycles = 1667u32;
-    let start = Instant::now();
-    for _ in 0..cycles {
-        std::hint::black_box(walker.cycle());
+    // A direct measurement over 20 simulated seconds, for the real-time factor; the two arm models
+    // alternate in 5 s slices so that a busy machine slows both alike.
+    let (Some(mut actuated), Some(mut rigid)) =
+        (Walker::new(ArmModel::Actuated), Walker::new(ArmModel::Rigid))
+    else {
+        return;
+    };
+    let mut elapsed = [0.0; 2];
+    let slices = 4u32;
+    let cycles_per_slice = 417u32;
+    for _ in 0..slices {
+        for (index, walker) in [&mut actuated, &mut rigid].into_iter().enumerate() {
+            let start = Instant::now();
+            for _ in 0..cycles_per_slice {
+                std::hint::black_box(walker.cycle());
+            }
+            elapsed[index] += start.elapsed().as_secs_f64();
+        }
     }
-    let per_cycle = start.elapsed().as_secs_f64() / f64::from(cycles);
-    println!(
-        "realtime: {:.3} ms per 12 ms cycle = {:.1}x real time (timestep {:?}, walking)",
-        per_cycle * 1e3,
-        0.012 / per_cycle,
-        SimConfig::default().timestep
-    );
+    for (name, seconds) in [("actuated arms", elapsed[0]), ("rigid arms", elapsed[1])] {
+        let per_cycle = seconds / f64::from(slices * cycles_per_slice);
+        println!(
+            "realtime: {:.3} ms per 12 ms cycle = {:.1}x real time (timestep {:?}, walking, {name})",
+            per_cycle * 1e3,
+            0.012 / per_cycle,
+            SimConfig::default().timestep
+        );
+    }
 }
 
 criterion_group!(benches, cycle);

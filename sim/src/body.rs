@@ -1,8 +1,8 @@
-//! Building the rigid-body NAO in a rapier world and reading and driving its leg joints.
+//! Building the rigid-body NAO in a rapier world and reading and driving its leg and arm joints.
 //!
-//! The robot is one reduced-coordinate multibody rooted at the torso: 11 links (torso with the head, arms
-//! and pelvises fixed to it, and five links per leg; HipYawPitch is held rigidly, see
-//! [`FIRST_SIMULATED_JOINT`]), so joint angles are exact coordinates that never drift apart and the start
+//! The robot is one reduced-coordinate multibody rooted at the torso: 19 links (torso with the head and
+//! pelvises fixed to it, five links per leg, four per arm; HipYawPitch is held rigidly, see
+//! [`FIRST_SIMULATED_JOINT`]; with [`ArmModel::Rigid`] the arms are fixed to the torso, 11 links), so joint angles are exact coordinates that never drift apart and the start
 //! pose is written straight into them (no spawn above the ground, no landing jolt). Motors are rapier's
 //! force-based model; only the robot-to-ground pairs collide. Arrays run over all six leg joints in chain
 //! order so that HipYawPitch can be simulated again by changing one constant.
@@ -10,6 +10,7 @@
 use nao::joint_limits::JOINT_LIMITS;
 use rapier3d::prelude::*;
 
+use crate::config::ArmModel;
 use crate::course::Profile;
 use crate::model::{self, LinkInertia};
 
@@ -37,6 +38,20 @@ pub struct LegHandles {
     pub foot_collider: ColliderHandle,
 }
 
+/// The arm joints, in chain order: ShoulderPitch, ShoulderRoll, ElbowYaw, ElbowRoll.
+pub const ARM_JOINT_COUNT: usize = 4;
+
+/// Handles of one actuated arm.
+#[derive(Debug, Clone, Copy)]
+pub struct ArmHandles {
+    /// Shoulder, bicep, elbow, forearm (with the hand).
+    pub bodies: [RigidBodyHandle; ARM_JOINT_COUNT],
+    /// Multibody link index of each joint's child (same order).
+    pub links: [usize; ARM_JOINT_COUNT],
+    /// The bicep's and the forearm's collision capsules.
+    pub colliders: [ColliderHandle; 2],
+}
+
 /// Handles of the whole robot.
 #[derive(Debug, Clone, Copy)]
 pub struct RobotHandles {
@@ -46,6 +61,10 @@ pub struct RobotHandles {
     pub multibody_joint: MultibodyJointHandle,
     /// Left then right.
     pub legs: [LegHandles; 2],
+    /// Left then right; `None` with [`ArmModel::Rigid`].
+    pub arms: Option<[ArmHandles; 2]>,
+    /// The torso's collision box and the head's ball (the parts a fall lands on besides the arms).
+    pub torso_colliders: [ColliderHandle; 2],
 }
 
 /// Position, rate and motor command of one leg joint.
@@ -195,7 +214,7 @@ pub fn leg_limits(side: usize) -> [[f32; 2]; LEG_JOINT_COUNT] {
 /// which dominates the step time, about a third cheaper. Its pelvis mass rides on the torso.
 pub const FIRST_SIMULATED_JOINT: usize = 1;
 
-fn torso_mass() -> MassProperties {
+fn torso_mass(arms: ArmModel) -> MassProperties {
     let pelvis = |side_sign: f32| {
         let link = if side_sign > 0.0 {
             model::LEFT_LEG[0]
@@ -207,13 +226,10 @@ fn torso_mass() -> MassProperties {
             ..link
         }
     };
-    let mut parts = vec![
-        model::TORSO,
-        model::NECK,
-        model::HEAD,
-        model::LEFT_ARM,
-        model::RIGHT_ARM,
-    ];
+    let mut parts = vec![model::TORSO, model::NECK, model::HEAD];
+    if arms == ArmModel::Rigid {
+        parts.extend([model::LEFT_ARM, model::RIGHT_ARM]);
+    }
     if FIRST_SIMULATED_JOINT > 0 {
         parts.extend([pelvis(1.0), pelvis(-1.0)]);
     }
@@ -223,34 +239,147 @@ fn torso_mass() -> MassProperties {
         .fold(MassProperties::default(), |sum, part| sum + part)
 }
 
-fn add_torso(world: &mut PhysicsWorld, pose: Pose, friction: f32) -> RigidBodyHandle {
+/// The head ball's centre in the torso frame, m.
+pub const HEAD_CENTRE: Vector = Vector::new(0.0, 0.0, model::NECK_OFFSET_Z + 0.05);
+/// The head ball's radius, m.
+pub const HEAD_RADIUS: f32 = 0.065;
+
+fn add_torso(
+    world: &mut PhysicsWorld,
+    pose: Pose,
+    friction: f32,
+    arms: ArmModel,
+) -> (RigidBodyHandle, [ColliderHandle; 2]) {
     let torso = world.insert_body(
         RigidBodyBuilder::dynamic()
             .pose(pose)
             .can_sleep(false)
-            .additional_mass_properties(torso_mass()),
+            .additional_mass_properties(torso_mass(arms)),
     );
-    let shapes = [
-        ColliderBuilder::cuboid(0.045, 0.055, 0.085).translation(Vector::new(-0.005, 0.0, 0.02)),
-        ColliderBuilder::ball(0.065).translation(Vector::new(0.0, 0.0, model::NECK_OFFSET_Z + 0.05)),
-        ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, 0.11, 0.01)),
-        ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, -0.11, 0.01)),
-    ];
-    for shape in shapes {
-        world.insert_collider(robot_collider(shape, friction), Some(torso));
+    let body = ColliderBuilder::cuboid(0.045, 0.055, 0.085).translation(Vector::new(-0.005, 0.0, 0.02));
+    let head = ColliderBuilder::ball(HEAD_RADIUS).translation(HEAD_CENTRE);
+    let body = world.insert_collider(robot_collider(body, friction), Some(torso));
+    let head = world.insert_collider(robot_collider(head, friction), Some(torso));
+    if arms == ArmModel::Rigid {
+        for side_sign in [1.0, -1.0] {
+            let shape =
+                ColliderBuilder::capsule_z(0.07, 0.025).translation(Vector::new(0.0, 0.11 * side_sign, 0.01));
+            world.insert_collider(robot_collider(shape, friction), Some(torso));
+        }
     }
-    torso
+    (torso, [body, head])
 }
 
-/// Build the robot with its torso at `root`, and the leg angles (chain order, left then right) written
-/// into the joint coordinates. Returns `None` if rapier refused a joint (it cannot for this tree).
+fn arm_joint_axis(index: usize) -> Vector {
+    match index {
+        0 => Vector::Y,
+        2 => Vector::X,
+        _ => Vector::Z,
+    }
+}
+
+fn arm_joint_anchor(index: usize, side_sign: f32) -> Vector {
+    match index {
+        0 => Vector::new(
+            model::SHOULDER_OFFSET.x,
+            model::SHOULDER_OFFSET.y * side_sign,
+            model::SHOULDER_OFFSET.z,
+        ),
+        2 => Vector::new(model::ELBOW_OFFSET.x, model::ELBOW_OFFSET.y * side_sign, 0.0),
+        _ => Vector::ZERO,
+    }
+}
+
+/// The joint limits of one arm in chain order, rad.
+pub fn arm_limits(side: usize) -> [[f32; 2]; ARM_JOINT_COUNT] {
+    let arm = if side == 0 {
+        JOINT_LIMITS.left_arm
+    } else {
+        JOINT_LIMITS.right_arm
+    };
+    [
+        [arm.shoulder_pitch.min, arm.shoulder_pitch.max],
+        [arm.shoulder_roll.min, arm.shoulder_roll.max],
+        [arm.elbow_yaw.min, arm.elbow_yaw.max],
+        [arm.elbow_roll.min, arm.elbow_roll.max],
+    ]
+}
+
+/// Add one arm's four links and joints to the multibody under the torso.
+fn add_arm(
+    world: &mut PhysicsWorld,
+    root: Pose,
+    torso: RigidBodyHandle,
+    side: usize,
+    angles: [f32; ARM_JOINT_COUNT],
+    friction: f32,
+) -> Option<(ArmHandles, MultibodyJointHandle)> {
+    let side_sign = if side == 0 { 1.0 } else { -1.0 };
+    let limits = arm_limits(side);
+    let mut parent = torso;
+    let mut offset = Vector::ZERO;
+    let mut bodies = [torso; ARM_JOINT_COUNT];
+    let mut joints = [None; ARM_JOINT_COUNT];
+    let mut colliders = Vec::with_capacity(2);
+    for index in 0..ARM_JOINT_COUNT {
+        let anchor = arm_joint_anchor(index, side_sign);
+        offset += anchor;
+        let body = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .pose(root * Pose::from_translation(offset))
+                .can_sleep(false)
+                .additional_mass_properties(mass_properties(&model::ARMS[side][index])),
+        );
+        // Capsules along the arm: the upper arm from the shoulder to the elbow, the forearm from the
+        // elbow to the hand's tip.
+        let capsule = match index {
+            1 => Some((0.5 * model::ELBOW_OFFSET.x, 0.035, 0.028)),
+            3 => {
+                let reach = model::LOWER_ARM_LENGTH + model::HAND_OFFSET_X;
+                Some((0.5 * reach, 0.5 * reach - 0.025, 0.025))
+            }
+            _ => None,
+        };
+        if let Some((centre_x, half_height, radius)) = capsule {
+            let shape =
+                ColliderBuilder::capsule_x(half_height, radius).translation(Vector::new(centre_x, 0.0, 0.0));
+            colliders.push(world.insert_collider(robot_collider(shape, friction), Some(body)));
+        }
+        let joint = RevoluteJointBuilder::new(arm_joint_axis(index))
+            .local_anchor1(anchor)
+            .local_anchor2(Vector::ZERO)
+            .contacts_enabled(false)
+            .limits(limits[index])
+            .motor_model(MotorModel::ForceBased)
+            .motor(angles[index], 0.0, 0.0, 0.0)
+            .motor_max_force(0.0);
+        joints[index] = Some(world.insert_multibody_joint(parent, body, joint)?);
+        bodies[index] = body;
+        parent = body;
+    }
+    let mut links = [usize::MAX; ARM_JOINT_COUNT];
+    for (link, handle) in links.iter_mut().zip(joints) {
+        *link = world.multibody_joints.get(handle?)?.1;
+    }
+    let handles = ArmHandles {
+        bodies,
+        links,
+        colliders: [*colliders.first()?, *colliders.get(1)?],
+    };
+    Some((handles, joints[0]?))
+}
+
+/// Build the robot with its torso at `root`, and the leg and arm angles (chain order, left then right)
+/// written into the joint coordinates. Returns `None` if rapier refused a joint (it cannot for this tree).
 pub fn build_robot(
     world: &mut PhysicsWorld,
     root: Pose,
     angles: [[f32; LEG_JOINT_COUNT]; 2],
+    arm_angles: [[f32; ARM_JOINT_COUNT]; 2],
     friction: f32,
+    arm_model: ArmModel,
 ) -> Option<RobotHandles> {
-    let torso = add_torso(world, root, friction);
+    let (torso, torso_colliders) = add_torso(world, root, friction, arm_model);
     let mut legs = Vec::with_capacity(2);
     let mut any_joint = None;
     for side in 0..2 {
@@ -325,16 +454,33 @@ pub fn build_robot(
             foot_collider: foot_collider?,
         });
     }
+    let arms = match arm_model {
+        ArmModel::Rigid => None,
+        ArmModel::Actuated => {
+            let (left, _) = add_arm(world, root, torso, 0, arm_angles[0], friction)?;
+            let (right, _) = add_arm(world, root, torso, 1, arm_angles[1], friction)?;
+            Some([left, right])
+        }
+    };
     let robot = RobotHandles {
         torso,
         multibody_joint: any_joint?,
         legs: [legs[0], legs[1]],
+        arms,
+        torso_colliders,
     };
     let (multibody, _) = world.multibody_joints.get_mut(robot.multibody_joint)?;
     for (side, leg) in robot.legs.iter().enumerate() {
         for (index, link) in leg.links.iter().enumerate() {
             if let Some(link) = multibody.link_mut(*link) {
                 link.joint.apply_displacement(&[angles[side][index]]);
+            }
+        }
+    }
+    for (side, arm) in robot.arms.iter().flatten().enumerate() {
+        for (index, link) in arm.links.iter().enumerate() {
+            if let Some(link) = multibody.link_mut(*link) {
+                link.joint.apply_displacement(&[arm_angles[side][index]]);
             }
         }
     }
@@ -403,6 +549,57 @@ pub fn read_joints(world: &PhysicsWorld, robot: &RobotHandles) -> [[JointState; 
         }
     }
     states
+}
+
+/// Read the arm joints (chain order, left then right); all zero with rigid arms.
+pub fn read_arm_joints(world: &PhysicsWorld, robot: &RobotHandles) -> [[JointState; ARM_JOINT_COUNT]; 2] {
+    let mut states = [[JointState::default(); ARM_JOINT_COUNT]; 2];
+    let (Some(arms), Some((multibody, _))) = (robot.arms, world.multibody_joints.get(robot.multibody_joint))
+    else {
+        return states;
+    };
+    for (side, arm) in arms.iter().enumerate() {
+        for (index, link_id) in arm.links.iter().enumerate() {
+            if let Some(link) = multibody.link(*link_id) {
+                let rate = multibody.joint_velocity(link);
+                states[side][index] = JointState {
+                    angle: link.joint.coords()[3],
+                    rate: if rate.is_empty() { 0.0 } else { rate[0] },
+                };
+            }
+        }
+    }
+    states
+}
+
+/// Set the arm motors for the next physics step (nothing with rigid arms).
+pub fn drive_arm_joints(
+    world: &mut PhysicsWorld,
+    robot: &RobotHandles,
+    commands: &[[MotorCommand; ARM_JOINT_COUNT]; 2],
+) {
+    let (Some(arms), Some((multibody, _))) =
+        (robot.arms, world.multibody_joints.get_mut(robot.multibody_joint))
+    else {
+        return;
+    };
+    for (side, arm) in arms.iter().enumerate() {
+        for (index, link_id) in arm.links.iter().enumerate() {
+            if let Some(link) = multibody.link_mut(*link_id) {
+                let command = commands[side][index];
+                link.joint
+                    .data
+                    .set_motor(
+                        JointAxis::AngX,
+                        command.target,
+                        command.rate,
+                        command.stiffness,
+                        command.damping,
+                    )
+                    .set_motor_max_force(JointAxis::AngX, command.torque_limit);
+            }
+        }
+    }
 }
 
 /// Set the leg motors for the next physics step.

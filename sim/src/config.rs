@@ -178,6 +178,22 @@ pub struct SimConfig {
     /// The yaw-only torque that keeps the walk on its heading (docs/sim.md, "Heading").
     #[serde(default)]
     pub heading_assist: HeadingAssist,
+    /// Whether the shoulders and elbows are servoed joints or the arms are rigid on the torso.
+    #[serde(default)]
+    pub arms: ArmModel,
+}
+
+/// How the simulator builds the arms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArmModel {
+    /// ShoulderPitch, ShoulderRoll, ElbowYaw and ElbowRoll on each side are multibody joints driven by
+    /// the legs' servo model; WristYaw and the hand ride on the forearm.
+    #[default]
+    Actuated,
+    /// Each arm is one rigid piece on the torso at the initial hanging pose (the model before the arms
+    /// moved; kept to measure what actuation costs). Arm commands are ignored.
+    Rigid,
 }
 
 impl Default for SimConfig {
@@ -192,6 +208,7 @@ impl Default for SimConfig {
             servo: ServoConfig::default(),
             fall: FallConfig::default(),
             heading_assist: HeadingAssist::default(),
+            arms: ArmModel::default(),
         }
     }
 }

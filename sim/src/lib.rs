@@ -31,6 +31,7 @@ pub mod course;
 pub mod disturbance;
 pub mod fsr;
 pub mod heading;
+pub mod impact;
 pub mod imu;
 pub mod lola_server;
 pub mod model;
@@ -39,9 +40,12 @@ pub mod servo;
 pub mod simulation;
 pub mod truth;
 
-pub use config::{CYCLE, DisturbanceConfig, FallConfig, NoiseConfig, ServoConfig, SimConfig, SimError};
+pub use config::{
+    ArmModel, CYCLE, DisturbanceConfig, FallConfig, NoiseConfig, ServoConfig, SimConfig, SimError,
+};
 pub use course::{Course, CourseError, Segment, SegmentKind};
 pub use disturbance::Push;
 pub use heading::HeadingAssist;
+pub use impact::{Impact, Impacts};
 pub use simulation::{Simulation, robot_config, stand_actuation};
 pub use truth::{GroundTruth, TorsoPose};

@@ -1,4 +1,4 @@
-//! The leg servos: the LoLA command's one-cycle delay, NaN rejection and limit clamping, actuation noise,
+//! The leg and arm servos (one model for both): the LoLA command's one-cycle delay, NaN rejection and limit clamping, actuation noise,
 //! gear backlash, the ramp between cycles, the torque estimate behind `Current`, and motor heating.
 //!
 //! Each motor is a force-based PD, torque = s·(K·(target − q) + D·(target rate − q̇)) limited to ±s·τmax
@@ -10,7 +10,7 @@
 use nao::joint_limits::JOINT_LIMITS;
 use protocol::{Actuation, Joints};
 
-use crate::body::{JointState, LEG_JOINT_COUNT, MotorCommand};
+use crate::body::{ARM_JOINT_COUNT, JointState, LEG_JOINT_COUNT, MotorCommand};
 use crate::config::{DisturbanceConfig, ServoConfig};
 use crate::random::Random;
 
@@ -60,44 +60,64 @@ pub fn leg_chain(joints: &Joints<f32>) -> [[f32; LEG_JOINT_COUNT]; 2] {
     [chain(&joints.legs.left), chain(&joints.legs.right)]
 }
 
-/// The state of the 12 leg servos between cycles.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ServoBank {
-    previous_target: [[f32; LEG_JOINT_COUNT]; 2],
-    target: [[f32; LEG_JOINT_COUNT]; 2],
-    stiffness: [[f32; LEG_JOINT_COUNT]; 2],
-    torque_sum: [[f32; LEG_JOINT_COUNT]; 2],
-    torque_steps: u32,
-    temperature: [[f32; LEG_JOINT_COUNT]; 2],
+/// The arm joints of a command in chain order (ShoulderPitch, ShoulderRoll, ElbowYaw, ElbowRoll), left
+/// then right.
+pub fn arm_chain(joints: &Joints<f32>) -> [[f32; ARM_JOINT_COUNT]; 2] {
+    let chain = |arm: &protocol::Arm<f32>| {
+        [
+            arm.shoulder_pitch,
+            arm.shoulder_roll,
+            arm.elbow_yaw,
+            arm.elbow_roll,
+        ]
+    };
+    [chain(&joints.left_arm), chain(&joints.right_arm)]
 }
 
-impl ServoBank {
+/// One side's joint ranges, `[low, high]` rad, in chain order.
+pub type ChainLimits<const N: usize> = [[[f32; 2]; N]; 2];
+
+/// The state of a bank of servos, `N` per side (the 12 leg servos, or the 8 arm servos), between cycles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ServoBank<const N: usize = LEG_JOINT_COUNT> {
+    previous_target: [[f32; N]; 2],
+    target: [[f32; N]; 2],
+    stiffness: [[f32; N]; 2],
+    torque_sum: [[f32; N]; 2],
+    /// The largest torque each motor applied since [`ServoBank::take_peak_torques`], N·m.
+    peak_torque: [[f32; N]; 2],
+    torque_steps: u32,
+    temperature: [[f32; N]; 2],
+}
+
+impl<const N: usize> ServoBank<N> {
     /// Servos holding `angles` at full stiffness, at ambient temperature.
-    pub fn new(angles: [[f32; LEG_JOINT_COUNT]; 2]) -> Self {
+    pub fn new(angles: [[f32; N]; 2]) -> Self {
         ServoBank {
             previous_target: angles,
             target: angles,
-            stiffness: [[1.0; LEG_JOINT_COUNT]; 2],
-            torque_sum: [[0.0; LEG_JOINT_COUNT]; 2],
+            stiffness: [[1.0; N]; 2],
+            torque_sum: [[0.0; N]; 2],
+            peak_torque: [[0.0; N]; 2],
             torque_steps: 0,
-            temperature: [[AMBIENT_TEMPERATURE + 5.0; LEG_JOINT_COUNT]; 2],
+            temperature: [[AMBIENT_TEMPERATURE + 5.0; N]; 2],
         }
     }
 
-    /// Take the (already delayed and sanitized) command for the coming cycle.
+    /// Take the (already delayed and sanitized) command for the coming cycle: targets and stiffness in
+    /// chain order, and the joints' ranges the effective targets are clamped to.
     pub fn begin_cycle(
         &mut self,
-        command: &Actuation,
+        targets: [[f32; N]; 2],
+        stiffness: [[f32; N]; 2],
+        limits: &ChainLimits<N>,
         disturbances: &DisturbanceConfig,
         random: &mut Random,
     ) {
-        let targets = leg_chain(&command.position);
-        let stiffness = leg_chain(&command.stiffness);
         let play = (disturbances.backlash / 2.0) as f32;
-        let limits = [crate::body::leg_limits(0), crate::body::leg_limits(1)];
         self.previous_target = self.target;
         for side in 0..2 {
-            for index in 0..LEG_JOINT_COUNT {
+            for index in 0..N {
                 let noise = if disturbances.actuation_noise > 0.0 {
                     (disturbances.actuation_noise * random.gaussian()) as f32
                 } else {
@@ -124,13 +144,13 @@ impl ServoBank {
         step: u32,
         steps: u32,
         cycle_seconds: f32,
-        joints: &[[JointState; LEG_JOINT_COUNT]; 2],
+        joints: &[[JointState; N]; 2],
         servo: &ServoConfig,
-    ) -> [[MotorCommand; LEG_JOINT_COUNT]; 2] {
+    ) -> [[MotorCommand; N]; 2] {
         let fraction = step as f32 / steps.max(1) as f32;
-        let mut commands = [[MotorCommand::default(); LEG_JOINT_COUNT]; 2];
+        let mut commands = [[MotorCommand::default(); N]; 2];
         for side in 0..2 {
-            for index in 0..LEG_JOINT_COUNT {
+            for index in 0..N {
                 let from = self.previous_target[side][index];
                 let to = self.target[side][index];
                 let s = self.stiffness[side][index];
@@ -144,8 +164,10 @@ impl ServoBank {
                 let state = joints[side][index];
                 let torque = command.stiffness * (command.target - state.angle)
                     + command.damping * (command.rate - state.rate);
-                self.torque_sum[side][index] +=
-                    torque.clamp(-command.torque_limit, command.torque_limit).abs();
+                let applied = torque.clamp(-command.torque_limit, command.torque_limit).abs();
+                self.torque_sum[side][index] += applied;
+                let peak = &mut self.peak_torque[side][index];
+                *peak = peak.max(applied);
                 commands[side][index] = command;
             }
         }
@@ -154,15 +176,12 @@ impl ServoBank {
     }
 
     /// The cycle's mean motor currents (A) and the motors' new temperatures (°C), in chain order.
-    pub fn end_cycle(
-        &mut self,
-        cycle_seconds: f32,
-    ) -> ([[f32; LEG_JOINT_COUNT]; 2], [[f32; LEG_JOINT_COUNT]; 2]) {
+    pub fn end_cycle(&mut self, cycle_seconds: f32) -> ([[f32; N]; 2], [[f32; N]; 2]) {
         let steps = self.torque_steps.max(1) as f32;
-        let mut currents = [[0.0; LEG_JOINT_COUNT]; 2];
+        let mut currents = [[0.0; N]; 2];
         let blend = cycle_seconds / THERMAL_TIME_CONSTANT;
         for side in 0..2 {
-            for index in 0..LEG_JOINT_COUNT {
+            for index in 0..N {
                 let powered = if self.stiffness[side][index] > 0.0 {
                     IDLE_CURRENT
                 } else {
@@ -175,9 +194,15 @@ impl ServoBank {
                 *temperature += (steady - *temperature) * blend;
             }
         }
-        self.torque_sum = [[0.0; LEG_JOINT_COUNT]; 2];
+        self.torque_sum = [[0.0; N]; 2];
         self.torque_steps = 0;
         (currents, self.temperature)
+    }
+
+    /// The largest torque each motor applied since the last call, N·m (chain order, left then right);
+    /// starts the next peak.
+    pub fn take_peak_torques(&mut self) -> [[f32; N]; 2] {
+        std::mem::replace(&mut self.peak_torque, [[0.0; N]; 2])
     }
 }
 
@@ -222,12 +247,17 @@ mod tests {
             ..DisturbanceConfig::none()
         };
         let mut random = Random::new(1);
+        let limits = [crate::body::leg_limits(0), crate::body::leg_limits(1)];
         let mut command = Actuation::default();
         command.position.legs.left.hip_pitch = 0.1;
-        bank.begin_cycle(&command, &disturbances, &mut random);
+        let begin = |bank: &mut ServoBank, command: &Actuation, random: &mut Random| {
+            let (targets, stiffness) = (leg_chain(&command.position), leg_chain(&command.stiffness));
+            bank.begin_cycle(targets, stiffness, &limits, &disturbances, random);
+        };
+        begin(&mut bank, &command, &mut random);
         assert!((bank.target[0][2] - 0.09).abs() < 1e-6);
         command.position.legs.left.hip_pitch = 0.095;
-        bank.begin_cycle(&command, &disturbances, &mut random);
+        begin(&mut bank, &command, &mut random);
         assert!(
             (bank.target[0][2] - 0.09).abs() < 1e-6,
             "inside the play nothing moves"

@@ -8,11 +8,12 @@ use protocol::sensors::{Battery, Fsr};
 use protocol::{Actuation, BodySensors, Joints, RobotConfig};
 use rapier3d::prelude::*;
 
-use crate::body::{self, LEG_JOINT_COUNT, RobotHandles};
+use crate::body::{self, ARM_JOINT_COUNT, LEG_JOINT_COUNT, RobotHandles};
 use crate::config::{CYCLE, SimConfig, SimError};
 use crate::course::{Course, Profile, SegmentKind};
 use crate::disturbance::PushScheduler;
 use crate::fsr::FsrAccumulator;
+use crate::impact::{self, Impacts};
 use crate::imu::ImuModel;
 use crate::model;
 use crate::random::Random;
@@ -37,6 +38,8 @@ const STREAM_IMU: u64 = 1;
 const STREAM_PUSHES: u64 = 2;
 const STREAM_ACTUATION: u64 = 3;
 const STREAM_SENSORS: u64 = 4;
+/// The arms' actuation noise draws from their own stream, so the legs' draws are those of a rigid-arm run.
+const STREAM_ARM_ACTUATION: u64 = 5;
 
 /// The LoLA identification the simulator reports: canonical widths (20-character IDs, "6.0.0"
 /// versions), so that the sensor message is exactly 896 bytes like a real V6's.
@@ -61,10 +64,13 @@ pub struct Simulation {
     robot: RobotHandles,
     profile: Profile,
     servos: ServoBank,
+    arm_servos: ServoBank<ARM_JOINT_COUNT>,
+    arm_limits: servo::ChainLimits<ARM_JOINT_COUNT>,
     imu: ImuModel,
     fsr: FsrAccumulator,
     pushes: PushScheduler,
     actuation_random: Random,
+    arm_actuation_random: Random,
     sensor_random: Random,
     pending: Actuation,
     cycles: u64,
@@ -72,6 +78,7 @@ pub struct Simulation {
     battery_charge: f32,
     /// An impulse from [`Simulation::push`] waiting for the next physics step, N·s.
     pending_impulse: Vector,
+    impacts: Impacts,
 }
 
 impl Simulation {
@@ -93,14 +100,17 @@ impl Simulation {
 
         let stand = stand_actuation();
         let angles = servo::leg_chain(&stand.position);
+        let arm_angles = servo::arm_chain(&stand.position);
         let slope = profile.slope_at(0.0) as f32;
         // Stand the robot perpendicular to the ground under it, soles flat on the surface.
         let root = Pose::from_parts(Vector::new(0.0, 0.0, 0.4), Rotation::from_rotation_y(-slope));
-        let robot = body::build_robot(&mut world, root, angles, friction).ok_or(SimError::InvalidField {
-            field: "robot",
-            value: 0.0,
-            reason: "rapier rejected the NAO's joint tree",
-        })?;
+        let robot = body::build_robot(&mut world, root, angles, arm_angles, friction, config.arms).ok_or(
+            SimError::InvalidField {
+                field: "robot",
+                value: 0.0,
+                reason: "rapier rejected the NAO's joint tree",
+            },
+        )?;
         let clearance = body::sole_clearance(&world, &robot, &profile);
         body::translate_robot(&mut world, &robot, Vector::new(0.0, 0.0, -clearance));
 
@@ -112,16 +122,20 @@ impl Simulation {
             robot,
             profile,
             servos: ServoBank::new(angles),
+            arm_servos: ServoBank::new(arm_angles),
+            arm_limits: [body::arm_limits(0), body::arm_limits(1)],
             imu,
             fsr: FsrAccumulator::default(),
             pushes: PushScheduler::new(&config.disturbances, Random::derive(config.seed, STREAM_PUSHES)),
             actuation_random: Random::derive(config.seed, STREAM_ACTUATION),
+            arm_actuation_random: Random::derive(config.seed, STREAM_ARM_ACTUATION),
             sensor_random: Random::derive(config.seed, STREAM_SENSORS),
             pending: stand,
             cycles: 0,
             fallen: false,
             battery_charge: 1.0,
             pending_impulse: Vector::ZERO,
+            impacts: Impacts::default(),
             config,
         })
     }
@@ -147,8 +161,24 @@ impl Simulation {
     pub fn step(&mut self, actuation: &Actuation) -> BodySensors {
         let next = servo::sanitize(actuation, &self.pending);
         let applied = std::mem::replace(&mut self.pending, next);
-        self.servos
-            .begin_cycle(&applied, &self.config.disturbances, &mut self.actuation_random);
+        let leg_limits = [body::leg_limits(0), body::leg_limits(1)];
+        self.servos.begin_cycle(
+            servo::leg_chain(&applied.position),
+            servo::leg_chain(&applied.stiffness),
+            &leg_limits,
+            &self.config.disturbances,
+            &mut self.actuation_random,
+        );
+        let arms = self.robot.arms.is_some();
+        if arms {
+            self.arm_servos.begin_cycle(
+                servo::arm_chain(&applied.position),
+                servo::arm_chain(&applied.stiffness),
+                &self.arm_limits,
+                &self.config.disturbances,
+                &mut self.arm_actuation_random,
+            );
+        }
 
         let cycle_seconds = CYCLE.as_secs_f32();
         let dt = self.config.timestep.as_secs_f32();
@@ -160,6 +190,17 @@ impl Simulation {
                 self.servos
                     .motor_commands(step, self.substeps, cycle_seconds, &joints, &self.config.servo);
             body::drive_joints(&mut self.world, &self.robot, &commands);
+            if arms {
+                let arm_joints = body::read_arm_joints(&self.world, &self.robot);
+                let arm_commands = self.arm_servos.motor_commands(
+                    step,
+                    self.substeps,
+                    cycle_seconds,
+                    &arm_joints,
+                    &self.config.servo,
+                );
+                body::drive_arm_joints(&mut self.world, &self.robot, &arm_commands);
+            }
             let time = self.cycles as f64 * CYCLE.as_secs_f64() + f64::from(step - 1) * f64::from(dt);
             let push = self
                 .pushes
@@ -186,7 +227,15 @@ impl Simulation {
                     torso.add_torque(Vector::new(0.0, 0.0, yaw_torque as f32), true);
                 }
             }
+            let speeds = impact::part_speeds(&self.world, &self.robot);
             self.world.step();
+            impact::record(
+                &self.world,
+                &self.robot,
+                speeds,
+                time + f64::from(dt),
+                &mut self.impacts,
+            );
             self.fsr.accumulate(&self.world, &self.robot, dt);
         }
         self.cycles += 1;
@@ -282,6 +331,45 @@ impl Simulation {
             let t = leg_temperatures[side];
             *leg = protocol::Leg::from_array([t[1], t[2], t[3], t[4], t[5]]);
         }
+        if self.robot.arms.is_some() {
+            let arm_joints = body::read_arm_joints(&self.world, &self.robot);
+            let (arm_currents, arm_temperatures) = self.arm_servos.end_cycle(cycle_seconds);
+            let arms = [
+                (
+                    &mut position.left_arm,
+                    &mut current.left_arm,
+                    &mut temperature.left_arm,
+                ),
+                (
+                    &mut position.right_arm,
+                    &mut current.right_arm,
+                    &mut temperature.right_arm,
+                ),
+            ];
+            for (side, (angle, amperes, celsius)) in arms.into_iter().enumerate() {
+                let [a, b, c, d] = arm_joints[side].map(|joint| quantize(joint.angle));
+                (
+                    angle.shoulder_pitch,
+                    angle.shoulder_roll,
+                    angle.elbow_yaw,
+                    angle.elbow_roll,
+                ) = (a, b, c, d);
+                let [a, b, c, d] = arm_currents[side];
+                (
+                    amperes.shoulder_pitch,
+                    amperes.shoulder_roll,
+                    amperes.elbow_yaw,
+                    amperes.elbow_roll,
+                ) = (a, b, c, d);
+                let [a, b, c, d] = arm_temperatures[side];
+                (
+                    celsius.shoulder_pitch,
+                    celsius.shoulder_roll,
+                    celsius.elbow_yaw,
+                    celsius.elbow_roll,
+                ) = (a, b, c, d);
+            }
+        }
         let status = temperature.map(servo::status_from_temperature);
         let fsr: Fsr = self
             .fsr
@@ -312,12 +400,14 @@ impl Simulation {
 
     fn robot_handles(&self) -> impl Iterator<Item = RigidBodyHandle> + '_ {
         let simulated = body::FIRST_SIMULATED_JOINT;
-        std::iter::once(self.robot.torso).chain(
-            self.robot
-                .legs
-                .iter()
-                .flat_map(move |leg| leg.bodies[simulated..].iter().copied()),
-        )
+        std::iter::once(self.robot.torso)
+            .chain(
+                self.robot
+                    .legs
+                    .iter()
+                    .flat_map(move |leg| leg.bodies[simulated..].iter().copied()),
+            )
+            .chain(self.robot.arms.iter().flatten().flat_map(|arm| arm.bodies))
     }
 
     /// Total mass (kg), mass-weighted centre of mass (m) and linear momentum (kg·m/s) of the robot.
@@ -377,6 +467,17 @@ impl Simulation {
             pushes: self.pushes.count(),
             last_push: self.pushes.last(),
         }
+    }
+
+    /// When the head, torso and arms first touched the ground and how fast (ground truth).
+    pub fn impacts(&self) -> Impacts {
+        self.impacts
+    }
+
+    /// The largest torque each arm motor (ShoulderPitch, ShoulderRoll, ElbowYaw, ElbowRoll; left then
+    /// right) applied since the last call, N·m; zero with rigid arms.
+    pub fn take_peak_arm_torques(&mut self) -> [[f32; ARM_JOINT_COUNT]; 2] {
+        self.arm_servos.take_peak_torques()
     }
 
     /// Start the run again from the start pose, with the same seed: the same inputs replay exactly.

@@ -10,6 +10,7 @@
 //! frame; gait switches take effect at its next cycle boundary.
 
 pub mod correction;
+pub mod fall;
 pub mod leds;
 pub mod poses;
 mod protection;
@@ -34,9 +35,6 @@ use correction::{CorrectionIssue, LiveCorrection};
 use poses::{PoseTransition, active_stiffness, sit_pose, stand_pose};
 use session::Session;
 
-/// Torso tilt beyond which the robot is taken to have fallen, rad (about 57°).
-pub const FALL_TILT: f32 = 1.0;
-
 /// How often accumulated limit clamps are reported as an event.
 pub const CLAMP_REPORT_INTERVAL: Duration = Duration::from_secs(1);
 
@@ -51,6 +49,8 @@ pub struct ExecutorConfig {
     pub pose_transition: Duration,
     /// Heat and battery thresholds.
     pub health: HealthConfig,
+    /// Fall detection and protection.
+    pub fall: fall::FallConfig,
 }
 
 impl Default for ExecutorConfig {
@@ -60,6 +60,7 @@ impl Default for ExecutorConfig {
             limiter: LimiterConfig::default(),
             pose_transition: Duration::from_millis(1500),
             health: HealthConfig::default(),
+            fall: fall::FallConfig::default(),
         }
     }
 }
@@ -110,6 +111,7 @@ pub struct Executor {
     limiter: Option<ActuationLimiter>,
     sequence: u64,
     fall_detected: bool,
+    fall: fall::FallProtection,
     pending_events: Vec<AgentEvent>,
     unreported_clamps: u32,
     last_clamp_report: Duration,
@@ -145,6 +147,7 @@ impl Executor {
             limiter: None,
             sequence: 0,
             fall_detected: false,
+            fall: fall::FallProtection::default(),
             pending_events: Vec::new(),
             unreported_clamps: 0,
             last_clamp_report: Duration::ZERO,
@@ -236,6 +239,11 @@ impl Executor {
         }
     }
 
+    /// Fall protection's state: the phase and, during a fall, its direction.
+    pub fn fall(&self) -> &fall::FallProtection {
+        &self.fall
+    }
+
     /// The agent state as the next frame will report it.
     pub fn state(&self) -> AgentState {
         AgentState {
@@ -301,7 +309,10 @@ impl Executor {
                 let was_fallback = self.watchdog.in_fallback();
                 self.watchdog.arm(now);
                 self.arm = ArmState::Armed;
-                if was_fallback || matches!(self.program, ProgramKind::Relaxed | ProgramKind::Sit) {
+                // Re-arming a robot that lies after a fall does not stand it up from the ground.
+                let lying = self.fall.active() && self.fall.tilted(&self.config.fall);
+                if (was_fallback || matches!(self.program, ProgramKind::Relaxed | ProgramKind::Sit)) && !lying
+                {
                     self.begin_pose(now, ProgramKind::Stand);
                 }
                 if was_fallback {
@@ -593,25 +604,10 @@ impl Executor {
         }
     }
 
-    fn detect_fall(&mut self, now: Duration, sensors: &BodySensors, events: &mut Vec<AgentEvent>) {
-        let angles = sensors.imu.angles;
-        let fallen = angles.roll.abs() > FALL_TILT || angles.pitch.abs() > FALL_TILT;
-        if fallen && !self.fall_detected {
-            self.fall_detected = true;
-            events.push(AgentEvent::Fall);
-            if self.arm == ArmState::Armed {
-                self.arm = ArmState::Disarmed;
-            }
-            if self.is_walking() {
-                self.begin_pose(now, ProgramKind::Stand);
-            }
-        }
-        if !fallen && self.arm == ArmState::Armed && self.program == ProgramKind::Stand {
-            self.fall_detected = false;
-        }
-    }
-
     fn requested_actuation(&self, now: Duration, sensors: &BodySensors) -> Actuation {
+        if let Some(protective) = self.fall.actuation(&self.config.fall) {
+            return protective;
+        }
         match self.program {
             ProgramKind::Relaxed => Actuation {
                 position: sensors.position,
@@ -697,5 +693,7 @@ fn duration_ns(time: Duration) -> u64 {
     u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
 }
 
+#[cfg(test)]
+mod fall_tests;
 #[cfg(test)]
 mod tests;

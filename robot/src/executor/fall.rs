@@ -1,0 +1,370 @@
+//! Fall protection: detect a fall early, take a protective pose for its direction, drop stiffness just
+//! before impact, then stay down relaxed until the operator re-arms and stands the robot.
+//!
+//! Detection reads the IMU's fused angles and angular rates and the foot pressure sensors, and fires on
+//! the first of: a tilt past [`FallConfig::tilt`]; a tilt past [`FallConfig::early_tilt`] that is still
+//! growing faster than [`FallConfig::early_rate`]; or a tilt past [`FallConfig::unloaded_tilt`] with both
+//! feet unloaded (the robot is off its feet and leaning). The old rule (1 rad of tilt) fired about when
+//! the torso hit the ground. The protective poses follow what SPL teams do: falling forward, the arms go
+//! forward and bent and the head back; backward, the chin goes to the chest, the arms back and out and
+//! the hips into a sit; sideways, the arm on the falling side goes out. Once the tilt passes
+//! [`FallConfig::impact_tilt`] (or the accelerometer reads an impact, or the fall has lasted
+//! [`FallConfig::max_fall`]) every joint drops to [`FallConfig::impact_stiffness`]; [`FallConfig::settle`]
+//! later the robot relaxes and stays down. The figures are measured in the simulator
+//! (docs/experiments/fall-protection.md).
+
+use std::time::Duration;
+
+use protocol::{AgentEvent, Arm, ArmState, BodySensors, Joints, ProgramKind};
+
+use super::Executor;
+
+/// Which way the robot falls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FallDirection {
+    /// Onto its face (pitch growing positive).
+    Front,
+    /// Onto its back.
+    Back,
+    /// Onto its left side (roll growing negative).
+    Left,
+    /// Onto its right side.
+    Right,
+}
+
+impl std::fmt::Display for FallDirection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            FallDirection::Front => "forward",
+            FallDirection::Back => "backward",
+            FallDirection::Left => "to the left",
+            FallDirection::Right => "to the right",
+        })
+    }
+}
+
+/// Thresholds and stiffness of fall protection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FallConfig {
+    /// Tilt (from vertical) that is a fall whatever the rate, rad.
+    pub tilt: f32,
+    /// Tilt that is a fall when it grows faster than [`FallConfig::early_rate`], rad.
+    pub early_tilt: f32,
+    /// Tilt rate away from upright that makes [`FallConfig::early_tilt`] a fall, rad/s.
+    pub early_rate: f32,
+    /// Tilt that is a fall when both feet are unloaded, rad.
+    pub unloaded_tilt: f32,
+    /// Total load of both feet below which they count as unloaded, kg (the FSRs' unit).
+    pub unloaded_load: f32,
+    /// Tilt past which the impact is imminent and stiffness drops, rad.
+    pub impact_tilt: f32,
+    /// Deviation of the accelerometer's magnitude from 1 g that is an impact, m/s².
+    pub impact_acceleration: f32,
+    /// Stiffness of the protective pose while falling.
+    pub protective_stiffness: f32,
+    /// Stiffness of every joint from just before impact.
+    pub impact_stiffness: f32,
+    /// Longest fall before stiffness drops anyway.
+    pub max_fall: Duration,
+    /// How long after the impact the robot relaxes fully.
+    pub settle: Duration,
+    /// Whether to protect at all: `false` keeps the old handling (disarm, stop walking, hold the stand
+    /// at full stiffness), for comparison ([`FallConfig::legacy`]).
+    pub protective: bool,
+}
+
+impl FallConfig {
+    /// The handling before fall protection: a fall is 1 rad of tilt, and the robot then ramps to the
+    /// stand pose at full leg stiffness. Kept to measure what protection changes.
+    pub fn legacy() -> Self {
+        FallConfig {
+            tilt: 1.0,
+            early_tilt: f32::INFINITY,
+            unloaded_tilt: f32::INFINITY,
+            protective: false,
+            ..FallConfig::default()
+        }
+    }
+
+    /// Below this tilt the robot counts as upright again, rad.
+    fn upright_tilt(&self) -> f32 {
+        self.tilt.min(self.early_tilt).min(self.unloaded_tilt)
+    }
+}
+
+impl Default for FallConfig {
+    fn default() -> Self {
+        FallConfig {
+            tilt: 0.60,
+            early_tilt: 0.35,
+            early_rate: 1.0,
+            unloaded_tilt: 0.30,
+            unloaded_load: 0.5,
+            impact_tilt: 1.05,
+            impact_acceleration: 25.0,
+            protective_stiffness: 0.8,
+            impact_stiffness: 0.15,
+            max_fall: Duration::from_millis(900),
+            settle: Duration::from_millis(1000),
+            protective: true,
+        }
+    }
+}
+
+/// Where fall protection stands.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum FallPhase {
+    /// No fall.
+    #[default]
+    Upright,
+    /// Falling: the protective pose at [`FallConfig::protective_stiffness`].
+    Falling {
+        /// Which way.
+        direction: FallDirection,
+        /// When it was detected.
+        since: Duration,
+    },
+    /// Just before or at impact: the protective pose at [`FallConfig::impact_stiffness`].
+    Impact {
+        /// Which way.
+        direction: FallDirection,
+        /// When stiffness dropped.
+        since: Duration,
+    },
+    /// Lying, relaxed, until the operator stands the robot up again.
+    Down {
+        /// Which way it fell.
+        direction: FallDirection,
+    },
+}
+
+/// What the IMU and foot sensors say about a fall this cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FallReading {
+    /// Angle from vertical, rad.
+    pub tilt: f32,
+    /// How fast the tilt grows, rad/s (negative while righting).
+    pub tilt_rate: f32,
+    /// Both feet's load, kg.
+    pub foot_load: f32,
+    /// Which way the torso leans.
+    pub direction: FallDirection,
+    /// The accelerometer's magnitude minus 1 g, m/s².
+    pub acceleration_excess: f32,
+}
+
+impl FallReading {
+    /// Read the sensors. Non-finite values read as upright and still, so bad data never fires a fall.
+    pub fn from_sensors(sensors: &BodySensors) -> Self {
+        let finite = |value: f32| if value.is_finite() { value } else { 0.0 };
+        let (roll, pitch) = (finite(sensors.imu.angles.roll), finite(sensors.imu.angles.pitch));
+        let (roll_rate, pitch_rate) = (finite(sensors.imu.gyroscope.x), finite(sensors.imu.gyroscope.y));
+        let tilt = roll.hypot(pitch);
+        // The rate along the lean: positive while the lean grows.
+        let tilt_rate = if tilt > 1e-3 {
+            (roll * roll_rate + pitch * pitch_rate) / tilt
+        } else {
+            0.0
+        };
+        let direction = if pitch.abs() >= roll.abs() {
+            if pitch >= 0.0 {
+                FallDirection::Front
+            } else {
+                FallDirection::Back
+            }
+        } else if roll >= 0.0 {
+            FallDirection::Right
+        } else {
+            FallDirection::Left
+        };
+        let acc = sensors.imu.accelerometer;
+        let magnitude = (finite(acc.x).powi(2) + finite(acc.y).powi(2) + finite(acc.z).powi(2)).sqrt();
+        let load = sensors.fsr.left.total() + sensors.fsr.right.total();
+        FallReading {
+            tilt,
+            tilt_rate,
+            foot_load: if load.is_finite() { load } else { f32::INFINITY },
+            direction,
+            acceleration_excess: magnitude - 9.81,
+        }
+    }
+
+    /// Whether this reading is a fall under `config`.
+    pub fn is_fall(&self, config: &FallConfig) -> bool {
+        self.tilt > config.tilt
+            || (self.tilt > config.early_tilt && self.tilt_rate > config.early_rate)
+            || (self.tilt > config.unloaded_tilt && self.foot_load < config.unloaded_load)
+    }
+}
+
+/// The protective pose for a fall `direction`, from the current `pose` (legs kept where they are unless
+/// the pose says otherwise).
+pub fn protective_pose(direction: FallDirection, pose: &Joints<f32>) -> Joints<f32> {
+    let mut target = *pose;
+    let arm = |shoulder_pitch, shoulder_roll, elbow_yaw, elbow_roll| Arm {
+        shoulder_pitch,
+        shoulder_roll,
+        elbow_yaw,
+        elbow_roll,
+        wrist_yaw: 0.0,
+        hand: 0.0,
+    };
+    match direction {
+        FallDirection::Front => {
+            // Arms forward and bent to take the landing; head back, away from the ground.
+            let left = arm(0.1, 0.25, -1.3, -0.9);
+            target.left_arm = left;
+            target.right_arm = nao::poses::mirror_arm(left);
+            target.head_pitch = -0.6;
+            target.head_yaw = 0.0;
+        }
+        FallDirection::Back => {
+            // Chin to chest, arms back and out, hips into a sit so the seat lands first.
+            let left = arm(2.0, 0.9, -1.2, -0.2);
+            target.left_arm = left;
+            target.right_arm = nao::poses::mirror_arm(left);
+            target.head_pitch = 0.45;
+            target.head_yaw = 0.0;
+            let sit = nao::poses::SIT_LEG;
+            target.legs.left = sit;
+            target.legs.right = sit;
+        }
+        FallDirection::Left | FallDirection::Right => {
+            // The arm on the falling side out, the other along the body; head straight, chin in.
+            let out = arm(1.4, 1.3, -1.2, -0.3);
+            let along = arm(1.5, 0.0, -1.2, -0.1);
+            let (left, right) = if direction == FallDirection::Left {
+                (out, along)
+            } else {
+                (along, out)
+            };
+            target.left_arm = left;
+            target.right_arm = nao::poses::mirror_arm(right);
+            target.head_pitch = 0.3;
+            target.head_yaw = 0.0;
+        }
+    }
+    let limits = &nao::joint_limits::JOINT_LIMITS;
+    target.zip_with(target, |joint, value, _| limits.get(joint).clamp(value))
+}
+
+/// Fall protection's state between cycles.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FallProtection {
+    /// Where it stands.
+    pub phase: FallPhase,
+    /// The pose held from detection on.
+    pose: Joints<f32>,
+    /// The latest reading.
+    last: Option<FallReading>,
+}
+
+impl FallProtection {
+    /// Whether a fall is being handled (falling, at impact or lying).
+    pub fn active(&self) -> bool {
+        self.phase != FallPhase::Upright
+    }
+
+    /// The fall's direction, if one is being handled.
+    pub fn direction(&self) -> Option<FallDirection> {
+        match self.phase {
+            FallPhase::Upright => None,
+            FallPhase::Falling { direction, .. }
+            | FallPhase::Impact { direction, .. }
+            | FallPhase::Down { direction } => Some(direction),
+        }
+    }
+
+    /// Whether the latest reading is still far from upright (lying, or being picked up).
+    pub fn tilted(&self, config: &FallConfig) -> bool {
+        self.last.is_some_and(|reading| reading.tilt > config.early_tilt)
+    }
+
+    /// The actuation to request while a fall is handled, or `None` when upright or lying relaxed.
+    pub fn actuation(&self, config: &FallConfig) -> Option<protocol::Actuation> {
+        let stiffness = match self.phase {
+            FallPhase::Falling { .. } => config.protective_stiffness,
+            FallPhase::Impact { .. } => config.impact_stiffness,
+            FallPhase::Upright | FallPhase::Down { .. } => return None,
+        };
+        Some(protocol::Actuation {
+            position: self.pose,
+            stiffness: Joints::splat(stiffness),
+        })
+    }
+}
+
+impl Executor {
+    /// Fall detection and protection for this cycle (see the module documentation).
+    pub(super) fn detect_fall(&mut self, now: Duration, sensors: &BodySensors, events: &mut Vec<AgentEvent>) {
+        let config = self.config.fall;
+        let reading = FallReading::from_sensors(sensors);
+        self.fall.last = Some(reading);
+        match self.fall.phase {
+            FallPhase::Upright => {
+                if !reading.is_fall(&config) {
+                    return;
+                }
+                self.fall_detected = true;
+                events.push(AgentEvent::Fall);
+                if self.arm == ArmState::Armed {
+                    self.arm = ArmState::Disarmed;
+                }
+                if !config.protective {
+                    if self.is_walking() {
+                        self.begin_pose(now, ProgramKind::Stand);
+                    }
+                    self.fall.phase = FallPhase::Down {
+                        direction: reading.direction,
+                    };
+                    return;
+                }
+                if self.program == ProgramKind::Relaxed {
+                    // Nothing to protect with: the motors are off.
+                    self.fall.phase = FallPhase::Down {
+                        direction: reading.direction,
+                    };
+                    return;
+                }
+                self.transition = None;
+                if self.is_walking() {
+                    self.program = ProgramKind::Stand;
+                    self.walk = control::walk::WalkEngine::new();
+                    self.walk_output = None;
+                }
+                self.fall.pose = protective_pose(reading.direction, &self.current_target());
+                self.fall.phase = FallPhase::Falling {
+                    direction: reading.direction,
+                    since: now,
+                };
+            }
+            FallPhase::Falling { direction, since } => {
+                let impact = reading.tilt > config.impact_tilt
+                    || reading.acceleration_excess.abs() > config.impact_acceleration
+                    || now.saturating_sub(since) >= config.max_fall;
+                if impact {
+                    self.fall.phase = FallPhase::Impact {
+                        direction,
+                        since: now,
+                    };
+                }
+            }
+            FallPhase::Impact { direction, since } => {
+                if now.saturating_sub(since) >= config.settle {
+                    self.fall.phase = FallPhase::Down { direction };
+                    self.program = ProgramKind::Relaxed;
+                    self.transition = None;
+                }
+            }
+            FallPhase::Down { .. } => {
+                // Stays down until the robot is upright again and the operator has re-armed and
+                // commanded a stand.
+                let upright = !reading.is_fall(&config) && reading.tilt < config.upright_tilt();
+                if upright && self.arm == ArmState::Armed && self.program == ProgramKind::Stand {
+                    self.fall_detected = false;
+                    self.fall.phase = FallPhase::Upright;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! Fall protection measured over pushed falls: 50 seeded runs, each walking the default gait with the
+//! robot core (`robot::executor`) in the loop and pushed hard once in a random direction, with fall
+//! protection and with the old handling; then the false detections on undisturbed and default-pushed
+//! walks. Prints the table in docs/experiments/fall-protection.md.
+//! `cargo run -p sim --release --example falls [runs] [impulse N·s]`.
+
+#[path = "../tests/falls/harness.rs"]
+mod harness;
+
+use harness::{FallOutcome, Handling, push_for, run};
+use sim::DisturbanceConfig;
+
+fn median(mut values: Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+fn max(values: &[f64]) -> f64 {
+    values.iter().copied().fold(f64::NAN, f64::max)
+}
+
+fn summary(name: &str, outcomes: &[FallOutcome]) {
+    let fallen: Vec<&FallOutcome> = outcomes.iter().filter(|o| o.fell).collect();
+    let lead: Vec<f64> = fallen
+        .iter()
+        .filter_map(|o| Some(1e3 * (o.impact? - o.detected?)))
+        .collect();
+    let detected = fallen.iter().filter(|o| o.detected.is_some()).count();
+    let pick = |f: fn(&FallOutcome) -> f64| fallen.iter().map(|o| f(o)).collect::<Vec<f64>>();
+    let head = pick(|o| o.head_speed);
+    let head_touches = fallen.iter().filter(|o| o.head_speed > 0.0).count();
+    let hand = pick(|o| o.hand_speed);
+    let torso = pick(|o| o.torso_speed);
+    let torque = pick(|o| o.peak_arm_torque);
+    println!(
+        "| {name} | {}/{} | {detected} | {:.0} ({:.0}..{:.0}) | {head_touches} | {:.2} / {:.2} | {:.2} / {:.2} | {:.2} / {:.2} | {:.2} / {:.2} |",
+        fallen.len(),
+        outcomes.len(),
+        median(lead.clone()),
+        lead.iter().copied().fold(f64::NAN, f64::min),
+        max(&lead),
+        median(head.clone()),
+        max(&head),
+        median(hand.clone()),
+        max(&hand),
+        median(torso.clone()),
+        max(&torso),
+        median(torque.clone()),
+        max(&torque),
+    );
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let runs: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(50);
+    let strength: f64 = args
+        .next()
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(harness::FALL_IMPULSE);
+    println!("{runs} pushed falls, {strength} N·s at the torso, seeds 1..={runs}");
+    println!(
+        "| handling | fell | detected | detection before first impact, ms: median (min..max) | head touched | head speed at touch, m/s: median / max | hand speed | torso speed | peak arm torque, N·m |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for (name, handling) in [("protected", Handling::Protected), ("legacy", Handling::Legacy)] {
+        let outcomes: Vec<FallOutcome> = (1..=runs)
+            .filter_map(|seed| {
+                run(
+                    seed,
+                    handling,
+                    Some(push_for(seed, strength)),
+                    0.0,
+                    DisturbanceConfig::none(),
+                )
+            })
+            .collect();
+        summary(name, &outcomes);
+    }
+    // False detections: walks that do not fall, undisturbed and under the default random pushes.
+    for (name, disturbances) in [
+        ("no pushes", DisturbanceConfig::none()),
+        ("default pushes", DisturbanceConfig::default()),
+    ] {
+        let (mut walks, mut false_detections, mut falls) = (0, 0, 0);
+        for seed in 1..=10 {
+            let Some(outcome) = run(seed, Handling::Protected, None, 20.0, disturbances) else {
+                continue;
+            };
+            walks += 1;
+            if outcome.fell {
+                falls += 1;
+            } else if outcome.fall_events > 0 {
+                false_detections += 1;
+            }
+        }
+        println!("false detections, 20 s walks, {name}: {false_detections} of {walks} walks ({falls} fell)");
+    }
+}

@@ -1,0 +1,2 @@
+//! Shared fall-protection harness for the integration tests.
+pub mod harness;
