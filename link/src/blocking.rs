@@ -97,6 +97,12 @@ impl Drop for BlockingStationLink {
     fn drop(&mut self) {
         if let Some(link) = self.link.take() {
             link.shutdown();
+            // Blocking inside another runtime would panic; there the close simply goes out late.
+            if let Some(runtime) = &self.runtime
+                && tokio::runtime::Handle::try_current().is_err()
+            {
+                runtime.block_on(link.wait_closed(Duration::from_millis(100)));
+            }
             drop(link);
         }
         if let Some(runtime) = self.runtime.take() {

@@ -12,8 +12,8 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use protocol::{
-    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, Hello, Reply, RobotIdentity,
-    SensorFrame, StationDatagram, StationMessage,
+    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, ControlNotice, Hello, Reply,
+    RobotIdentity, SensorFrame, StationDatagram, StationMessage,
 };
 use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
@@ -86,8 +86,14 @@ pub enum ControlState {
     /// Not connected, or the handshake has not finished.
     #[default]
     NotConnected,
-    /// The handshake agreed.
+    /// The handshake agreed and this station controls the robot.
     Allowed,
+    /// The handshake agreed but another station controls the robot (or nobody does since it released
+    /// or left): read-only until this one takes control.
+    ReadOnly {
+        /// The fingerprint (hex) of the station in control, if any.
+        holder: Option<String>,
+    },
     /// The handshake disagreed: telemetry only, for this reason.
     TelemetryOnly(String),
 }
@@ -156,6 +162,7 @@ pub struct StationLink {
     shared: Arc<Shared>,
     task: tokio::task::JoinHandle<()>,
     command_timeout: Duration,
+    endpoint: quinn::Endpoint,
 }
 
 impl std::fmt::Debug for StationLink {
@@ -201,11 +208,12 @@ impl StationLink {
             robot: Mutex::new(None),
         });
         let command_timeout = settings.command_timeout;
-        let task = runtime.spawn(run(endpoint, settings, Arc::clone(&shared)));
+        let task = runtime.spawn(run(endpoint.clone(), settings, Arc::clone(&shared)));
         Ok(StationLink {
             shared,
             task,
             command_timeout,
+            endpoint,
         })
     }
 
@@ -263,7 +271,11 @@ impl StationLink {
     pub async fn command(&self, command: Command) -> Result<Reply, LinkError> {
         let deadline = tokio::time::Instant::now() + self.command_timeout;
         let timeout_ms = u64::try_from(self.command_timeout.as_millis()).unwrap_or(u64::MAX);
-        self.ensure_control()?;
+        // A read-only station may still stop the robot, and ask for control.
+        let read_only_allowed = matches!(command, Command::EmergencyStop | Command::TakeControl);
+        if !(read_only_allowed && matches!(self.control(), ControlState::ReadOnly { .. })) {
+            self.ensure_control()?;
+        }
         let expires_at_robot_ns = if command.is_safe_when_late() {
             CommandEnvelope::NEVER_EXPIRES
         } else {
@@ -352,11 +364,22 @@ impl StationLink {
         match self.control() {
             ControlState::Allowed => Ok(()),
             ControlState::NotConnected => Err(LinkError::NotConnected),
+            ControlState::ReadOnly { holder } => {
+                self.shared.counters.refused_control();
+                Err(LinkError::NotInControl { holder })
+            }
             ControlState::TelemetryOnly(reason) => {
                 self.shared.counters.refused_control();
                 Err(LinkError::ControlRefused { reason })
             }
         }
+    }
+
+    /// After [`StationLink::shutdown`]: wait (at most `timeout`) until the close has left, so the agent
+    /// learns at once that this station is gone instead of after its idle timeout, and hands control to
+    /// this station's next connection without delay.
+    pub async fn wait_closed(&self, timeout: Duration) {
+        let _ = tokio::time::timeout(timeout, self.endpoint.wait_idle()).await;
     }
 
     /// Stop: close the connection and end the task.
@@ -412,7 +435,7 @@ async fn session(
     let control = if settings.observe_only {
         ControlState::TelemetryOnly("observer: no handshake sent".into())
     } else {
-        handshake(&mut writer, &mut reader, &settings.hello).await?
+        handshake(&mut writer, &mut reader, &settings.hello, shared).await?
     };
     if let Ok(mut health) = shared.health.lock() {
         health.reconnected();
@@ -452,9 +475,10 @@ async fn handshake(
     writer: &mut MessageWriter<StationMessage>,
     reader: &mut MessageReader<AgentMessage>,
     hello: &Hello,
+    shared: &Shared,
 ) -> Result<ControlState, LinkError> {
     writer.send(&StationMessage::Hello(hello.clone())).await?;
-    let agent_hello = tokio::time::timeout(Duration::from_secs(2), async {
+    let agent_hello = tokio::time::timeout(HANDSHAKE_TIMEOUT, async {
         loop {
             match reader.next().await? {
                 Some(AgentMessage::Hello(hello)) => return Ok(hello),
@@ -465,10 +489,48 @@ async fn handshake(
     })
     .await
     .map_err(|_| LinkError::Handshake("no Hello from the agent within 2 s".into()))??;
-    Ok(match compare(hello, &agent_hello) {
-        None => ControlState::Allowed,
-        Some(reason) => ControlState::TelemetryOnly(reason),
+    if let Some(reason) = compare(hello, &agent_hello) {
+        return Ok(ControlState::TelemetryOnly(reason));
+    }
+    // After an agreed Hello the agent says which robot it drives and whether this station controls it.
+    let notice = tokio::time::timeout(HANDSHAKE_TIMEOUT, async {
+        loop {
+            match reader.next().await? {
+                Some(AgentMessage::Event(AgentEvent::Control(notice))) => return Ok(notice),
+                Some(AgentMessage::Robot(identity)) => {
+                    if let Ok(mut robot) = shared.robot.lock() {
+                        *robot = Some(identity);
+                    }
+                }
+                Some(AgentMessage::Event(event)) => {
+                    let _ = shared.events.send(event);
+                }
+                Some(_) => continue,
+                None => return Err(LinkError::Handshake("the agent closed the stream".into())),
+            }
+        }
     })
+    .await
+    .map_err(|_| {
+        LinkError::Handshake("the agent did not say within 2 s whether this station controls it".into())
+    })??;
+    let state = control_of(&notice);
+    let _ = shared.events.send(AgentEvent::Control(notice));
+    Ok(state)
+}
+
+/// How long each step of the handshake may take.
+const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(2);
+
+/// The control state a notice puts this station in.
+fn control_of(notice: &ControlNotice) -> ControlState {
+    if notice.in_control {
+        ControlState::Allowed
+    } else {
+        ControlState::ReadOnly {
+            holder: notice.holder.clone(),
+        }
+    }
 }
 
 fn compare(ours: &Hello, theirs: &Hello) -> Option<String> {
@@ -574,6 +636,9 @@ async fn replies(mut reader: MessageReader<AgentMessage>, shared: Arc<Shared>) {
                 }
             }
             AgentMessage::Event(event) => {
+                if let AgentEvent::Control(notice) = &event {
+                    shared.set_control(control_of(notice));
+                }
                 let _ = shared.events.send(event);
             }
             AgentMessage::Robot(identity) => {

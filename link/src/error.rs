@@ -67,6 +67,12 @@ pub enum LinkError {
         /// The mismatch, as the handshake described it.
         reason: String,
     },
+    /// Another station controls the robot: this one is read-only.
+    #[error("{}", protocol::NackReason::NotInControl { holder: holder.clone() })]
+    NotInControl {
+        /// The fingerprint (hex) of the station in control, if any.
+        holder: Option<String>,
+    },
     /// No connection to the agent right now.
     #[error("not connected to the agent")]
     NotConnected,

@@ -5,6 +5,7 @@
 //! decisions: gaits, classifiers and policies live in `control`, and nothing here reads a clock or a socket.
 
 pub mod body;
+pub mod control;
 pub mod joints;
 pub mod limits;
 pub mod lola;
@@ -16,6 +17,7 @@ pub mod state;
 pub mod wire;
 
 pub use body::{Actuation, BodyKind, BodySensors, RobotConfig, RobotIdentity};
+pub use control::{ControlCause, ControlNotice, short_fingerprint};
 pub use joints::{Arm, JOINT_COUNT, JointId, Joints, Leg, LegJoints, Side};
 pub use messages::*;
 pub use program::*;

@@ -10,7 +10,7 @@ use crate::sensors::SensorFrame;
 
 /// Bumped whenever a message changes meaning. Paired with [`crate::schema_hash`], which catches changes of
 /// shape that nobody remembered to version.
-pub const PROTOCOL_VERSION: u32 = 2;
+pub const PROTOCOL_VERSION: u32 = 3;
 
 /// The first message on the command stream, in both directions.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -45,6 +45,11 @@ pub enum Command {
     },
     /// Install a correction policy that the agent runs itself.
     UploadPolicy(CorrectionPolicy),
+    /// Take control from whichever station holds it (the operator confirmed). Disarms the robot; the
+    /// station that held control is told and becomes read-only. Accepted from a read-only station.
+    TakeControl,
+    /// Give up control: the robot is disarmed and this station becomes read-only.
+    ReleaseControl,
 }
 
 impl Command {
@@ -102,6 +107,11 @@ pub enum NackReason {
     },
     /// A walk was requested while the battery is critical.
     BatteryCritical,
+    /// Another station controls the robot; this one is read-only until it takes control.
+    NotInControl {
+        /// The fingerprint (hex) of the station in control, if any.
+        holder: Option<String>,
+    },
     /// The command arrived after its expiry; the station had already given up on it.
     Expired {
         /// The envelope's `expires_at_robot_ns`.
@@ -137,6 +147,15 @@ impl std::fmt::Display for NackReason {
                 level.word()
             ),
             NackReason::BatteryCritical => write!(formatter, "the battery is critical; charge it first"),
+            NackReason::NotInControl { holder: Some(holder) } => write!(
+                formatter,
+                "station {} controls the robot; this station is read-only until it takes control",
+                crate::control::short_fingerprint(holder)
+            ),
+            NackReason::NotInControl { holder: None } => write!(
+                formatter,
+                "this station does not control the robot; take control first"
+            ),
             NackReason::Expired {
                 expires_at_robot_ns,
                 robot_time_ns,
@@ -198,6 +217,8 @@ pub enum AgentEvent {
         /// The charge, 0..1.
         charge: f32,
     },
+    /// This connection's role changed: it gained or lost control (sent to that station only).
+    Control(crate::control::ControlNotice),
 }
 
 /// Agent → station on the reliable stream.

@@ -12,4 +12,5 @@
 pub mod executor;
 pub mod health;
 pub mod limits;
+pub mod seat;
 pub mod watchdog;

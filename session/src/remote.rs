@@ -75,6 +75,13 @@ pub fn describe_control(control: &ControlState) -> String {
     match control {
         ControlState::Allowed => "under control".to_owned(),
         ControlState::NotConnected => "not connected".to_owned(),
+        ControlState::ReadOnly { holder: Some(holder) } => format!(
+            "read-only: station {} controls the robot",
+            protocol::short_fingerprint(holder)
+        ),
+        ControlState::ReadOnly { holder: None } => {
+            "read-only: no station controls the robot; take control first".to_owned()
+        }
         ControlState::TelemetryOnly(reason) => format!("telemetry only: {reason}"),
     }
 }
@@ -100,8 +107,11 @@ impl RobotPort for RemoteRobot {
     fn deliver(&mut self, _now: Duration, output: &StepOutput) {
         let control = self.link.control();
         let allowed = control == ControlState::Allowed;
+        let read_only = matches!(control, ControlState::ReadOnly { .. });
         for command in &output.commands {
-            if !allowed {
+            // A read-only station may still stop the robot, and ask for control.
+            let stops_or_asks = matches!(command, Command::EmergencyStop | Command::TakeControl);
+            if !(allowed || read_only && stops_or_asks) {
                 let reason = format!("not sent: the agent is {}", describe_control(&control));
                 self.refused.push((command.clone(), Err(reason)));
                 continue;

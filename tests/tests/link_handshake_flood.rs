@@ -40,9 +40,12 @@ fn a_paired_station_connects_within_a_second_during_an_initial_flood() {
     for _ in 0..CONNECTS {
         let started = Instant::now();
         let link = connect(agent.address, &pairing.station, pairing.agent, false);
-        let control = link.wait_for_handshake(Duration::from_secs(5));
+        // In control, not merely connected: right after the previous connect's close, the agent may
+        // briefly see that one as alive and admit this one read-only until the close arrives.
+        let in_control =
+            link_support::wait_until(Duration::from_secs(5), || link.control() == ControlState::Allowed);
         times.push(started.elapsed());
-        assert_eq!(control, ControlState::Allowed, "the station was kept out");
+        assert!(in_control, "the station was kept out: {:?}", link.control());
         drop(link);
     }
     let _ = flood.kill();

@@ -1,9 +1,10 @@
 //! The agent's server side: it starts the body loop on its own thread and the QUIC listener on a small
-//! tokio runtime, and hands each authenticated station connection to [`connection::serve`]. A newer
-//! connection replaces an older one: the robot answers to one station at a time.
+//! tokio runtime, and hands each authenticated station connection to [`connection::serve`]. One station
+//! at a time controls the robot; the others are read-only until one takes over ([`control`]).
 
 pub mod body_loop;
 pub mod connection;
+pub mod control;
 pub mod realtime;
 
 use std::net::SocketAddr;
@@ -159,6 +160,7 @@ impl RunningAgent {
             events,
             counters: Arc::clone(&link_counters),
             identity,
+            registry: Arc::new(Mutex::new(control::Registry::default())),
         };
         let connections = Arc::new(std::sync::atomic::AtomicU64::new(0));
         runtime.spawn(accept_loop(listener.clone(), context, Arc::clone(&connections)));
@@ -281,7 +283,6 @@ async fn accept_loop(
     context: ConnectionContext,
     connections: Arc<std::sync::atomic::AtomicU64>,
 ) {
-    let mut current: Option<(quinn::Connection, tokio::task::JoinHandle<()>)> = None;
     while let Some(attempt) = listener.accept().await {
         match attempt {
             Ok(connection) => {
@@ -294,14 +295,7 @@ async fn accept_loop(
                     "station {station} connected from {}",
                     connection.connection.remote_address()
                 ));
-                if let Some((old, task)) = current.take() {
-                    crate::log::line(format_args!("the older station connection is replaced"));
-                    old.close(1u32.into(), b"replaced by a newer station connection");
-                    task.abort();
-                }
-                let quic = connection.connection.clone();
-                let task = tokio::spawn(connection::serve(connection, context.clone()));
-                current = Some((quic, task));
+                tokio::spawn(connection::serve(connection, context.clone()));
             }
             // Refused peers are counted by the verifier; the message names the address only.
             Err(error) => crate::log::line(format_args!("refused a connection: {error}")),

@@ -224,6 +224,17 @@ impl Station {
             }
             OperatorEvent::AutomaticGait => self.mode = GaitMode::Automatic,
             OperatorEvent::LabelTerrain(label) => self.terrain_label = label,
+            OperatorEvent::TakeControl => {
+                // The agent disarms on every change of hands and forgets the old station's policy.
+                self.walking = false;
+                self.policy_uploaded = false;
+                out.commands.push(Command::TakeControl);
+            }
+            OperatorEvent::ReleaseControl => {
+                self.walking = false;
+                self.policy_uploaded = false;
+                out.commands.push(Command::ReleaseControl);
+            }
         }
     }
 

@@ -10,9 +10,11 @@
 //! frame; gait switches take effect at its next cycle boundary.
 
 pub mod correction;
+mod handover;
 pub mod leds;
 pub mod poses;
 mod protection;
+pub use handover::ObserverRequest;
 pub mod session;
 pub mod validate;
 
@@ -318,10 +320,7 @@ impl Executor {
                 Ok(())
             }
             Command::EmergencyStop => {
-                self.arm = ArmState::EmergencyStopped;
-                if self.is_walking() {
-                    self.begin_pose(now, ProgramKind::Stand);
-                }
+                self.emergency_stop(now);
                 Ok(())
             }
             Command::Relax if self.is_walking() => Err(NackReason::Invalid(
@@ -358,6 +357,9 @@ impl Executor {
                 self.policy = Some(policy);
                 Ok(())
             }
+            // The holder already has control; releasing it is the server's to carry out after the Ack
+            // (it owns the seat), through [`Executor::release_control`].
+            Command::TakeControl | Command::ReleaseControl => Ok(()),
         }
     }
 

@@ -44,6 +44,8 @@ pub fn operator_event(action: &OperatorAction) -> Option<OperatorEvent> {
         OperatorAction::EmergencyStop => OperatorEvent::EmergencyStop,
         OperatorAction::Arm => OperatorEvent::Arm,
         OperatorAction::Disarm => OperatorEvent::Disarm,
+        OperatorAction::TakeControl => OperatorEvent::TakeControl,
+        OperatorAction::ReleaseControl => OperatorEvent::ReleaseControl,
         OperatorAction::Walk => OperatorEvent::Walk,
         OperatorAction::Stand => OperatorEvent::Stand,
         OperatorAction::ForceGait(tag) => OperatorEvent::ForceGait(*tag),
@@ -460,5 +462,7 @@ pub fn command_name(command: &Command) -> &'static str {
         Command::SetWalkProgram(_) => "walk",
         Command::SwitchGait { .. } => "gait switch",
         Command::UploadPolicy(_) => "policy upload",
+        Command::TakeControl => "take control",
+        Command::ReleaseControl => "release control",
     }
 }

@@ -24,6 +24,7 @@ pub fn apply_link(snapshot: &mut UiSnapshot, statistics: &LinkStatistics) {
         (_, link::health::LinkState::Lost) => LinkState::Lost,
         (_, link::health::LinkState::Waiting) => LinkState::Connecting,
         (ControlState::TelemetryOnly(_), link::health::LinkState::Up) => LinkState::TelemetryOnly,
+        (ControlState::ReadOnly { .. }, link::health::LinkState::Up) => LinkState::ReadOnly,
         (_, link::health::LinkState::Up) => LinkState::Connected,
     };
     if state == LinkState::Lost && snapshot.link.state != LinkState::Lost {
@@ -42,6 +43,12 @@ pub fn apply_link(snapshot: &mut UiSnapshot, statistics: &LinkStatistics) {
             format!("telemetry only: {reason}"),
         );
     }
+    snapshot.link.holder = match &statistics.control {
+        ControlState::ReadOnly { holder } => holder
+            .as_deref()
+            .and_then(crate::ui::snapshot::ShortFingerprint::of),
+        _ => None,
+    };
     snapshot.link.state = state;
     snapshot.link.since_last_frame = health.since_last_frame;
     snapshot.link.round_trip_median = health.round_trip.map(|trip| trip.median);
@@ -111,6 +118,14 @@ pub fn describe_agent_event(event: &protocol::AgentEvent) -> (Severity, String) 
         }
         AgentEvent::Heat { joint, level } => heat_event(*joint, *level),
         AgentEvent::Battery { level, charge } => battery_event(*level, *charge),
+        AgentEvent::Control(notice) => {
+            let severity = match notice.cause {
+                protocol::ControlCause::TakenOver { .. } => Severity::Critical,
+                protocol::ControlCause::Connected => Severity::Info,
+                _ => Severity::Warning,
+            };
+            (severity, format!("agent: {notice}"))
+        }
     }
 }
 

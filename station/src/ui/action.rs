@@ -73,6 +73,10 @@ pub enum OperatorAction {
     LabelTerrain(Option<TerrainClass>),
     /// Leave the station (confirmed by the operator if the robot was not disarmed).
     Quit,
+    /// Take control from the station that holds it (confirmed; disarms the robot).
+    TakeControl,
+    /// Give up control (confirmed; disarms the robot, this station becomes read-only).
+    ReleaseControl,
     /// The calibration wizard opened: the runtime should stop sending pad corrections until it ends.
     CalibrationStarted,
     /// The wizard was closed without a result.

@@ -51,6 +51,7 @@ pub fn walking_snapshot() -> UiSnapshot {
             round_trip_median: Some(Duration::from_millis(3)),
             round_trip_p99: Some(Duration::from_millis(9)),
             loss_fraction: 0.002,
+            holder: None,
         },
         robot: RobotStatus {
             kind: RobotKind::Simulator,

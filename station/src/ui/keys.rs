@@ -202,6 +202,8 @@ bindings! {
     toggle_recording = KeyPress::char('r'),
     /// Open the gamepad calibration wizard.
     calibration_wizard = KeyPress::char('c'),
+    /// Take control from another station, or release it (asks first; either way disarms the robot).
+    control = KeyPress::char('T'),
     /// Simulator only: change the terrain under the robot.
     change_terrain = KeyPress::char('t'),
     /// Simulator only: push the robot.
@@ -234,8 +236,9 @@ bindings! {
     faster = KeyPress::char(']'),
 }
 
-const LIVE: [&str; 15] = [
+const LIVE: [&str; 16] = [
     "emergency_stop",
+    "control",
     "arm",
     "disarm",
     "walk",
@@ -317,7 +320,7 @@ mod tests {
         assert_eq!(keys.validate(), Ok(()));
         assert_eq!(keys.emergency_stop, KeyPress::char(' '));
         assert_eq!(keys.automatic_gait, KeyPress::char('G'));
-        assert_eq!(keys.fields().len(), 24);
+        assert_eq!(keys.fields().len(), 25);
     }
 
     #[test]

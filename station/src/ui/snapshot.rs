@@ -23,6 +23,9 @@ pub enum LinkState {
     Lost,
     /// Connected, but version or schema differ: telemetry only, no control.
     TelemetryOnly,
+    /// Connected, but another station controls the robot (or nobody does): read-only until this one
+    /// takes control. [`LinkStatus::holder`] names the station in control.
+    ReadOnly,
     /// No link: the robot is simulated in this process (the loopback simulator).
     InProcess,
 }
@@ -41,6 +44,37 @@ pub struct LinkStatus {
     pub round_trip_p99: Option<Duration>,
     /// Fraction of sensor frames lost recently, 0..1 (from sequence gaps).
     pub loss_fraction: f32,
+    /// While [`LinkState::ReadOnly`]: the station in control, shortened for people (`None`: nobody).
+    pub holder: Option<ShortFingerprint>,
+}
+
+/// A fingerprint as the screen shows it (the first 8 and last 4 hex digits), stored inline so the
+/// snapshot stays `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ShortFingerprint {
+    head: [u8; 8],
+    tail: [u8; 4],
+}
+
+impl ShortFingerprint {
+    /// Shorten a hex fingerprint; `None` if it is not ASCII hex of at least 12 digits.
+    pub fn of(fingerprint: &str) -> Option<Self> {
+        let bytes = fingerprint.as_bytes();
+        if bytes.len() < 12 || !bytes.iter().all(u8::is_ascii_hexdigit) {
+            return None;
+        }
+        let mut short = ShortFingerprint::default();
+        short.head.copy_from_slice(&bytes[..8]);
+        short.tail.copy_from_slice(&bytes[bytes.len() - 4..]);
+        Some(short)
+    }
+}
+
+impl std::fmt::Display for ShortFingerprint {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = |bytes: &[u8]| bytes.iter().map(|&byte| char::from(byte)).collect::<String>();
+        write!(formatter, "{}…{}", text(&self.head), text(&self.tail))
+    }
 }
 
 /// What is at the other end of the link.

@@ -34,6 +34,10 @@ pub struct Observation {
     pub review: bool,
     /// The operator's terrain label in force, so the label key can step to the next one.
     pub terrain_label: Option<TerrainClass>,
+    /// Whether the link is up and this station is read-only (another station controls the robot).
+    pub read_only: bool,
+    /// Whether there is a link whose control can change hands (not the in-process simulator).
+    pub remote: bool,
 }
 
 impl Observation {
@@ -47,6 +51,8 @@ impl Observation {
             ground_truth: snapshot.terrain.ground_truth,
             review: snapshot.review.is_some(),
             terrain_label: snapshot.terrain.operator_label,
+            read_only: snapshot.link.state == super::snapshot::LinkState::ReadOnly,
+            remote: snapshot.link.state != super::snapshot::LinkState::InProcess,
         }
     }
 }
@@ -72,6 +78,10 @@ pub enum Overlay {
     ConfirmArm,
     /// "The robot is not disarmed: quit anyway?"
     ConfirmQuit,
+    /// Take control from another station? (disarms the robot; the other operator is told)
+    ConfirmTakeControl,
+    /// Release control? (disarms the robot; this station becomes read-only)
+    ConfirmReleaseControl,
     /// The gamepad calibration wizard.
     Wizard(CalibrationWizard),
 }

@@ -34,7 +34,13 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
     let review = state.observation.review;
     if !review && press == keys.emergency_stop {
         state.emergency_latched = true;
-        if matches!(state.overlay, Overlay::ConfirmArm | Overlay::ConfirmQuit) {
+        if matches!(
+            state.overlay,
+            Overlay::ConfirmArm
+                | Overlay::ConfirmQuit
+                | Overlay::ConfirmTakeControl
+                | Overlay::ConfirmReleaseControl
+        ) {
             state.overlay = Overlay::None;
         }
         state.notice = Some(format!(
@@ -61,6 +67,12 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         }
         Overlay::ConfirmArm => {
             return confirm(state, press, OperatorAction::Arm);
+        }
+        Overlay::ConfirmTakeControl => {
+            return confirm(state, press, OperatorAction::TakeControl);
+        }
+        Overlay::ConfirmReleaseControl => {
+            return confirm(state, press, OperatorAction::ReleaseControl);
         }
         Overlay::ConfirmQuit => {
             let actions = confirm(state, press, OperatorAction::Quit);
@@ -127,6 +139,30 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         state.notice = Some(message);
         Vec::new()
     };
+    if press == keys.control {
+        if !state.observation.remote {
+            return refuse(
+                state,
+                "This station always controls the simulator in its own process.".to_owned(),
+            );
+        }
+        state.overlay = if state.observation.read_only {
+            Overlay::ConfirmTakeControl
+        } else {
+            Overlay::ConfirmReleaseControl
+        };
+        return Vec::new();
+    }
+    let commands_robot = [keys.arm, keys.disarm, keys.walk, keys.stand, keys.force_gait];
+    if state.observation.read_only && commands_robot.contains(&press) {
+        return refuse(
+            state,
+            format!(
+                "Read-only: another station controls the robot. {} takes control (disarms it).",
+                keys.control
+            ),
+        );
+    }
     if press == keys.disarm {
         state.emergency_latched = false;
         state.notice = None;

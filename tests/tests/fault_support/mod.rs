@@ -212,5 +212,7 @@ pub fn name(command: &Command) -> &'static str {
         Command::SetWalkProgram(_) => "SetWalkProgram",
         Command::SwitchGait { .. } => "SwitchGait",
         Command::UploadPolicy(_) => "UploadPolicy",
+        Command::TakeControl => "TakeControl",
+        Command::ReleaseControl => "ReleaseControl",
     }
 }

@@ -203,6 +203,18 @@ pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
             " JOINT VERY HOT: it is softened and new walks are refused until it cools".to_owned(),
             alarm,
         )
+    } else if snapshot.link.state == LinkState::ReadOnly {
+        let holder = snapshot
+            .link
+            .holder
+            .map_or_else(|| "No station".to_owned(), |holder| format!("Station {holder}"));
+        (
+            format!(
+                " {holder} controls the robot: read-only here. {} takes control (disarms the robot)",
+                state.bindings().control
+            ),
+            Style::new().fg(Color::Black).bg(Color::Cyan),
+        )
     } else if snapshot.link.state == LinkState::TelemetryOnly {
         (
             " Version or schema mismatch with the agent: telemetry only, commands are refused".to_string(),

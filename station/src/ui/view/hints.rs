@@ -27,7 +27,10 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
                 ("Esc".into(), "cancel"),
             ];
         }
-        Overlay::ConfirmArm | Overlay::ConfirmQuit => {
+        Overlay::ConfirmArm
+        | Overlay::ConfirmQuit
+        | Overlay::ConfirmTakeControl
+        | Overlay::ConfirmReleaseControl => {
             let mut hints = vec![(key(keys.confirm), "yes"), (key(keys.cancel), "no")];
             if !review {
                 hints.insert(0, stop);

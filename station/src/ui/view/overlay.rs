@@ -183,6 +183,38 @@ pub fn render(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnaps
             ];
             dialog(frame, centred(area, 64, 7), "Arm?", Color::Yellow, lines);
         }
+        Overlay::ConfirmTakeControl => {
+            let holder = snapshot
+                .link
+                .holder
+                .map_or_else(|| "No station".to_owned(), |holder| format!("Station {holder}"));
+            let lines = vec![
+                Line::from(format!("{holder} controls the robot now.")),
+                Line::from("Taking control disarms the robot, and that station's operator is told."),
+                Line::from(format!(
+                    "Take control?  {} yes   {} no",
+                    keys.confirm, keys.cancel
+                )),
+            ];
+            dialog(frame, centred(area, 72, 7), "Take control?", Color::Yellow, lines);
+        }
+        Overlay::ConfirmReleaseControl => {
+            let lines = vec![
+                Line::from("Releasing control disarms the robot; this station becomes read-only"),
+                Line::from("and another paired station may take control."),
+                Line::from(format!(
+                    "Release control?  {} yes   {} no",
+                    keys.confirm, keys.cancel
+                )),
+            ];
+            dialog(
+                frame,
+                centred(area, 72, 7),
+                "Release control?",
+                Color::Yellow,
+                lines,
+            );
+        }
         Overlay::ConfirmQuit => {
             let lines = vec![
                 Line::from("The robot is not disarmed. Quitting stops the heartbeat:"),

@@ -41,6 +41,7 @@ pub fn link_badge(state: LinkState) -> (&'static str, Style) {
         LinkState::InProcess => (" LOCAL SIM ", Style::new().fg(Color::Black).bg(Color::Green)),
         LinkState::Connecting => (" CONNECTING ", Style::new().fg(Color::Black).bg(Color::Yellow)),
         LinkState::Lost => (" LINK LOST ", EMERGENCY_STYLE),
+        LinkState::ReadOnly => (" READ-ONLY ", Style::new().fg(Color::Black).bg(Color::Cyan)),
         LinkState::TelemetryOnly => (
             " TELEMETRY ONLY ",
             Style::new().fg(Color::Black).bg(Color::Magenta),
