@@ -21,6 +21,7 @@ use crate::backoff::Backoff;
 use crate::channel::{MessageReader, MessageWriter, receive_datagram, send_datagram};
 use crate::counters::{DropCounters, DropCounts};
 use crate::error::LinkError;
+use crate::failure::LinkFailure;
 use crate::health::{HealthSnapshot, LinkHealth};
 use crate::identity::Identity;
 use crate::transport;
@@ -115,6 +116,11 @@ pub struct LinkStatistics {
     pub control: ControlState,
     /// The last connection error, for the operator.
     pub last_error: Option<String>,
+    /// The last connection error, classified.
+    pub failure: Option<LinkFailure>,
+    /// Connection attempts since the last one that reached an agreed handshake (the current one
+    /// included), for "retry N".
+    pub attempts: u64,
 }
 
 struct Live {
@@ -135,6 +141,8 @@ struct Shared {
     connections: AtomicU64,
     heartbeats_sent: AtomicU64,
     last_error: Mutex<Option<String>>,
+    failure: Mutex<Option<LinkFailure>>,
+    attempts: AtomicU64,
     stopping: AtomicBool,
     robot: Mutex<Option<RobotIdentity>>,
 }
@@ -150,9 +158,12 @@ impl Shared {
         }
     }
 
-    fn set_error(&self, error: &LinkError) {
+    fn set_failure(&self, failure: LinkFailure, agent: SocketAddr) {
         if let Ok(mut last) = self.last_error.lock() {
-            *last = Some(error.to_string());
+            *last = Some(failure.describe(agent));
+        }
+        if let Ok(mut last) = self.failure.lock() {
+            *last = Some(failure);
         }
     }
 }
@@ -204,6 +215,8 @@ impl StationLink {
             connections: AtomicU64::new(0),
             heartbeats_sent: AtomicU64::new(0),
             last_error: Mutex::new(None),
+            failure: Mutex::new(None),
+            attempts: AtomicU64::new(0),
             stopping: AtomicBool::new(false),
             robot: Mutex::new(None),
         });
@@ -262,6 +275,13 @@ impl StationLink {
             heartbeats_sent: self.shared.heartbeats_sent.load(Ordering::Relaxed),
             control: self.control(),
             last_error: self.shared.last_error.lock().ok().and_then(|error| error.clone()),
+            failure: self
+                .shared
+                .failure
+                .lock()
+                .ok()
+                .and_then(|failure| failure.clone()),
+            attempts: self.shared.attempts.load(Ordering::Relaxed),
         }
     }
 
@@ -395,12 +415,21 @@ impl StationLink {
 }
 
 async fn run(endpoint: quinn::Endpoint, settings: ClientSettings, shared: Arc<Shared>) {
-    let mut backoff = settings.backoff.clone();
+    let seed = u64::from(std::process::id()) ^ u64::from(settings.agent.port()).rotate_left(32);
+    let mut backoff = settings.backoff.clone().seeded(seed);
+    let station = settings.identity.fingerprint().to_string();
     while !shared.stopping.load(Ordering::Relaxed) {
-        match session(&endpoint, &settings, &shared, &mut backoff).await {
-            Ok(()) => {}
-            Err(error) => shared.set_error(&error),
+        shared.attempts.fetch_add(1, Ordering::Relaxed);
+        let end = session(&endpoint, &settings, &shared, &station).await;
+        if end.established {
+            // Only a connection that got as far as an agreed handshake proves the settings right.
+            backoff.reset();
+            shared.attempts.store(0, Ordering::Relaxed);
         }
+        if end.failure.needs_an_operator() {
+            backoff.slowest();
+        }
+        shared.set_failure(end.failure, settings.agent);
         if let Ok(mut live) = shared.live.lock() {
             *live = None;
         }
@@ -412,31 +441,71 @@ async fn run(endpoint: quinn::Endpoint, settings: ClientSettings, shared: Arc<Sh
     }
 }
 
+/// How one connection attempt ended.
+struct SessionEnd {
+    failure: LinkFailure,
+    /// Whether the handshake had agreed (the connection worked for a while).
+    established: bool,
+}
+
+impl SessionEnd {
+    fn before_handshake(failure: LinkFailure) -> SessionEnd {
+        SessionEnd {
+            failure,
+            established: false,
+        }
+    }
+}
+
+/// The failure of an open connection that broke: QUIC's own close reason if it has one (the robot may
+/// have refused this station's certificate after the QUIC handshake), else `error`.
+fn failure_of(
+    connection: &quinn::Connection,
+    station: &str,
+    established: bool,
+    error: &LinkError,
+) -> LinkFailure {
+    match connection.close_reason() {
+        Some(reason) => LinkFailure::of(&reason, station, established),
+        None => LinkFailure::Other(error.to_string()),
+    }
+}
+
 async fn session(
     endpoint: &quinn::Endpoint,
     settings: &ClientSettings,
     shared: &Arc<Shared>,
-    backoff: &mut Backoff,
-) -> Result<(), LinkError> {
+    station: &str,
+) -> SessionEnd {
     let address = settings.agent;
-    let connect_error = |reason: String| LinkError::Connect { address, reason };
-    let connecting = endpoint
-        .connect(address, transport::SERVER_NAME)
-        .map_err(|e| connect_error(e.to_string()))?;
-    let connection = connecting.await.map_err(|e| connect_error(e.to_string()))?;
-    backoff.reset();
-    shared.connections.fetch_add(1, Ordering::Relaxed);
-    let (send, receive) = connection
-        .open_bi()
-        .await
-        .map_err(|e| LinkError::Connection(format!("opening the command stream: {e}")))?;
+    let connecting = match endpoint.connect(address, transport::SERVER_NAME) {
+        Ok(connecting) => connecting,
+        Err(error) => return SessionEnd::before_handshake(LinkFailure::Other(error.to_string())),
+    };
+    let connection = match connecting.await {
+        Ok(connection) => connection,
+        Err(error) => return SessionEnd::before_handshake(LinkFailure::of(&error, station, false)),
+    };
+    let (send, receive) = match connection.open_bi().await {
+        Ok(stream) => stream,
+        Err(error) => return SessionEnd::before_handshake(LinkFailure::of(&error, station, false)),
+    };
     let mut writer = MessageWriter::<StationMessage>::new(send);
     let mut reader = MessageReader::<AgentMessage>::new(receive, Arc::clone(&shared.counters));
     let control = if settings.observe_only {
         ControlState::TelemetryOnly("observer: no handshake sent".into())
     } else {
-        handshake(&mut writer, &mut reader, &settings.hello, shared).await?
+        match handshake(&mut writer, &mut reader, &settings.hello, shared).await {
+            Ok(control) => control,
+            Err(error) => {
+                // A refusal of our certificate arrives as the connection's close just after the QUIC
+                // handshake; give it a moment to land so it is reported as what it is.
+                let _ = tokio::time::timeout(Duration::from_millis(200), connection.closed()).await;
+                return SessionEnd::before_handshake(failure_of(&connection, station, false, &error));
+            }
+        }
     };
+    shared.connections.fetch_add(1, Ordering::Relaxed);
     if let Ok(mut health) = shared.health.lock() {
         health.reconnected();
     }
@@ -468,7 +537,10 @@ async fn session(
     for task in [heartbeat, datagrams, replies, commands] {
         task.abort();
     }
-    Err(LinkError::Connection(reason.to_string()))
+    SessionEnd {
+        failure: LinkFailure::of(&reason, station, true),
+        established: !settings.observe_only,
+    }
 }
 
 async fn handshake(

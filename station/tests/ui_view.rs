@@ -274,3 +274,47 @@ fn heat_and_battery_states_are_shown_in_colour_with_a_banner_when_they_stop_the_
         .find(|line| line.contains("JOINT CRITICAL"));
     assert!(banner.is_some_and(|line| line.contains("sits down and relaxes")));
 }
+
+#[test]
+fn a_read_only_station_says_who_controls_and_how_to_take_over_at_120x40() {
+    use station::ui::snapshot::{LinkState, ShortFingerprint};
+    let mut snapshot = walking_snapshot();
+    snapshot.robot.kind = station::ui::snapshot::RobotKind::Real;
+    snapshot.link.state = LinkState::ReadOnly;
+    snapshot.link.holder = ShortFingerprint::of(&"3fa2".repeat(16));
+    let mut state = observed(&snapshot);
+    let terminal = draw(&state, &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert_eq!(background_at(buffer, "READ-ONLY"), Color::Cyan);
+    let screen: String = (0..buffer.area.height).map(|y| row(buffer, y)).collect();
+    assert!(
+        screen.contains("Station 3fa23fa2…3fa2 controls the robot: read-only here. T takes control"),
+        "{screen}"
+    );
+    // Arming is refused with the way out; T asks before taking control.
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('a'))).is_empty());
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('T'))).is_empty());
+    let terminal = draw(&state, &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert!(find(buffer, "Take control?").is_some());
+    let actions = update(&mut state, UiInput::Key(KeyPress::char('y')));
+    assert_eq!(actions, vec![station::ui::OperatorAction::TakeControl]);
+}
+
+#[test]
+fn an_unconnected_station_says_why_and_counts_attempts_at_120x40() {
+    let mut snapshot = walking_snapshot();
+    snapshot.robot.kind = station::ui::snapshot::RobotKind::Real;
+    snapshot.link.state = station::ui::snapshot::LinkState::Connecting;
+    snapshot.link.problem = Some((
+        "the robot at 10.0.0.7:47800 does not trust this station (fingerprint ab12…)".to_owned(),
+        4,
+    ));
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    let screen: String = (0..buffer.area.height).map(|y| row(buffer, y)).collect();
+    assert!(
+        screen.contains("Not connected (attempt 4): the robot at 10.0.0.7:47800 does not trust this"),
+        "{screen}"
+    );
+}

@@ -77,5 +77,62 @@ fn a_station_refuses_an_agent_it_has_not_pinned() {
     }));
     assert_eq!(link.control(), ControlState::NotConnected);
     let error = link.statistics().last_error.unwrap_or_default();
-    assert!(error.contains("connecting to"), "{error}");
+    assert!(
+        error.contains("presents a key this station has not paired with"),
+        "{error}"
+    );
+    assert_eq!(
+        link.statistics().failure,
+        Some(link::LinkFailure::UnknownRobotKey)
+    );
+}
+
+#[test]
+fn an_unpaired_station_is_told_to_pair_and_backs_off() {
+    let paired_station = Identity::generate(Role::Station).expect("identity");
+    let stranger = Identity::generate(Role::Station).expect("identity");
+    let (agent, agent_identity) = agent_trusting(TrustStore::with([paired_station.fingerprint()]));
+    let refused = connect(agent.local_addr(), &stranger, agent_identity.fingerprint(), false);
+    let told = wait_until(Duration::from_secs(5), || {
+        refused.statistics().failure
+            == Some(link::LinkFailure::NotTrusted {
+                station: stranger.fingerprint().to_string(),
+            })
+    });
+    let error = refused.statistics().last_error.unwrap_or_default();
+    assert!(told, "{error}");
+    assert!(
+        error.contains(&format!(
+            "does not trust this station (fingerprint {})",
+            stranger.fingerprint()
+        )),
+        "{error}"
+    );
+    // A refusal needs a person, so the station retries at the slowest pace, not ten times a second.
+    let before = agent.statistics().link_drops.unauthenticated;
+    std::thread::sleep(Duration::from_secs(3));
+    let retries = agent.statistics().link_drops.unauthenticated - before;
+    assert!(retries <= 2, "{retries} refused attempts in 3 s");
+    assert!(refused.statistics().attempts >= 1);
+}
+
+#[test]
+fn nothing_at_the_address_is_reported_as_unreachable() {
+    let station = Identity::generate(Role::Station).expect("identity");
+    // A bound but silent UDP socket: packets arrive and nobody answers.
+    let silent = std::net::UdpSocket::bind("127.0.0.1:0").expect("socket");
+    let address = silent.local_addr().expect("address");
+    let agent = Identity::generate(Role::Agent).expect("identity").fingerprint();
+    let link = connect(address, &station, agent, false);
+    assert!(
+        wait_until(Duration::from_secs(8), || link.statistics().failure
+            == Some(link::LinkFailure::Unreachable)),
+        "{:?}",
+        link.statistics().last_error
+    );
+    let error = link.statistics().last_error.unwrap_or_default();
+    assert!(
+        error.contains(&format!("the robot at {address} is unreachable")),
+        "{error}"
+    );
 }

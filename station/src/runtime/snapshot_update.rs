@@ -49,6 +49,10 @@ pub fn apply_link(snapshot: &mut UiSnapshot, statistics: &LinkStatistics) {
             .and_then(crate::ui::snapshot::ShortFingerprint::of),
         _ => None,
     };
+    snapshot.link.problem = match (&statistics.last_error, statistics.connected) {
+        (Some(error), false) => Some((error.clone(), statistics.attempts)),
+        _ => None,
+    };
     snapshot.link.state = state;
     snapshot.link.since_last_frame = health.since_last_frame;
     snapshot.link.round_trip_median = health.round_trip.map(|trip| trip.median);

@@ -52,6 +52,7 @@ pub fn walking_snapshot() -> UiSnapshot {
             round_trip_p99: Some(Duration::from_millis(9)),
             loss_fraction: 0.002,
             holder: None,
+            problem: None,
         },
         robot: RobotStatus {
             kind: RobotKind::Simulator,

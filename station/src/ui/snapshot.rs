@@ -31,7 +31,7 @@ pub enum LinkState {
 }
 
 /// Link statistics.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct LinkStatus {
     /// Connected, lost, ...
     pub state: LinkState,
@@ -46,6 +46,9 @@ pub struct LinkStatus {
     pub loss_fraction: f32,
     /// While [`LinkState::ReadOnly`]: the station in control, shortened for people (`None`: nobody).
     pub holder: Option<ShortFingerprint>,
+    /// While not connected: why the last attempt failed, for the operator, and how many attempts have
+    /// failed in a row.
+    pub problem: Option<(String, u64)>,
 }
 
 /// A fingerprint as the screen shows it (the first 8 and last 4 hex digits), stored inline so the

@@ -162,13 +162,24 @@ pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
             EMERGENCY_STYLE,
         )
     } else if snapshot.link.state == LinkState::Lost {
+        let why = snapshot
+            .link
+            .problem
+            .as_ref()
+            .map_or_else(String::new, |(problem, attempts)| {
+                format!(" Reconnecting (attempt {attempts}): {problem}.")
+            });
         (
             format!(
-                " LINK LOST {}: the robot stands, then sits, by itself; re-arm once it is back",
+                " LINK LOST {}: the robot stands, then sits, by itself; re-arm once it is back.{why}",
                 optional_duration(snapshot.link.since_last_frame)
             ),
             EMERGENCY_STYLE,
         )
+    } else if let (LinkState::Connecting, Some((problem, attempts))) =
+        (snapshot.link.state, &snapshot.link.problem)
+    {
+        (format!(" Not connected (attempt {attempts}): {problem}"), alarm)
     } else if let Some(alert) = &snapshot.recording.alert {
         (format!(" RECORDER: {alert}"), alarm)
     } else if snapshot.agent.fall_detected {
