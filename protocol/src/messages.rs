@@ -50,6 +50,9 @@ pub enum Command {
     TakeControl,
     /// Give up control: the robot is disarmed and this station becomes read-only.
     ReleaseControl,
+    /// Remove stiffness whatever the pose: a standing robot collapses. Only after the operator confirmed
+    /// (a robot caught or held by a person, a motor that must stop now); [`Command::Relax`] is the safe one.
+    ForceRelax,
 }
 
 impl Command {

@@ -297,3 +297,28 @@ fn the_label_key_steps_through_the_terrains_and_back_to_none_on_a_real_robot_too
         assert_eq!(press(&mut state, 'l'), vec![OperatorAction::LabelTerrain(label)]);
     }
 }
+
+#[test]
+fn relax_is_direct_for_a_seated_robot_and_asks_first_for_a_standing_one() {
+    use station::ui::{KeyBindings, KeyPress, Observation, OperatorAction, UiInput, UiState, update};
+    let mut state = UiState::new(KeyBindings::default());
+    let standing = Observation {
+        safe_to_relax: false,
+        ..Observation::default()
+    };
+    update(&mut state, UiInput::Observe(standing));
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('X'))).is_empty());
+    assert_eq!(
+        update(&mut state, UiInput::Key(KeyPress::char('y'))),
+        vec![OperatorAction::ForceRelax]
+    );
+    let seated = Observation {
+        safe_to_relax: true,
+        ..Observation::default()
+    };
+    update(&mut state, UiInput::Observe(seated));
+    assert_eq!(
+        update(&mut state, UiInput::Key(KeyPress::char('X'))),
+        vec![OperatorAction::Relax]
+    );
+}

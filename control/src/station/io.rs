@@ -33,6 +33,8 @@ pub enum OperatorEvent {
     /// the terrain they were walked on: it is recorded with the step's inputs, and `station tdsm train`
     /// labels the frames after it.
     LabelTerrain(Option<Terrain>),
+    /// Remove stiffness even from a standing robot (the operator confirmed it may collapse).
+    ForceRelax,
     /// Take control of the robot from another station (the operator confirmed): the robot is disarmed.
     TakeControl,
     /// Give up control: the robot is disarmed and this station becomes read-only.

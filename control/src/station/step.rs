@@ -224,6 +224,10 @@ impl Station {
             }
             OperatorEvent::AutomaticGait => self.mode = GaitMode::Automatic,
             OperatorEvent::LabelTerrain(label) => self.terrain_label = label,
+            OperatorEvent::ForceRelax => {
+                self.walking = false;
+                out.commands.push(Command::ForceRelax);
+            }
             OperatorEvent::TakeControl => {
                 // The agent disarms on every change of hands and forgets the old station's policy.
                 self.walking = false;

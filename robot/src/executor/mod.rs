@@ -360,6 +360,15 @@ impl Executor {
             // The holder already has control; releasing it is the server's to carry out after the Ack
             // (it owns the seat), through [`Executor::release_control`].
             Command::TakeControl | Command::ReleaseControl => Ok(()),
+            // The operator confirmed that the robot may collapse; it is disarmed so nothing resumes.
+            Command::ForceRelax => {
+                if self.arm == ArmState::Armed {
+                    self.arm = ArmState::Disarmed;
+                }
+                self.program = ProgramKind::Relaxed;
+                self.transition = None;
+                Ok(())
+            }
         }
     }
 

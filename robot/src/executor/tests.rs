@@ -295,6 +295,24 @@ fn emergency_stop_latches_into_a_stand_until_disarm() {
 }
 
 #[test]
+fn a_forced_relax_drops_stiffness_from_a_standing_robot_and_disarms_it() {
+    let mut rig = Rig::new();
+    rig.command(Command::Arm);
+    rig.command(Command::SetWalkProgram(WalkProgram::Stand));
+    rig.run(Duration::from_millis(1500), true, true);
+    assert!(rig.stiffness_sum() > 1.0, "standing stiff first");
+    assert!(
+        !acked(rig.command(Command::Relax)),
+        "the safe relax refuses a standing robot"
+    );
+    assert!(acked(rig.command(Command::ForceRelax)));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.stiffness_sum(), 0.0);
+    assert_eq!(rig.state().arm, ArmState::Disarmed);
+    assert_eq!(rig.state().program, ProgramKind::Relaxed);
+}
+
+#[test]
 fn corrections_move_hips_and_the_opposite_ankles_and_expire() {
     // Two identical executors walk the same gait; only one is corrected, so the difference between their
     // outputs is the correction alone, whatever the gait does meanwhile.

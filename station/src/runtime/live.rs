@@ -45,6 +45,8 @@ pub fn operator_event(action: &OperatorAction) -> Option<OperatorEvent> {
         OperatorAction::Arm => OperatorEvent::Arm,
         OperatorAction::Disarm => OperatorEvent::Disarm,
         OperatorAction::TakeControl => OperatorEvent::TakeControl,
+        OperatorAction::Relax => OperatorEvent::Relax,
+        OperatorAction::ForceRelax => OperatorEvent::ForceRelax,
         OperatorAction::ReleaseControl => OperatorEvent::ReleaseControl,
         OperatorAction::Walk => OperatorEvent::Walk,
         OperatorAction::Stand => OperatorEvent::Stand,
@@ -463,6 +465,7 @@ pub fn command_name(command: &Command) -> &'static str {
         Command::SwitchGait { .. } => "gait switch",
         Command::UploadPolicy(_) => "policy upload",
         Command::TakeControl => "take control",
+        Command::ForceRelax => "forced relax",
         Command::ReleaseControl => "release control",
     }
 }

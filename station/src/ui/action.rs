@@ -73,6 +73,10 @@ pub enum OperatorAction {
     LabelTerrain(Option<TerrainClass>),
     /// Leave the station (confirmed by the operator if the robot was not disarmed).
     Quit,
+    /// Remove stiffness from a seated or lying robot (the agent refuses it for a standing one).
+    Relax,
+    /// Remove stiffness whatever the pose (confirmed: a standing robot collapses).
+    ForceRelax,
     /// Take control from the station that holds it (confirmed; disarms the robot).
     TakeControl,
     /// Give up control (confirmed; disarms the robot, this station becomes read-only).

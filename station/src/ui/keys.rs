@@ -202,6 +202,9 @@ bindings! {
     toggle_recording = KeyPress::char('r'),
     /// Open the gamepad calibration wizard.
     calibration_wizard = KeyPress::char('c'),
+    /// Relax: remove stiffness from a seated or lying robot; asks first, and forces it, when the robot
+    /// stands (it collapses).
+    relax = KeyPress::char('X'),
     /// Take control from another station, or release it (asks first; either way disarms the robot).
     control = KeyPress::char('T'),
     /// Simulator only: change the terrain under the robot.
@@ -236,8 +239,9 @@ bindings! {
     faster = KeyPress::char(']'),
 }
 
-const LIVE: [&str; 16] = [
+const LIVE: [&str; 17] = [
     "emergency_stop",
+    "relax",
     "control",
     "arm",
     "disarm",
@@ -320,7 +324,7 @@ mod tests {
         assert_eq!(keys.validate(), Ok(()));
         assert_eq!(keys.emergency_stop, KeyPress::char(' '));
         assert_eq!(keys.automatic_gait, KeyPress::char('G'));
-        assert_eq!(keys.fields().len(), 25);
+        assert_eq!(keys.fields().len(), 26);
     }
 
     #[test]

@@ -34,6 +34,8 @@ pub struct Observation {
     pub review: bool,
     /// The operator's terrain label in force, so the label key can step to the next one.
     pub terrain_label: Option<TerrainClass>,
+    /// Whether relaxing is safe as the last frame tells: seated, lying, or relaxed already.
+    pub safe_to_relax: bool,
     /// Whether the link is up and this station is read-only (another station controls the robot).
     pub read_only: bool,
     /// Whether there is a link whose control can change hands (not the in-process simulator).
@@ -51,6 +53,11 @@ impl Observation {
             ground_truth: snapshot.terrain.ground_truth,
             review: snapshot.review.is_some(),
             terrain_label: snapshot.terrain.operator_label,
+            safe_to_relax: matches!(
+                snapshot.agent.program,
+                protocol::ProgramKind::Sit | protocol::ProgramKind::Relaxed
+            ) || snapshot.agent.watchdog == protocol::WatchdogState::Seated
+                || snapshot.agent.fall_detected,
             read_only: snapshot.link.state == super::snapshot::LinkState::ReadOnly,
             remote: snapshot.link.state != super::snapshot::LinkState::InProcess,
         }
@@ -78,6 +85,8 @@ pub enum Overlay {
     ConfirmArm,
     /// "The robot is not disarmed: quit anyway?"
     ConfirmQuit,
+    /// The robot stands: relax anyway? (it collapses)
+    ConfirmForceRelax,
     /// Take control from another station? (disarms the robot; the other operator is told)
     ConfirmTakeControl,
     /// Release control? (disarms the robot; this station becomes read-only)

@@ -38,6 +38,7 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
             state.overlay,
             Overlay::ConfirmArm
                 | Overlay::ConfirmQuit
+                | Overlay::ConfirmForceRelax
                 | Overlay::ConfirmTakeControl
                 | Overlay::ConfirmReleaseControl
         ) {
@@ -70,6 +71,9 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         }
         Overlay::ConfirmTakeControl => {
             return confirm(state, press, OperatorAction::TakeControl);
+        }
+        Overlay::ConfirmForceRelax => {
+            return confirm(state, press, OperatorAction::ForceRelax);
         }
         Overlay::ConfirmReleaseControl => {
             return confirm(state, press, OperatorAction::ReleaseControl);
@@ -153,7 +157,14 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         };
         return Vec::new();
     }
-    let commands_robot = [keys.arm, keys.disarm, keys.walk, keys.stand, keys.force_gait];
+    let commands_robot = [
+        keys.arm,
+        keys.disarm,
+        keys.walk,
+        keys.stand,
+        keys.force_gait,
+        keys.relax,
+    ];
     if state.observation.read_only && commands_robot.contains(&press) {
         return refuse(
             state,
@@ -188,6 +199,13 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
     }
     if press == keys.walk {
         return vec![OperatorAction::Walk];
+    }
+    if press == keys.relax {
+        if state.observation.safe_to_relax {
+            return vec![OperatorAction::Relax];
+        }
+        state.overlay = Overlay::ConfirmForceRelax;
+        return Vec::new();
     }
     if press == keys.stand {
         return vec![OperatorAction::Stand];

@@ -213,6 +213,7 @@ pub fn name(command: &Command) -> &'static str {
         Command::SwitchGait { .. } => "SwitchGait",
         Command::UploadPolicy(_) => "UploadPolicy",
         Command::TakeControl => "TakeControl",
+        Command::ForceRelax => "ForceRelax",
         Command::ReleaseControl => "ReleaseControl",
     }
 }

@@ -29,6 +29,7 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
         }
         Overlay::ConfirmArm
         | Overlay::ConfirmQuit
+        | Overlay::ConfirmForceRelax
         | Overlay::ConfirmTakeControl
         | Overlay::ConfirmReleaseControl => {
             let mut hints = vec![(key(keys.confirm), "yes"), (key(keys.cancel), "no")];

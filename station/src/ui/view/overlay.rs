@@ -183,6 +183,17 @@ pub fn render(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnaps
             ];
             dialog(frame, centred(area, 64, 7), "Arm?", Color::Yellow, lines);
         }
+        Overlay::ConfirmForceRelax => {
+            let lines = vec![
+                Line::from("The robot is not seated: without stiffness it collapses and may be damaged."),
+                Line::from("Hold the robot before you confirm; a seated robot relaxes safely."),
+                Line::from(format!(
+                    "Relax anyway?  {} yes   {} no",
+                    keys.confirm, keys.cancel
+                )),
+            ];
+            dialog(frame, centred(area, 78, 7), "Force relax?", Color::Red, lines);
+        }
         Overlay::ConfirmTakeControl => {
             let holder = snapshot
                 .link
