@@ -12,10 +12,12 @@
 //! - [`mass`]: mass, centre of mass and inertia of every link the simulator builds.
 //! - [`joint_limits`]: the joint ranges, re-exported from `protocol` (they are part of the wire contract).
 //! - [`poses`]: the simulator's initial pose, the executor's stand arms and sit pose, the walk engine's sit.
+//! - [`urdf`]: the model as a URDF (text for Foxglove and URDF readers) and its kinematic tree as data.
 
 pub mod dimensions;
 pub mod mass;
 pub mod poses;
+pub mod urdf;
 
 pub use dimensions::{LegDimensions, NAO_LEG, Position};
 pub use mass::{Inertia, LinkInertia};
