@@ -1,7 +1,8 @@
 //! Link lengths and sensor positions of the NAO H25 (V5/V6), in metres.
 //!
 //! The lengths are Aldebaran's published link table (HipOffsetY, HipOffsetZ, ThighLength, TibiaLength,
-//! FootHeight, NeckOffsetZ, ShoulderOffsetY/Z); the IMU and FSR positions are Aldebaran's sensor layout.
+//! FootHeight, NeckOffsetZ, ShoulderOffsetY/Z, and the arm's UpperArmLength, ElbowOffsetY, LowerArmLength,
+//! HandOffsetX/Z); the IMU and FSR positions are Aldebaran's sensor layout.
 //! The origin is the torso frame on the body's centre line, `HipOffsetZ` above the hip joints; x forward,
 //! y left, z up. At zero joint angles the legs hang straight down.
 
@@ -62,6 +63,37 @@ pub const HIP_TO_NECK_Z: f64 = NAO_LEG.hip_offset_z + NECK_OFFSET_Z;
 /// The left shoulder joint in the torso frame (ShoulderOffsetY 98 mm, ShoulderOffsetZ 100 mm); the right
 /// one mirrors y, m.
 pub const SHOULDER_OFFSET: Position = Position::new(0.0, 0.098, 0.100);
+
+/// Link lengths of one NAO arm (Aldebaran's "Links" page for the H25 V5/V6: UpperArmLength, ElbowOffsetY,
+/// LowerArmLength, HandOffsetX, HandOffsetZ), m. Left arm; the right one mirrors y.
+///
+/// At zero joint angles the arm points straight forward (x). ShoulderPitch turns about y and
+/// ShoulderRoll about z at [`SHOULDER_OFFSET`]; the elbow sits `upper_arm` forward and `elbow_offset_y` to
+/// the side of the shoulder, where ElbowYaw turns about x and ElbowRoll about z; WristYaw (about x) sits
+/// `lower_arm` forward of the elbow and the hand's centre `hand_offset_x` forward, `hand_offset_z` below it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmDimensions {
+    /// Shoulder to elbow along the arm (UpperArmLength).
+    pub upper_arm: f64,
+    /// Elbow's lateral offset from the shoulder (ElbowOffsetY), outward on the left arm.
+    pub elbow_offset_y: f64,
+    /// Elbow to wrist along the forearm (LowerArmLength).
+    pub lower_arm: f64,
+    /// Wrist to the hand's centre along the forearm (HandOffsetX).
+    pub hand_offset_x: f64,
+    /// Hand's centre below the forearm axis (HandOffsetZ).
+    pub hand_offset_z: f64,
+}
+
+/// The NAO V5/V6 arm: UpperArmLength 105 mm, ElbowOffsetY 15 mm, LowerArmLength 55.95 mm, HandOffsetX
+/// 57.75 mm, HandOffsetZ 12.31 mm.
+pub const NAO_ARM: ArmDimensions = ArmDimensions {
+    upper_arm: 0.105,
+    elbow_offset_y: 0.015,
+    lower_arm: 0.05595,
+    hand_offset_x: 0.05775,
+    hand_offset_z: 0.01231,
+};
 
 /// The inertial unit in the torso frame, m.
 pub const IMU_POSITION: Position = Position::new(-0.008, 0.006, 0.027);

@@ -8,7 +8,7 @@
 //! [`Joints`](protocol::Joints), the type on the wire. Frames follow the NAO: x forward, y left, z up;
 //! left-side values, mirrored in y for the right. The figures' sources are listed in `docs/nao.md` (Body).
 //!
-//! - [`dimensions`]: leg link lengths ([`NAO_LEG`]), neck, shoulders, IMU, the foot's sole box and FSRs.
+//! - [`dimensions`]: leg and arm link lengths ([`NAO_LEG`], [`NAO_ARM`]), neck, shoulders, IMU, the foot's sole box and FSRs.
 //! - [`mass`]: mass, centre of mass and inertia of every link the simulator builds.
 //! - [`joint_limits`]: the joint ranges, re-exported from `protocol` (they are part of the wire contract).
 //! - [`poses`]: the simulator's initial pose, the executor's stand arms and sit pose, the walk engine's sit.
@@ -19,7 +19,7 @@ pub mod mass;
 pub mod poses;
 pub mod urdf;
 
-pub use dimensions::{LegDimensions, NAO_LEG, Position};
+pub use dimensions::{ArmDimensions, LegDimensions, NAO_ARM, NAO_LEG, Position};
 pub use mass::{Inertia, LinkInertia};
 
 /// The NAO's joint position limits, in radians.

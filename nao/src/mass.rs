@@ -1,7 +1,7 @@
 //! Mass, centre of mass and inertia of the NAO H25 (V5/V6) links the simulator builds.
 //!
-//! Link masses are Aldebaran's published masses table; leg centres of mass and inertias are the BSD-licensed
-//! `nao_description` URDF's figures (its numbers only). The torso's centre of mass and inertia and the
+//! Link masses are Aldebaran's published masses table; leg and arm centres of mass and inertias are the
+//! BSD-licensed `nao_description` URDF's figures (its numbers only). The torso's centre of mass and inertia and the
 //! lumped arm are approximations, stated where they are defined. The whole robot weighs 5.30 kg (tested).
 
 use crate::dimensions::Position;
@@ -110,11 +110,105 @@ pub const HEAD: LinkInertia = link(
 
 /// The left arm lumped into one rigid piece at its hanging pose, in the torso frame: the sum of shoulder,
 /// bicep, elbow, forearm and hand masses (0.57858 kg), centre of mass 9 cm below the shoulder, the
-/// inertia of a 20 cm rod. An approximation: the simulator's arms do not move.
+/// inertia of a 20 cm rod. An approximation for a rigid arm; [`LEFT_ARM_LINKS`] has the links one by one.
 pub const LEFT_ARM: LinkInertia = LinkInertia {
     mass: 0.57858,
     centre_of_mass: Position::new(0.005, 0.108, 0.010),
     inertia: Inertia::principal(0.00200, 0.00200, 0.00012),
+};
+
+/// Something for each link of one arm, in chain order from the torso to the hand.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmLinks<T> {
+    /// After ShoulderPitch (`LShoulder`).
+    pub shoulder: T,
+    /// After ShoulderRoll (`LBicep`): the upper arm.
+    pub bicep: T,
+    /// After ElbowYaw (`LElbow`).
+    pub elbow: T,
+    /// After ElbowRoll (`LForeArm`).
+    pub forearm: T,
+    /// After WristYaw (`l_wrist`): the hand, in the wrist frame
+    /// ([`crate::dimensions::ArmDimensions::lower_arm`] forward of the elbow).
+    pub hand: T,
+}
+
+impl<T: Copy> ArmLinks<T> {
+    /// The links in chain order: shoulder, bicep, elbow, forearm, hand.
+    pub const fn to_array(self) -> [T; 5] {
+        [self.shoulder, self.bicep, self.elbow, self.forearm, self.hand]
+    }
+}
+
+impl ArmLinks<LinkInertia> {
+    /// The same arm on the right side: every link mirrored.
+    pub const fn mirrored(self) -> Self {
+        ArmLinks {
+            shoulder: self.shoulder.mirrored(),
+            bicep: self.bicep.mirrored(),
+            elbow: self.elbow.mirrored(),
+            forearm: self.forearm.mirrored(),
+            hand: self.hand.mirrored(),
+        }
+    }
+}
+
+/// The left arm's links: masses from Aldebaran's "NAO - Masses" page (H25 V5/V6: LShoulder 0.09304,
+/// LBicep 0.15777, LElbow 0.06483, LForeArm 0.07761, LHand 0.18533 kg, 0.57858 kg in all, the
+/// [`LEFT_ARM`] lump); centres of mass and inertias from the BSD-licensed `nao_description` URDF for the
+/// V5 (`naoV50_generated_urdf/nao_arms.xacro`, its numbers only), which match the masses page. Each link
+/// frame sits at the joint that moves it, axes as the torso's at zero joint angles (the arm then points
+/// forward). The right arm is [`ArmLinks::mirrored`]: the URDF's right-arm products of inertia differ
+/// slightly from a mirror, by less than 6e-5 kg·m².
+pub const LEFT_ARM_LINKS: ArmLinks<LinkInertia> = ArmLinks {
+    shoulder: link(
+        0.09304,
+        [-0.00165, -0.02663, 0.00014],
+        [
+            1.83025e-5,
+            1.39005e-5,
+            2.01862e-5,
+            2.06011e-6,
+            1.88776e-9,
+            -3.66592e-7,
+        ],
+    ),
+    bicep: link(
+        0.15777,
+        [0.02455, 0.00563, 0.0033],
+        [
+            8.7181e-5,
+            0.000274712,
+            0.000241812,
+            -2.53381e-5,
+            -1.4213e-5,
+            4.71439e-7,
+        ],
+    ),
+    elbow: link(
+        0.06483,
+        [-0.02744, 0.0, -0.00014],
+        [5.59588e-6, 2.66179e-5, 2.76294e-5, 4.21e-9, 2.92241e-7, -1.84e-9],
+    ),
+    forearm: link(
+        0.07761,
+        [0.02556, 0.00281, 0.00076],
+        [
+            2.46746e-5, 3.83837e-5, 3.59708e-5, 3.23152e-6, 1.58221e-6, 1.39194e-7,
+        ],
+    ),
+    hand: link(
+        0.18533,
+        [0.03434, -0.00088, 0.00308],
+        [
+            6.86477e-5,
+            0.000135756,
+            0.000133228,
+            1.15465e-7,
+            -2.87254e-6,
+            2.67539e-6,
+        ],
+    ),
 };
 
 /// Something for each link of one leg, in chain order from the torso to the sole.

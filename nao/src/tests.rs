@@ -1,10 +1,11 @@
 use protocol::{JointId, Joints, Leg};
 
+use crate::dimensions::NAO_ARM;
 use crate::dimensions::{
     FOOT_BOX, FSR_POSITIONS, HIP_TO_NECK_Z, IMU_POSITION, NECK_OFFSET_Z, SHOULDER_OFFSET,
 };
 use crate::joint_limits::JOINT_LIMITS;
-use crate::mass::{self, HEAD, LEFT_ARM, LEFT_LEG, LinkInertia, NECK, TORSO};
+use crate::mass::{self, HEAD, LEFT_ARM, LEFT_ARM_LINKS, LEFT_LEG, LinkInertia, NECK, TORSO};
 use crate::poses::{self, INITIAL, SIT, WALK_SIT_LEG};
 use crate::{NAO_LEG, Position};
 
@@ -88,6 +89,7 @@ fn masses_and_inertias_are_physical_and_sum_to_the_documented_robot() {
     let links: Vec<LinkInertia> = [TORSO, NECK, HEAD, LEFT_ARM]
         .into_iter()
         .chain(LEFT_LEG.to_array())
+        .chain(LEFT_ARM_LINKS.to_array())
         .collect();
     for link in links {
         let i = link.inertia;
@@ -113,4 +115,25 @@ fn mirroring_flips_only_lateral_terms() {
     assert_eq!(right.inertia.iyz, -left.inertia.iyz);
     assert_eq!(right.inertia.ixz, left.inertia.ixz);
     assert_eq!(right.mirrored(), left);
+}
+
+#[test]
+fn the_arm_links_sum_to_the_lumped_arm_and_have_the_documented_lengths() {
+    let links: f64 = LEFT_ARM_LINKS.to_array().iter().map(|link| link.mass).sum();
+    assert!(
+        (links - LEFT_ARM.mass).abs() < 1e-9,
+        "arm links {links} kg, lump {} kg",
+        LEFT_ARM.mass
+    );
+    assert!((links - 0.57858).abs() < 1e-9, "arm links {links} kg");
+    let right = LEFT_ARM_LINKS.mirrored();
+    assert_eq!(
+        right.bicep.centre_of_mass.y,
+        -LEFT_ARM_LINKS.bicep.centre_of_mass.y
+    );
+    assert_eq!(right.mirrored(), LEFT_ARM_LINKS);
+    // Shoulder to hand centre, arm stretched: 105 + 55.95 + 57.75 mm.
+    let reach = NAO_ARM.upper_arm + NAO_ARM.lower_arm + NAO_ARM.hand_offset_x;
+    assert!((reach - 0.2187).abs() < 1e-9, "reach {reach} m");
+    const { assert!(NAO_ARM.elbow_offset_y > 0.0 && NAO_ARM.hand_offset_z > 0.0) };
 }
