@@ -7,20 +7,18 @@
 //! `LHipYawPitch`, since the two hips share one motor.
 //!
 //! Sources (docs/nao.md, "Body"): link lengths, masses, joint limits and the sensor positions are this
-//! crate's ([`crate::dimensions`], [`crate::mass`], [`crate::joint_limits`]). The arm lengths below
-//! (UpperArmLength 105 mm, ElbowOffsetY 15 mm, LowerArmLength 55.95 mm, HandOffsetX 57.75 mm, HandOffsetZ
-//! 12.31 mm) are Aldebaran's published link table; the joints' effort and velocity limits are the
-//! BSD-licensed `nao_description` URDF's figures (its numbers only). Visuals are simple boxes, cylinders
-//! and spheres, sized like the simulator's colliders, not meshes. Until the arms have per-link data, each
-//! arm's mass is [`mass::LEFT_ARM`] (lumped, at its hanging pose) on a fixed link of the torso, as in the
-//! simulator; the moving arm links carry no mass.
+//! crate's ([`crate::dimensions`] with the arm's [`NAO_ARM`], [`crate::mass`] with the arm's
+//! [`mass::LEFT_ARM_LINKS`], [`crate::joint_limits`]): Aldebaran's published link and mass tables, with
+//! centres of mass and inertias from the BSD-licensed `nao_description` URDF. The joints' effort and
+//! velocity limits are `nao_description`'s figures (its numbers only). Visuals are simple boxes, cylinders
+//! and spheres, sized like the simulator's colliders, not meshes.
 
 mod pose;
 mod xml;
 
 use protocol::JointId;
 
-use crate::dimensions::{FOOT_BOX, IMU_POSITION, NAO_LEG, NECK_OFFSET_Z, Position, SHOULDER_OFFSET};
+use crate::dimensions::{FOOT_BOX, IMU_POSITION, NAO_ARM, NAO_LEG, NECK_OFFSET_Z, Position, SHOULDER_OFFSET};
 use crate::mass::{self, LinkInertia};
 
 pub use pose::{Pose, Quaternion};
@@ -32,14 +30,8 @@ pub const ROBOT_NAME: &str = "NaoH25V6";
 /// The root link: the torso frame of [`crate::dimensions`].
 pub const ROOT_LINK: &str = "torso";
 
-/// Shoulder joint to elbow joint along the upper arm (UpperArmLength), m.
-pub const UPPER_ARM_LENGTH: f64 = 0.105;
-/// Sideways offset of the elbow from the upper arm's axis, left arm (ElbowOffsetY), m.
-pub const ELBOW_OFFSET_Y: f64 = 0.015;
-/// Elbow joint to wrist joint (LowerArmLength), m.
-pub const LOWER_ARM_LENGTH: f64 = 0.05595;
-/// Wrist joint to the hand's grip point, forward (HandOffsetX) and down (HandOffsetZ), m.
-pub const HAND_OFFSET: Position = Position::new(0.05775, 0.0, -0.01231);
+/// The hand's grip point (the `LHand` joint) in the wrist frame, m.
+pub const HAND_OFFSET: Position = Position::new(NAO_ARM.hand_offset_x, 0.0, -NAO_ARM.hand_offset_z);
 
 /// How a joint moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,7 +210,7 @@ const fn arm(ids: [JointId; 6], links: [&'static str; 6], sign: f64) -> [Joint; 
             elbow_yaw,
             bicep,
             elbow,
-            Position::new(UPPER_ARM_LENGTH, sign * ELBOW_OFFSET_Y, 0.0),
+            Position::new(NAO_ARM.upper_arm, sign * NAO_ARM.elbow_offset_y, 0.0),
             X,
             ELBOW_YAW_LIMITS.0,
             ELBOW_YAW_LIMITS.1,
@@ -236,7 +228,7 @@ const fn arm(ids: [JointId; 6], links: [&'static str; 6], sign: f64) -> [Joint; 
             wrist,
             forearm,
             wrist_link,
-            Position::new(LOWER_ARM_LENGTH, 0.0, 0.0),
+            Position::new(NAO_ARM.lower_arm, 0.0, 0.0),
             X,
             WRIST_YAW_LIMITS.0,
             WRIST_YAW_LIMITS.1,
@@ -392,7 +384,7 @@ const RIGHT_LEG: [Joint; 7] = leg(
 );
 
 /// Number of joints in the tree (movable, mimic and fixed).
-pub const JOINT_COUNT: usize = 2 + 2 * 6 + 2 * 7 + 3;
+pub const JOINT_COUNT: usize = 2 + 2 * 6 + 2 * 7 + 1;
 
 /// Every joint, each after the joint that moves its parent (so one pass composes the whole tree).
 pub const JOINTS: [Joint; JOINT_COUNT] = {
@@ -434,8 +426,6 @@ pub const JOINTS: [Joint; JOINT_COUNT] = {
     }
     index += 7;
     all[index] = fixed("IMU", ROOT_LINK, "imu", IMU_POSITION);
-    all[index + 1] = fixed("LArmMass", ROOT_LINK, "l_arm_mass", ORIGIN);
-    all[index + 2] = fixed("RArmMass", ROOT_LINK, "r_arm_mass", ORIGIN);
     all
 };
 
@@ -475,23 +465,32 @@ const fn mirror(link: Link, name: &'static str) -> Link {
 const LIMB: f64 = 0.04;
 
 const LEFT_LINKS: [Link; 13] = [
-    body("l_shoulder", None, Shape::Sphere { radius: 0.025 }, ORIGIN),
+    body(
+        "l_shoulder",
+        Some(mass::LEFT_ARM_LINKS.shoulder),
+        Shape::Sphere { radius: 0.025 },
+        ORIGIN,
+    ),
     body(
         "l_bicep",
-        None,
+        Some(mass::LEFT_ARM_LINKS.bicep),
         Shape::Box(Position::new(0.09, LIMB, LIMB)),
         Position::new(0.05, 0.0, 0.0),
     ),
-    frame("l_elbow"),
+    Link {
+        name: "l_elbow",
+        inertial: Some(mass::LEFT_ARM_LINKS.elbow),
+        visual: None,
+    },
     body(
         "l_forearm",
-        None,
+        Some(mass::LEFT_ARM_LINKS.forearm),
         Shape::Box(Position::new(0.05, LIMB, LIMB)),
         Position::new(0.028, 0.0, 0.0),
     ),
     body(
         "l_wrist",
-        None,
+        Some(mass::LEFT_ARM_LINKS.hand),
         Shape::Box(Position::new(0.07, 0.035, LIMB)),
         Position::new(0.04, 0.0, -0.005),
     ),
@@ -549,9 +548,9 @@ const LEFT_LINKS: [Link; 13] = [
 ];
 
 /// Number of links in the tree.
-pub const LINK_COUNT: usize = 1 + 2 + 2 * 13 + 3;
+pub const LINK_COUNT: usize = 1 + 2 + 2 * 13 + 1;
 
-/// Every link: the torso, head, arms, legs, the IMU frame and the two lumped arm masses.
+/// Every link: the torso, head, arms, legs and the IMU frame.
 pub const LINKS: [Link; LINK_COUNT] = {
     let torso = body(
         ROOT_LINK,
@@ -597,16 +596,6 @@ pub const LINKS: [Link; LINK_COUNT] = {
         i += 1;
     }
     all[29] = frame("imu");
-    all[30] = Link {
-        name: "l_arm_mass",
-        inertial: Some(mass::LEFT_ARM),
-        visual: None,
-    };
-    all[31] = Link {
-        name: "r_arm_mass",
-        inertial: Some(mass::LEFT_ARM.mirrored()),
-        visual: None,
-    };
     all
 };
 

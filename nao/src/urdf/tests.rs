@@ -4,6 +4,7 @@ use protocol::Joints;
 use protocol::joints::JOINT_NAMES;
 
 use super::*;
+use crate::dimensions::NAO_ARM;
 use crate::mass::total_mass;
 
 #[test]
@@ -90,7 +91,7 @@ fn at_zero_angles_the_soles_hang_straight_below_the_hips() {
         .iter()
         .find(|(link, _)| *link == "l_gripper")
         .map(|(_, pose)| pose.translation);
-    let reach = UPPER_ARM_LENGTH + LOWER_ARM_LENGTH + HAND_OFFSET.x;
+    let reach = NAO_ARM.upper_arm + NAO_ARM.lower_arm + HAND_OFFSET.x;
     let gripper = gripper.unwrap();
     assert!(
         (gripper.z - (SHOULDER_OFFSET.z - reach)).abs() < 1e-6,
