@@ -19,7 +19,7 @@ ensure_system_packages() {
 }
 
 ensure_python_packages() {
-  if ! python3 -c 'import mcap, jsonschema, msgpack, numpy, aioquic' 2>/dev/null; then
+  if ! python3 -c 'import mcap, jsonschema, msgpack, numpy, aioquic, yourdfpy' 2>/dev/null; then
     echo "x: installing Python test helpers" >&2
     python3 -m pip install --quiet --disable-pip-version-check -r ci/requirements.txt
   fi
