@@ -2,7 +2,7 @@
 //!
 //! The operator's app (`station`) and the research tools (`lab`) both build on this crate: the session
 //! driver below, [`lockstep`] (the driver on a virtual clock, with scripted walks), the one recorder
-//! ([`record`]) and the log's topics ([`topics`]), the simulator's disturbances as command-line
+//! ([`record`]) and the log's topics ([`topics`]) with the robot in 3-D ([`transforms`]), the simulator's disturbances as command-line
 //! arguments ([`disturbances`]), the calibration a session is configured from ([`setup`]: embedded
 //! defaults, user overrides, flags), and the signal watcher that finishes an open recording
 //! ([`signals`]).
@@ -34,6 +34,7 @@ pub mod remote;
 pub mod setup;
 pub mod signals;
 pub mod topics;
+pub mod transforms;
 
 use std::time::Duration;
 

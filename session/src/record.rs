@@ -84,6 +84,8 @@ pub struct SessionRecorder {
     stamping: Stamping,
     backpressure: Backpressure,
     not_recorded: u64,
+    /// Taken out while its messages are recorded (moving it out allocates nothing).
+    body: Option<crate::transforms::BodyFrames>,
 }
 
 /// The log record of the simulator's truth for the frame `sequence`.
@@ -160,12 +162,17 @@ impl SessionRecorder {
             stamping,
             backpressure,
             not_recorded: 0,
+            body: Some(crate::transforms::BodyFrames::default()),
         };
         let topic = this.topics.config.clone();
         this.put(&topic, config, MessageTime::at(start));
         if let Some(file) = crate::topics::config_as_loaded_file(config) {
             this.recorder.record_loaded_file(&file)?;
         }
+        let description = crate::transforms::RobotDescription::nao();
+        let topic = this.topics.robot_description.clone();
+        this.put(&topic, &description, MessageTime::at(start));
+        this.recorder.record_loaded_file(&description.as_loaded_file())?;
         crate::signals::set_current_recording(Some(this.recorder.finish_handle()));
         Ok(this)
     }
@@ -252,6 +259,7 @@ impl SessionRecorder {
                     truth_time,
                 );
             }
+            self.record_body(&topics, frame, cycle.truth, stamped);
         }
         let time_ns = nanoseconds(cycle.time);
         // Every cycle, even an empty one: the core schedules heartbeats and keep-alives from tick times,
@@ -273,6 +281,27 @@ impl SessionRecorder {
         for event in cycle.agent_events {
             self.put(&topics.agent_events, event, plain);
         }
+    }
+
+    /// The robot in 3-D (every few frames): transforms, joint states and the simulator's true pose.
+    fn record_body(
+        &mut self,
+        topics: &Topics,
+        frame: &SensorFrame,
+        truth: Option<&GroundTruth>,
+        time: MessageTime,
+    ) {
+        let Some(mut body) = self.body.take() else {
+            return;
+        };
+        if body.update(frame, truth, time.log_time_unix_ns) {
+            self.put(&topics.transforms, body.transforms(), time);
+            self.put(&topics.joint_states, body.joint_states(), time);
+            if body.has_truth() {
+                self.put(&topics.true_transforms, body.truth(), time);
+            }
+        }
+        self.body = Some(body);
     }
 
     /// Record the link's health (once a second is enough: its figures are windowed already).

@@ -309,6 +309,14 @@ pub struct Topics {
     pub link: Topic<LinkStatisticsRecord>,
     /// Gamepad samples in live sessions.
     pub pad: Topic<PadSampleRecord>,
+    /// The NAO's kinematic tree from measured joints and the IMU (`foxglove.FrameTransforms`).
+    pub transforms: Topic<crate::transforms::FrameTransforms>,
+    /// The simulator's true torso pose (`foxglove.FrameTransforms`), when simulated here.
+    pub true_transforms: Topic<crate::transforms::FrameTransforms>,
+    /// Measured joint states (`sensor_msgs/JointState` fields).
+    pub joint_states: Topic<crate::transforms::JointStatesRecord>,
+    /// The URDF, once at the start, where Foxglove's URDF layer looks for it.
+    pub robot_description: Topic<crate::transforms::RobotDescription>,
 }
 
 impl Default for Topics {
@@ -323,6 +331,10 @@ impl Default for Topics {
             config: Topic::new("/station/config"),
             link: Topic::new("/link/statistics"),
             pad: Topic::new("/pad/samples"),
+            transforms: Topic::new("/robot/transforms"),
+            true_transforms: Topic::new("/sim/true_transforms"),
+            joint_states: Topic::new("/robot/joint_states"),
+            robot_description: Topic::new("/robot_description"),
         }
     }
 }
