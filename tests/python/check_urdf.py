@@ -95,10 +95,13 @@ def check_log(robot, expected, path):
 
     problems = []
     transforms, states = {}, {}
+    body_bytes, all_bytes = 0, 0
     with open(path, "rb") as stream:
-        for _, channel, message in make_reader(stream).iter_messages(
-            topics=["/robot/transforms", "/robot/joint_states"]
-        ):
+        for _, channel, message in make_reader(stream).iter_messages():
+            all_bytes += len(message.data)
+            if channel.topic not in ("/robot/transforms", "/robot/joint_states"):
+                continue
+            body_bytes += len(message.data)
             value = json.loads(message.data)
             (transforms if channel.topic == "/robot/transforms" else states)[message.log_time] = value
     if not states or not transforms:
@@ -122,7 +125,9 @@ def check_log(robot, expected, path):
                 problems.append(f"{path}: {sole} at {time}: recorded {recorded}, yourdfpy {urdf_position}")
     if compared == 0:
         problems.append(f"{path}: no instant with both transforms and joint states")
-    return problems, f"{len(states)} joint states, {compared} soles compared, worst {worst:.3g} m"
+    share = 100.0 * body_bytes / max(all_bytes, 1)
+    size = f"{body_bytes / max(len(states), 1) / 1000:.1f} kB of JSON per recorded frame, {share:.0f}% of the message bytes"
+    return problems, f"{len(states)} joint states, {compared} soles compared, worst {worst:.3g} m; {size}"
 
 
 def main(arguments):
