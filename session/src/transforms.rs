@@ -33,7 +33,7 @@ pub const SIM_WORLD_FRAME: &str = "sim_world";
 pub const TRUE_TORSO_FRAME: &str = "torso_true";
 
 /// Record every third sensor frame: 27.8 Hz at the 12 ms LoLA cycle, smooth in Foxglove at a fraction of
-/// the bytes (about 4 KB of JSON per frame before compression).
+/// the bytes (7.1 kB of JSON per recorded frame with the joint states, before compression).
 pub const DEFAULT_EVERY: u32 = 3;
 
 /// The longest step the yaw integration trusts, s: after a gap in the frames the yaw holds rather than
