@@ -179,6 +179,20 @@ fn yourdfpy_reads_the_urdf_as_the_project_models_the_nao() {
     assert!(ok, "{text}");
     assert!(text.contains("ok model: 25 actuated joints"), "{text}");
     assert!(text.contains("ok log: "), "{text}");
+    // Every message of the new topics is valid against its schema (the logs' independent MCAP check).
+    let mcap_check = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/python/check_mcap.py");
+    let output = Command::new("python3")
+        .arg(mcap_check)
+        .arg(&log)
+        .output()
+        .unwrap();
+    let report = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{report}{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    println!("{report}");
 
     // The checker bites: a model that disagrees by a millimetre in one pose fails it.
     let mut wrong = expectations();
