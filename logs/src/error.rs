@@ -31,6 +31,26 @@ pub enum LogsError {
         /// The file.
         path: PathBuf,
     },
+    /// The file does not start with the MCAP magic: it is not a log at all (random bytes, text, empty).
+    #[error("{path}: not an MCAP file")]
+    NotMcap {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A tool's output already exists and the caller did not ask to replace it.
+    #[error("{path} exists; pass --force to overwrite it, or choose another output")]
+    OutputExists {
+        /// The output.
+        path: PathBuf,
+    },
+    /// A tool's output is one of its inputs (by path, symlink or hard link): writing would destroy it.
+    #[error("output {output} is the input {input}; choose another output")]
+    OutputIsInput {
+        /// The output as given.
+        output: PathBuf,
+        /// The input as given.
+        input: PathBuf,
+    },
     /// Another process holds the file open for recording.
     #[error("{path} is being recorded by another process")]
     InUse {
@@ -89,6 +109,18 @@ pub enum LogsError {
 }
 
 impl LogsError {
+    /// Whether the error is a refusal of the arguments (exit status 2 on the command line), not a
+    /// failure while working (status 1).
+    pub fn is_bad_arguments(&self) -> bool {
+        matches!(
+            self,
+            LogsError::OutputExists { .. }
+                | LogsError::OutputIsInput { .. }
+                | LogsError::BadWindow { .. }
+                | LogsError::UnknownTopic { .. }
+        )
+    }
+
     /// Wrap an I/O error with the operation and file.
     pub fn io(operation: &'static str, path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         LogsError::Io {

@@ -35,9 +35,10 @@ pub use clock::{FIXED_EPOCH_UNIX_NS, LogClock, MonotonicClock, PublishTimeMapper
 pub use error::LogsError;
 pub use event::{LogEvent, LogLevel};
 pub use reader::{
-    CheckReport, CutReport, ExportFormat, LogIndex, LogInfo, RecordedMessage, RecoveryReport,
-    StartupRecovery, Window, check, cut, default_recovery_path, export, info, is_finished, recover,
-    recover_unfinished_in,
+    CSV_RECORD_COLUMNS, CheckReport, CutOptions, CutReport, ExportFormat, LogIndex, LogInfo, Overwrite,
+    RecordedMessage, RecoveryReport, StartupRecovery, Window, check, check_output, cut, cut_with,
+    default_recovery_path, export, export_to_file, info, is_finished, recover, recover_unfinished_in,
+    recover_with,
 };
 pub use recorder::{
     EVENTS_TOPIC, FinishHandle, FinishReport, MessageTime, Recorded, Recorder, RecorderAlert,

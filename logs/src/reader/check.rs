@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::file::is_finished;
+use super::file::{is_finished, require_magic};
 use super::scan::scan;
 use crate::error::LogsError;
 
@@ -33,6 +33,7 @@ impl CheckReport {
 /// Check `path` front to back, and against its summary when it has one.
 pub fn check(path: &Path) -> Result<CheckReport, LogsError> {
     let bytes = std::fs::read(path).map_err(|source| LogsError::io("read log", path, source))?;
+    require_magic(path, &bytes)?;
     let log = scan(&bytes);
     let mut problems = Vec::new();
     let finished = is_finished(path);

@@ -46,7 +46,9 @@ fn exercise(bytes: &[u8], name: &str) {
     std::fs::write(&path, bytes).expect("write");
     let _ = info(&path);
     let _ = check(&path);
-    let _ = recover(&path, &directory.join(format!("{name}.out.mcap")));
+    let output = directory.join(format!("{name}.out.mcap"));
+    let _ = std::fs::remove_file(&output);
+    let _ = recover(&path, &output);
     if let Ok(mut index) = LogIndex::open(&path) {
         let start = index.start_unix_ns();
         let _ = index.messages_between(start, start.saturating_add(200_000_000));

@@ -37,6 +37,14 @@ impl LogFile {
             .metadata()
             .map_err(|source| LogsError::io("stat log", path, source))?
             .len();
+        let mut magic = Vec::with_capacity(mcap::MAGIC.len());
+        (&mut file)
+            .take(mcap::MAGIC.len() as u64)
+            .read_to_end(&mut magic)
+            .map_err(|source| LogsError::io("read log", path, source))?;
+        require_magic(path, &magic)?;
+        file.seek(SeekFrom::Start(0))
+            .map_err(|source| LogsError::io("read log", path, source))?;
         let summary = read_summary(&mut file, bytes)
             .ok()
             .flatten()
@@ -112,6 +120,18 @@ impl LogFile {
                 what.to_string(),
             )),
         )
+    }
+}
+
+/// [`LogsError::NotMcap`] unless `start` (the first bytes of the file at `path`) is the MCAP magic. A file
+/// that has it but nothing else is an MCAP file that was never finished, not a foreign one.
+pub(crate) fn require_magic(path: &Path, start: &[u8]) -> Result<(), LogsError> {
+    if start.starts_with(mcap::MAGIC) {
+        Ok(())
+    } else {
+        Err(LogsError::NotMcap {
+            path: path.to_path_buf(),
+        })
     }
 }
 

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::file::is_finished;
+use super::file::{is_finished, require_magic};
+use super::output::{Overwrite, check_output};
 use super::rewrite::{Contents, write_finished};
 use super::scan::scan;
 use crate::error::LogsError;
@@ -69,17 +70,19 @@ pub fn default_recovery_path(input: &Path) -> PathBuf {
     input.with_file_name(format!("{stem}.recovered.mcap"))
 }
 
-/// Read every complete record of `input` and write a finished copy to `output`.
+/// Read every complete record of `input` and write a finished copy to `output`, which must not exist yet
+/// (see [`recover_with`]).
 pub fn recover(input: &Path, output: &Path) -> Result<RecoveryReport, LogsError> {
-    if input == output {
-        return Err(LogsError::io(
-            "recover onto itself",
-            output,
-            std::io::Error::new(std::io::ErrorKind::InvalidInput, "choose another output"),
-        ));
-    }
-    let input_was_finished = is_finished(input);
+    recover_with(input, output, Overwrite::Refuse)
+}
+
+/// [`recover`], replacing an existing `output` if `overwrite` says so. The output is never the input, and
+/// an input that is not MCAP at all is refused as [`LogsError::NotMcap`] rather than "recovered" empty.
+pub fn recover_with(input: &Path, output: &Path, overwrite: Overwrite) -> Result<RecoveryReport, LogsError> {
+    check_output(&[input], output, overwrite)?;
     let bytes = std::fs::read(input).map_err(|source| LogsError::io("read log", input, source))?;
+    require_magic(input, &bytes)?;
+    let input_was_finished = is_finished(input);
     let log = scan(&bytes);
     drop(bytes);
     let output_bytes = write_finished(
@@ -91,6 +94,7 @@ pub fn recover(input: &Path, output: &Path) -> Result<RecoveryReport, LogsError>
             metadata: &log.metadata,
             attachments: &log.attachments,
         },
+        overwrite,
     )?;
     let mut per_topic = BTreeMap::new();
     for message in &log.messages {
@@ -176,16 +180,34 @@ pub fn recover_unfinished_in(directory: &Path) -> Result<StartupRecovery, LogsEr
     Ok(outcome)
 }
 
+/// Keep the original under a name nothing else uses, then write the finished copy under the original
+/// name; if that fails, the original goes back where it was.
 fn recover_in_place(path: &Path) -> Result<RecoveryReport, LogsError> {
-    let mut kept = path.as_os_str().to_os_string();
-    kept.push(".unfinished");
-    let kept = PathBuf::from(kept);
-    let temporary = path.with_extension("recovering.mcap");
-    let mut report = recover(path, &temporary)?;
+    let kept = unused_name(path, ".unfinished");
     std::fs::rename(path, &kept).map_err(|source| LogsError::io("keep unfinished original", path, source))?;
-    std::fs::rename(&temporary, path)
-        .map_err(|source| LogsError::io("move recovered file into place", path, source))?;
-    report.input = kept;
-    report.output = path.to_path_buf();
-    Ok(report)
+    match recover_with(&kept, path, Overwrite::Refuse) {
+        Ok(mut report) => {
+            report.input = kept;
+            report.output = path.to_path_buf();
+            Ok(report)
+        }
+        Err(error) => {
+            let _ = std::fs::rename(&kept, path);
+            Err(error)
+        }
+    }
+}
+
+/// `path` + `suffix`, or with `.1`, `.2`, … after it if that exists (an earlier start-up's copy).
+fn unused_name(path: &Path, suffix: &str) -> PathBuf {
+    let mut name = path.as_os_str().to_os_string();
+    name.push(suffix);
+    let first = PathBuf::from(&name);
+    let mut candidate = first.clone();
+    let mut attempt = 0_u32;
+    while std::fs::symlink_metadata(&candidate).is_ok() {
+        attempt += 1;
+        candidate = PathBuf::from(format!("{}.{attempt}", first.display()));
+    }
+    candidate
 }

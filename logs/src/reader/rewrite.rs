@@ -2,17 +2,19 @@
 //! `recover` and `cut`. Channel and schema ids are kept, so tools that cite them still agree.
 //!
 //! The file is written next to its destination and renamed into place, so a failed rewrite never leaves
-//! a half file under the final name.
+//! a half file under the final name. Every chunk holds messages, so every chunk index and the statistics
+//! start at the first message.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, McapError, WriteOptions, Writer};
 
 use super::file::RawRecord;
+use super::output::{Overwrite, Staged};
 use super::scan::{ScannedAttachment, ScannedSchema};
 use crate::error::LogsError;
 
@@ -25,32 +27,22 @@ pub(crate) struct Contents<'a> {
     pub(crate) attachments: &'a [ScannedAttachment],
 }
 
-/// Write `contents` to `destination` (replacing it), via a temporary file and a rename.
-pub(crate) fn write_finished(destination: &Path, contents: &Contents<'_>) -> Result<u64, LogsError> {
-    let temporary = temporary_path(destination);
-    let result = write_to(&temporary, contents);
-    if let Err(error) = result {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(error);
-    }
-    std::fs::rename(&temporary, destination)
-        .map_err(|source| LogsError::io("rename recovered file into place", destination, source))?;
+/// Write `contents` to `destination` through a temporary file in its directory, renamed into place once
+/// complete; see [`super::output`] for the refusals, which the caller checks before reading its input.
+pub(crate) fn write_finished(
+    destination: &Path,
+    contents: &Contents<'_>,
+    overwrite: Overwrite,
+) -> Result<u64, LogsError> {
+    let (staged, file) = Staged::create(destination, overwrite)?;
+    write_to(file, staged.path(), contents)?;
+    staged.commit()?;
     std::fs::metadata(destination)
         .map(|metadata| metadata.len())
         .map_err(|source| LogsError::io("stat written file", destination, source))
 }
 
-fn temporary_path(destination: &Path) -> PathBuf {
-    let mut name = destination
-        .file_name()
-        .map(|name| name.to_os_string())
-        .unwrap_or_default();
-    name.push(".partial");
-    destination.with_file_name(name)
-}
-
-fn write_to(path: &Path, contents: &Contents<'_>) -> Result<(), LogsError> {
-    let file = File::create(path).map_err(|source| LogsError::io("create", path, source))?;
+fn write_to(file: File, path: &Path, contents: &Contents<'_>) -> Result<(), LogsError> {
     let mcap_error = |source: McapError| LogsError::mcap("write", path, source);
     let mut writer = Writer::with_options(
         BufWriter::with_capacity(256 * 1024, file),
@@ -60,6 +52,23 @@ fn write_to(path: &Path, contents: &Contents<'_>) -> Result<(), LogsError> {
             .library(format!("nao-station logs {}", env!("CARGO_PKG_VERSION"))),
     )
     .map_err(mcap_error)?;
+    // Metadata and attachments first: the writer closes the open chunk before each of them, and a chunk
+    // that holds only schemas and channels has no messages, so its index would say it starts at time 0
+    // (1970 on a viewer's timeline). Written before the first schema, they close nothing.
+    for metadata in contents.metadata {
+        writer.write_metadata(metadata).map_err(mcap_error)?;
+    }
+    for attachment in contents.attachments {
+        writer
+            .attach(&Attachment {
+                log_time: attachment.log_time,
+                create_time: attachment.create_time,
+                name: attachment.name.clone(),
+                media_type: attachment.media_type.clone(),
+                data: attachment.data.as_slice().into(),
+            })
+            .map_err(mcap_error)?;
+    }
     let used_channels: BTreeSet<u16> = contents
         .messages
         .iter()
@@ -87,20 +96,6 @@ fn write_to(path: &Path, contents: &Contents<'_>) -> Result<(), LogsError> {
                 &channel.message_encoding,
                 &channel.metadata,
             )
-            .map_err(mcap_error)?;
-    }
-    for metadata in contents.metadata {
-        writer.write_metadata(metadata).map_err(mcap_error)?;
-    }
-    for attachment in contents.attachments {
-        writer
-            .attach(&Attachment {
-                log_time: attachment.log_time,
-                create_time: attachment.create_time,
-                name: attachment.name.clone(),
-                media_type: attachment.media_type.clone(),
-                data: attachment.data.as_slice().into(),
-            })
             .map_err(mcap_error)?;
     }
     for message in contents.messages {
