@@ -1,14 +1,22 @@
 //! `logs cut`: a small finished file holding one time window of a log, with its session metadata and
 //! loaded files, for sharing.
+//!
+//! A cut describes itself: the source's `recorder` record (whose counts are the whole session's) is kept
+//! as `source_recorder`, and a `cut` record gives the window, the source and the cut's own message count.
+//! Topics that hold state a reader needs from before the window (the station's configuration, which
+//! replay rebuilds the core from, is recorded once at the start) can be carried: the latest message of
+//! each at the window's start goes in, stamped with the window's first log time so the timeline still
+//! starts at the first message; the `cut` record lists each carried topic with its original time.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use mcap::records::{Channel, MessageHeader};
+use mcap::records::{Channel, MessageHeader, Metadata};
 
 use super::export::Window;
 use super::file::RawRecord;
-use super::index::LogIndex;
+use super::index::{LogIndex, RecordedMessage};
+use super::output::{Overwrite, check_output};
 use super::rewrite::{Contents, write_finished};
 use super::scan::{ScannedAttachment, ScannedSchema};
 use crate::error::LogsError;
@@ -16,17 +24,62 @@ use crate::error::LogsError;
 /// What `cut` wrote.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CutReport {
-    /// Messages in the new file.
+    /// Messages in the new file (carried ones included).
     pub messages: u64,
+    /// Of those, messages carried from before the window.
+    pub carried: u64,
     /// Its size.
     pub bytes: u64,
 }
 
-/// Write messages of `input` inside `window` to `output`, finished and indexed.
+/// How to cut.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct CutOptions {
+    /// Replace an existing output (never the input).
+    pub overwrite: Overwrite,
+    /// Topics whose latest message at the window's start is carried into the cut (see the module docs).
+    pub carry: Vec<String>,
+}
+
+/// Write messages of `input` inside `window` to `output`, finished and indexed; `output` must not exist
+/// yet and nothing is carried (see [`cut_with`]).
 pub fn cut(input: &Path, window: Window, output: &Path) -> Result<CutReport, LogsError> {
+    cut_with(input, window, output, &CutOptions::default())
+}
+
+/// [`cut`] with options.
+pub fn cut_with(
+    input: &Path,
+    window: Window,
+    output: &Path,
+    options: &CutOptions,
+) -> Result<CutReport, LogsError> {
+    check_output(&[input], output, options.overwrite)?;
     let mut index = LogIndex::open(input)?;
     let (start, end) = window.to_unix_ns(index.start_unix_ns())?;
-    let messages = index.messages_between(start, end)?;
+    let window_messages = index.messages_between(start, end)?;
+    let first_time = window_messages.first().map(|message| message.log_time_unix_ns);
+    let mut messages: Vec<RecordedMessage> = Vec::new();
+    let mut carried_from: Vec<String> = Vec::new();
+    if let Some(first_time) = first_time {
+        for topic in &options.carry {
+            let known = index.topics().iter().any(|known| &known.topic == topic);
+            let already = window_messages
+                .iter()
+                .take_while(|message| message.log_time_unix_ns == first_time)
+                .any(|message| message.topic.as_ref() == topic);
+            if !known || already {
+                continue;
+            }
+            if let Some(mut latest) = index.latest_at(topic, start)? {
+                carried_from.push(format!("{topic}@{}", latest.log_time_unix_ns));
+                latest.log_time_unix_ns = first_time;
+                messages.push(latest);
+            }
+        }
+    }
+    let carried = messages.len() as u64;
+    messages.extend(window_messages);
     // Channels and schemas come from the summary; ids are kept as they were.
     let bytes = std::fs::read(input).map_err(|source| LogsError::io("read log", input, source))?;
     let summary = super::guard::check_summary_section(&bytes)
@@ -78,11 +131,38 @@ pub fn cut(input: &Path, window: Window, output: &Path) -> Result<CutReport, Log
             })
         })
         .collect();
-    let metadata: Vec<mcap::records::Metadata> = summary
+    let mut metadata: Vec<Metadata> = summary
         .metadata_indexes
         .iter()
         .filter_map(|metadata_index| mcap::read::metadata(&bytes, metadata_index).ok())
+        .map(|mut record| {
+            if record.name == "recorder" {
+                record.name = "source_recorder".into();
+            }
+            record
+        })
         .collect();
+    let source_messages = summary
+        .stats
+        .as_ref()
+        .map(|stats| stats.message_count)
+        .unwrap_or(0);
+    let mut cut_record = BTreeMap::new();
+    cut_record.insert("source".to_string(), input.display().to_string());
+    cut_record.insert("source_messages".to_string(), source_messages.to_string());
+    cut_record.insert("messages".to_string(), records.len().to_string());
+    cut_record.insert("carried".to_string(), carried_from.join(","));
+    cut_record.insert("from_unix_ns".to_string(), start.to_string());
+    cut_record.insert("to_unix_ns".to_string(), end.to_string());
+    cut_record.insert("from_s".to_string(), window.from_s.unwrap_or(0.0).to_string());
+    cut_record.insert(
+        "to_s".to_string(),
+        window.to_s.map(|to| to.to_string()).unwrap_or_default(),
+    );
+    metadata.push(Metadata {
+        name: "cut".into(),
+        metadata: cut_record,
+    });
     let attachments: Vec<ScannedAttachment> = summary
         .attachment_indexes
         .iter()
@@ -104,9 +184,11 @@ pub fn cut(input: &Path, window: Window, output: &Path) -> Result<CutReport, Log
             metadata: &metadata,
             attachments: &attachments,
         },
+        options.overwrite,
     )?;
     Ok(CutReport {
         messages: records.len() as u64,
+        carried,
         bytes: written,
     })
 }

@@ -1,6 +1,9 @@
-//! `logs export`: one topic as JSON lines or CSV, optionally cut to a time window. CSV columns are the
-//! flattened JSON paths (`imu.accelerometer.x`, `position.head_yaw`, arrays as `values.0`), in the order
-//! first seen.
+//! `logs export`: one topic as JSON lines or CSV, optionally cut to a time window, to a writer or to a file.
+//!
+//! CSV columns are the record's own three, [`CSV_RECORD_COLUMNS`] (`mcap_sequence` is the MCAP record's
+//! sequence, distinct from any `sequence` field of the message), then the message's flattened JSON paths
+//! (`sequence`, `imu.accelerometer.x`, arrays as `values.0`) in the order first seen. Every column name is
+//! unique: a message path equal to a record column is written as `message.<path>`.
 
 use std::collections::HashMap;
 use std::io::Write;
@@ -9,7 +12,11 @@ use std::path::Path;
 use serde_json::Value;
 
 use super::index::LogIndex;
+use super::output::{Overwrite, Staged, check_output};
 use crate::error::LogsError;
+
+/// The CSV columns every row starts with: log time, publish time (Unix ns) and the MCAP record's sequence.
+pub const CSV_RECORD_COLUMNS: [&str; 3] = ["log_time_ns", "publish_time_ns", "mcap_sequence"];
 
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,19 +100,20 @@ pub fn export(
                 let body: Value = message.decode()?;
                 let mut cells = Vec::new();
                 flatten("", &body, &mut |key, value| {
-                    let column = *column_of.entry(key.to_string()).or_insert_with(|| {
-                        columns.push(key.to_string());
+                    let name = if CSV_RECORD_COLUMNS.contains(&key) {
+                        format!("message.{key}")
+                    } else {
+                        key.to_string()
+                    };
+                    let column = *column_of.entry(name.clone()).or_insert_with(|| {
+                        columns.push(name);
                         columns.len() - 1
                     });
                     cells.push((column, value));
                 });
                 rows.push(cells);
             }
-            let mut header = vec![
-                "log_time_ns".to_string(),
-                "publish_time_ns".to_string(),
-                "sequence".to_string(),
-            ];
+            let mut header: Vec<String> = CSV_RECORD_COLUMNS.iter().map(|name| name.to_string()).collect();
             header.extend(columns.iter().map(|column| csv_field(column)));
             writeln!(out, "{}", header.join(",")).map_err(write_error)?;
             for (message, cells) in messages.iter().zip(rows) {
@@ -126,6 +134,29 @@ pub fn export(
         }
     }
     Ok(messages.len() as u64)
+}
+
+/// [`export`] into the file `output`, through a temporary file renamed into place once complete; refused
+/// like every tool's output (it exists without [`Overwrite::Replace`], or it is the input).
+pub fn export_to_file(
+    path: &Path,
+    topic: &str,
+    format: ExportFormat,
+    window: Window,
+    output: &Path,
+    overwrite: Overwrite,
+) -> Result<u64, LogsError> {
+    check_output(&[path], output, overwrite)?;
+    let (staged, file) = Staged::create(output, overwrite)?;
+    let mut writer = std::io::BufWriter::new(file);
+    let rows = export(path, topic, format, window, &mut writer)?;
+    let file = writer
+        .into_inner()
+        .map_err(|error| LogsError::io("write export", staged.path(), error.into_error()))?;
+    file.sync_all()
+        .map_err(|source| LogsError::io("fsync export", staged.path(), source))?;
+    staged.commit()?;
+    Ok(rows)
 }
 
 /// Call `emit(path, csv cell)` for every leaf of `value`.

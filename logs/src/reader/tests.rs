@@ -178,12 +178,70 @@ fn a_torn_tail_loses_only_the_torn_chunk() {
         "{report}"
     );
     assert!(check(&output).expect("check").is_ok());
-    // Garbage is not a crash either.
+    // Garbage is not a crash, and not "recovered" either: it is named as not MCAP, and nothing is written.
     let garbage = directory.0.join("garbage.mcap");
     std::fs::write(&garbage, b"not an mcap file at all").expect("write");
-    let report = recover(&garbage, &directory.0.join("garbage.out.mcap")).expect("recover garbage");
-    assert_eq!(report.messages_recovered, 0);
-    assert!(report.stopped_by.is_some());
+    let garbage_out = directory.0.join("garbage.out.mcap");
+    let refused = recover(&garbage, &garbage_out).unwrap_err();
+    assert!(matches!(refused, crate::LogsError::NotMcap { .. }), "{refused}");
+    assert_eq!(
+        refused.to_string(),
+        format!("{}: not an MCAP file", garbage.display())
+    );
+    assert!(!garbage_out.exists());
+    for error in [
+        info(&garbage).unwrap_err(),
+        check(&garbage).unwrap_err(),
+        LogIndex::open(&garbage).err().expect("open garbage"),
+    ] {
+        assert!(matches!(error, crate::LogsError::NotMcap { .. }), "{error}");
+    }
+    // The magic alone is an MCAP file that was never finished, not a foreign one.
+    let magic_only = directory.0.join("magic.mcap");
+    std::fs::write(&magic_only, mcap::MAGIC).expect("write");
+    assert!(info(&magic_only).expect("info").needs_recovery.is_some());
+}
+
+/// The summary's chunk indexes and statistics of `path`, read with `mcap` directly.
+fn chunk_times(path: &Path) -> (Vec<(u64, u64)>, u64) {
+    let bytes = std::fs::read(path).expect("read");
+    let summary = mcap::Summary::read(&bytes).expect("summary").expect("finished");
+    let chunks = summary
+        .chunk_indexes
+        .iter()
+        .map(|chunk| (chunk.message_start_time, chunk.message_end_time))
+        .collect();
+    (chunks, summary.stats.expect("statistics").message_start_time)
+}
+
+#[test]
+fn cut_and_recovered_files_have_no_chunk_before_their_first_message() {
+    let directory = TempDir::new("timeline");
+    let path = directory.0.join("a.mcap");
+    write_log(&path);
+    let output = directory.0.join("cut.mcap");
+    let window = Window {
+        from_s: Some(2.0),
+        to_s: Some(3.0),
+    };
+    cut(&path, window, &output).expect("cut");
+    let recovered = directory.0.join("recovered.mcap");
+    recover(&path, &recovered).expect("recover");
+    for (file, first) in [
+        (&output, FIXED_EPOCH_UNIX_NS + 2_000 * MS),
+        (&recovered, FIXED_EPOCH_UNIX_NS),
+    ] {
+        let (chunks, statistics_start) = chunk_times(file);
+        assert!(!chunks.is_empty());
+        for (start, end) in chunks {
+            assert!(
+                start >= first && end >= start,
+                "{}: chunk {start}..{end}",
+                file.display()
+            );
+        }
+        assert_eq!(statistics_start, first, "{}", file.display());
+    }
 }
 
 #[test]
@@ -247,7 +305,7 @@ fn export_writes_jsonl_and_flattened_csv_in_a_window() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("log_time_ns,publish_time_ns,sequence,label,value")
+        Some("log_time_ns,publish_time_ns,mcap_sequence,label,value")
     );
     assert!(lines.next().expect("row").ends_with(",100,s100,50.0"), "{text}");
     assert!(export(&path, "/missing", ExportFormat::Csv, window, &mut Vec::new()).is_err());
@@ -270,6 +328,52 @@ fn cut_writes_a_small_finished_file_with_the_session() {
     assert_eq!(summary.messages, 102);
     assert!(summary.metadata.iter().any(|entry| entry.name == "session"));
     assert!(check(&output).expect("check").is_ok());
+    // Its metadata counts the cut, not the session it came from.
+    let record = |name: &str| {
+        summary
+            .metadata
+            .iter()
+            .find(|entry| entry.name == name)
+            .map(|entry| entry.values.clone())
+    };
+    let cut_record = record("cut").expect("cut record");
+    assert_eq!(cut_record.get("messages").map(String::as_str), Some("102"));
+    assert_eq!(cut_record.get("source_messages").map(String::as_str), Some("812"));
+    assert!(record("recorder").is_none());
+    assert_eq!(
+        record("source_recorder").and_then(|values| values.get("messages_written").cloned()),
+        Some("812".to_string())
+    );
+    // A second cut onto the same output is refused; with Replace it is written, never onto the input.
+    assert!(matches!(
+        cut(&path, window, &output),
+        Err(crate::LogsError::OutputExists { .. })
+    ));
+    let replace = CutOptions {
+        overwrite: Overwrite::Replace,
+        carry: vec!["/slow".into()],
+    };
+    let report = cut_with(&path, window, &output, &replace).expect("replace");
+    assert_eq!(
+        report.carried, 0,
+        "/slow has a message at the window's first time"
+    );
+    let later = Window {
+        from_s: Some(2.05),
+        to_s: Some(3.0),
+    };
+    let report = cut_with(&path, later, &output, &replace).expect("carry");
+    assert_eq!(report.carried, 1);
+    let mut index = LogIndex::open(&output).expect("open");
+    let first = index.replay().next().expect("one").expect("message");
+    assert_eq!(&*first.topic, "/slow");
+    assert_eq!(first.decode::<u32>().expect("decode"), 200);
+    assert_eq!(first.log_time_unix_ns, FIXED_EPOCH_UNIX_NS + 2_050 * MS);
+    assert!(matches!(
+        cut_with(&path, window, &path, &replace),
+        Err(crate::LogsError::OutputIsInput { .. })
+    ));
+    assert_eq!(info(&path).expect("input intact").messages, 812);
 }
 
 #[test]
