@@ -1,4 +1,9 @@
 //! `station logs`: review, check, recover, export, cut and replay MCAP logs.
+//!
+//! No subcommand overwrites a file unless told: an output that exists is refused without `--force`, an
+//! output that is the input is refused always, and files are written through a temporary file renamed
+//! into place. Exit status: 0 done, 1 a failure while working (a file that is not MCAP, a damaged log),
+//! 2 refused arguments (including those refusals).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -36,9 +41,12 @@ pub enum LogsAction {
     Recover {
         /// The log.
         file: PathBuf,
-        /// Output file (default: next to the input).
+        /// Output file (default: `X.recovered.mcap` next to the input).
         #[arg(short = 'o', long)]
         out: Option<PathBuf>,
+        /// Replace the output if it exists (never the input itself).
+        #[arg(long)]
+        force: bool,
     },
     /// Export one topic as CSV or JSON lines.
     Export {
@@ -56,6 +64,12 @@ pub enum LogsAction {
         /// End, seconds from the beginning.
         #[arg(long)]
         to: Option<f64>,
+        /// Write to this file instead of standard output.
+        #[arg(short = 'o', long)]
+        out: Option<PathBuf>,
+        /// Replace the output file if it exists (never the input itself).
+        #[arg(long)]
+        force: bool,
     },
     /// Write a small finished file with a time window, for sharing.
     Cut {
@@ -70,6 +84,9 @@ pub enum LogsAction {
         /// Output file.
         #[arg(short = 'o', long)]
         out: PathBuf,
+        /// Replace the output if it exists (never the input itself).
+        #[arg(long)]
+        force: bool,
     },
     /// Feed the recorded inputs through the current core.
     Replay {
@@ -78,15 +95,51 @@ pub enum LogsAction {
         /// Compare every recomputed output with the recorded one.
         #[arg(long)]
         verify: bool,
-        /// Playback speed.
-        #[arg(long, default_value_t = 1.0)]
-        speed: f64,
     },
 }
 
-/// Run `station logs`.
+/// Run `station logs`. A refused argument (an output that exists or is the input, a bad window, an
+/// unknown topic) exits with status 2, as clap's own refusals do; other errors with 1.
 pub fn run(args: LogsArgs) -> CommandResult {
-    match args.action {
+    match run_action(args.action) {
+        Err(error) if is_bad_arguments(error.as_ref()) => {
+            eprintln!("station: {error}");
+            Ok(ExitCode::from(2))
+        }
+        other => other,
+    }
+}
+
+fn is_bad_arguments(error: &(dyn std::error::Error + Send + Sync + 'static)) -> bool {
+    if let Some(error) = error.downcast_ref::<logs::LogsError>() {
+        return error.is_bad_arguments();
+    }
+    matches!(
+        error.downcast_ref::<crate::replay::ReplayError>(),
+        Some(crate::replay::ReplayError::Logs(error)) if error.is_bad_arguments()
+    )
+}
+
+/// The topics `logs cut` carries from before its window so that replay works on the cut: the configuration
+/// the core is rebuilt from (recorded once at the start) and the sensor frame the window's first step saw.
+pub fn carried_topics() -> Vec<String> {
+    let topics = crate::topics::Topics::default();
+    vec![
+        topics.config.name().to_string(),
+        topics.sensors.name().to_string(),
+    ]
+}
+
+fn overwrite(force: bool) -> logs::Overwrite {
+    if force {
+        logs::Overwrite::Replace
+    } else {
+        logs::Overwrite::Refuse
+    }
+}
+
+fn run_action(action: LogsAction) -> CommandResult {
+    match action {
         LogsAction::Info { file, json } => {
             let report = logs::info(&file)?;
             let text = if json {
@@ -116,9 +169,9 @@ pub fn run(args: LogsArgs) -> CommandResult {
                 Ok(ExitCode::FAILURE)
             }
         }
-        LogsAction::Recover { file, out } => {
+        LogsAction::Recover { file, out, force } => {
             let out = out.unwrap_or_else(|| logs::default_recovery_path(&file));
-            let report = logs::recover(&file, &out)?;
+            let report = logs::recover_with(&file, &out, overwrite(force))?;
             println!("{report}");
             for (topic, count) in &report.per_topic {
                 println!("  {topic}: {count}");
@@ -131,12 +184,25 @@ pub fn run(args: LogsArgs) -> CommandResult {
             format,
             from,
             to,
+            out,
+            force,
         } => {
-            let format: logs::ExportFormat = format.parse()?;
+            let format: logs::ExportFormat = match format.parse() {
+                Ok(format) => format,
+                Err(message) => {
+                    eprintln!("station: {message}");
+                    return Ok(ExitCode::from(2));
+                }
+            };
             let window = logs::Window {
                 from_s: from,
                 to_s: to,
             };
+            if let Some(out) = out {
+                let rows = logs::export_to_file(&file, &topic, format, window, &out, overwrite(force))?;
+                eprintln!("exported {rows} messages of {topic} to {}", out.display());
+                return Ok(ExitCode::SUCCESS);
+            }
             let stdout = std::io::stdout();
             let mut out = std::io::BufWriter::new(stdout.lock());
             let rows = logs::export(&file, &topic, format, window, &mut out)?;
@@ -144,21 +210,32 @@ pub fn run(args: LogsArgs) -> CommandResult {
             eprintln!("exported {rows} messages of {topic}");
             Ok(ExitCode::SUCCESS)
         }
-        LogsAction::Cut { file, from, to, out } => {
+        LogsAction::Cut {
+            file,
+            from,
+            to,
+            out,
+            force,
+        } => {
             let window = logs::Window {
                 from_s: Some(from),
                 to_s: Some(to),
             };
-            let report = logs::cut(&file, window, &out)?;
+            let options = logs::CutOptions {
+                overwrite: overwrite(force),
+                carry: carried_topics(),
+            };
+            let report = logs::cut_with(&file, window, &out, &options)?;
             println!(
-                "wrote {} messages ({} bytes) to {}",
+                "wrote {} messages ({} carried from before the window for replay, {} bytes) to {}",
                 report.messages,
+                report.carried,
                 report.bytes,
                 out.display()
             );
             Ok(ExitCode::SUCCESS)
         }
-        LogsAction::Replay { file, verify, speed } => replay(&file, verify, speed),
+        LogsAction::Replay { file, verify } => replay(&file, verify),
     }
 }
 
@@ -170,12 +247,9 @@ fn write_stdout(text: &str) -> std::io::Result<()> {
     }
 }
 
-/// `logs replay`: recompute the core's decisions from the recorded inputs. Batch replay runs as fast as it
-/// can; `--speed` only matters for the review UI, which paces playback.
-fn replay(file: &std::path::Path, verify: bool, speed: f64) -> CommandResult {
-    if !(speed.is_finite() && speed > 0.0) {
-        return Err(format!("--speed {speed} must be a positive number").into());
-    }
+/// `logs replay`: recompute the core's decisions from the recorded inputs, as fast as it can (there is
+/// nothing to watch; paced playback is the review mode's, `station --replay FILE`).
+fn replay(file: &std::path::Path, verify: bool) -> CommandResult {
     let report = crate::replay::verify(file)?;
     println!("{}: {} steps recomputed", file.display(), report.steps);
     if !verify {
