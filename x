@@ -27,6 +27,21 @@ ensure_python_packages() {
 
 step() { echo; echo "==> $*"; "$@"; }
 
+# The NAO V6 build of the agent: Intel Atom E3845 (Silvermont: SSE4.2, no AVX), statically linked against
+# glibc (Debian's libc6-dev has libc.a) because the robot's glibc is older than the build machine's. No
+# simulator. Its own target dir, so the flags do not invalidate the normal build.
+NAO_TARGET=x86_64-unknown-linux-gnu
+NAO_TARGET_DIR=target/nao
+nao_build() { # PROFILE
+  [ -f /usr/lib/x86_64-linux-gnu/libc.a ] || {
+    echo "x: installing libc6-dev (libc.a, for the static NAO build)" >&2
+    DEBIAN_FRONTEND=noninteractive need_root apt-get install -y -qq libc6-dev >/dev/null
+  }
+  RUSTFLAGS="-C target-cpu=silvermont -C target-feature=+crt-static" \
+    cargo build --locked -p agent --no-default-features --profile "$1" \
+    --target "$NAO_TARGET" --target-dir "$NAO_TARGET_DIR"
+}
+
 case "${1:-help}" in
   run)
     shift
@@ -37,6 +52,13 @@ case "${1:-help}" in
     shift
     ensure_system_packages
     cargo run --release --locked --bin agent -- "$@"
+    ;;
+  nao)
+    ensure_system_packages
+    step nao_build release
+    step bash ci/check_nao_binary.sh "$NAO_TARGET_DIR/$NAO_TARGET/release/agent"
+    echo; echo "x nao: copy $NAO_TARGET_DIR/$NAO_TARGET/release/agent to the robot's /home/nao/bin/agent" \
+      "(docs/agent.md)"
     ;;
   test)
     ensure_system_packages
@@ -53,6 +75,10 @@ case "${1:-help}" in
     # CI only proves the benchmarks build; the dev profile reuses the test build's (optimised) dependencies
     # instead of a second, release build of the whole workspace. Measure with plain `cargo bench`.
     step cargo bench --workspace --locked --no-run --profile dev
+    # The NAO build, checked (static, runs, no AVX) with less optimisation than `./x nao` ships.
+    step bash ci/check_nao_binary.sh --self-test
+    step nao_build nao-check
+    step bash ci/check_nao_binary.sh "$NAO_TARGET_DIR/$NAO_TARGET/nao-check/agent"
     # Replays every fuzz corpus and fuzzes each target briefly (installs cargo-fuzz on first use).
     FUZZ_SECONDS="${FUZZ_SECONDS:-15}" step bash ci/fuzz.sh
     echo; echo "x test: all steps passed in $(( $(date +%s) - start )) s"
@@ -61,6 +87,7 @@ case "${1:-help}" in
     echo "usage: ./x run [station args]   open the station (loopback simulator when no --robot)"
     echo "       ./x test                  everything CI runs"
     echo "       ./x agent [agent args]    run the robot-side agent"
+    echo "       ./x nao                   build the agent for a NAO V6 (static, Atom), and check it"
     [ "${1:-help}" = help ] || exit 2
     ;;
 esac
