@@ -57,8 +57,9 @@ case "${1:-help}" in
     ensure_system_packages
     step nao_build release
     step bash ci/check_nao_binary.sh "$NAO_TARGET_DIR/$NAO_TARGET/release/agent"
+    step bash ci/check_systemd_unit.sh agent/deploy/nao-agent.service
     echo; echo "x nao: copy $NAO_TARGET_DIR/$NAO_TARGET/release/agent to the robot's /home/nao/bin/agent" \
-      "(docs/agent.md)"
+      "and agent/deploy/nao-agent.service to its /etc/systemd/system/ (docs/agent.md)"
     ;;
   test)
     ensure_system_packages
@@ -75,10 +76,11 @@ case "${1:-help}" in
     # CI only proves the benchmarks build; the dev profile reuses the test build's (optimised) dependencies
     # instead of a second, release build of the whole workspace. Measure with plain `cargo bench`.
     step cargo bench --workspace --locked --no-run --profile dev
-    # The NAO build, checked (static, runs, no AVX) with less optimisation than `./x nao` ships.
+    # The NAO build, checked (static, runs, no AVX) with less optimisation than `./x nao` ships, and its unit.
     step bash ci/check_nao_binary.sh --self-test
     step nao_build nao-check
     step bash ci/check_nao_binary.sh "$NAO_TARGET_DIR/$NAO_TARGET/nao-check/agent"
+    step bash ci/check_systemd_unit.sh agent/deploy/nao-agent.service
     # Replays every fuzz corpus and fuzzes each target briefly (installs cargo-fuzz on first use).
     FUZZ_SECONDS="${FUZZ_SECONDS:-15}" step bash ci/fuzz.sh
     echo; echo "x test: all steps passed in $(( $(date +%s) - start )) s"
@@ -87,7 +89,7 @@ case "${1:-help}" in
     echo "usage: ./x run [station args]   open the station (loopback simulator when no --robot)"
     echo "       ./x test                  everything CI runs"
     echo "       ./x agent [agent args]    run the robot-side agent"
-    echo "       ./x nao                   build the agent for a NAO V6 (static, Atom), and check it"
+    echo "       ./x nao                   build the agent for a NAO V6 (static, Atom), check it and its unit"
     [ "${1:-help}" = help ] || exit 2
     ;;
 esac

@@ -69,6 +69,9 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
     let Some(kind) = cli.body else {
         return Err("--body is required to run the agent (lola, sim or stand-in)".to_owned());
     };
+    // Before any thread exists, so that every thread's stack is locked as it is made.
+    let memory = agent::server::realtime::lock_memory();
+    eprintln!("agent: {memory}");
     let body: Box<dyn Body> = match kind {
         BodyKind::Lola => Box::new(LolaBody::new(&cli.lola_socket)),
         BodyKind::Sim => simulator_body(&cli)?,

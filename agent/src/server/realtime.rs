@@ -3,6 +3,11 @@
 //! test machine) can make it miss cycles. With SCHED_FIFO the body thread runs as soon as it is runnable.
 //! Asking needs a privilege (root, CAP_SYS_NICE or an rtprio limit); without it the agent says so and runs
 //! with normal scheduling.
+//!
+//! The agent also locks all its memory ([`lock_memory`]): a page of the loop's code or data swapped out, or
+//! first touched, costs a page fault of milliseconds at the moment it is needed. Locking needs a memlock
+//! limit (the systemd unit's `LimitMEMLOCK=infinity`) or CAP_IPC_LOCK; without it the agent says so and
+//! runs unlocked.
 
 use thread_priority::{
     RealtimeThreadSchedulePolicy, ThreadPriority, ThreadPriorityValue, ThreadSchedulePolicy,
@@ -67,5 +72,84 @@ pub fn promote_current_thread_to(fifo_priority: u8) -> BodyScheduling {
         Err(error) => BodyScheduling::Normal {
             reason: format!("{error:?}"),
         },
+    }
+}
+
+/// Whether the agent's memory is locked in RAM.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MemoryLock {
+    /// `mlockall(MCL_CURRENT | MCL_FUTURE)` succeeded: every page, present and future, stays in RAM.
+    Locked,
+    /// The lock was refused, and why.
+    Unlocked {
+        /// What the system said.
+        reason: String,
+    },
+}
+
+impl std::fmt::Display for MemoryLock {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MemoryLock::Locked => write!(formatter, "memory locked (current and future pages)"),
+            MemoryLock::Unlocked { reason } => write!(
+                formatter,
+                "memory not locked ({reason}; give the agent LimitMEMLOCK=infinity or CAP_IPC_LOCK), \
+                 running on"
+            ),
+        }
+    }
+}
+
+/// Lock every current and future page of the process in RAM (`mlockall(MCL_CURRENT | MCL_FUTURE)`).
+/// Call it once at start, before the threads exist, so their stacks are locked as they are made.
+///
+/// Only with an unlimited memlock limit or as root: under a finite limit `MCL_FUTURE` would make every
+/// allocation past the limit fail later, in the middle of the loop, which is worse than not locking.
+pub fn lock_memory() -> MemoryLock {
+    use nix::sys::mman::{MlockAllFlags, mlockall};
+    use nix::sys::resource::{RLIM_INFINITY, Resource, getrlimit};
+    let unlimited = getrlimit(Resource::RLIMIT_MEMLOCK).is_ok_and(|(soft, _)| soft == RLIM_INFINITY);
+    if !unlimited && !nix::unistd::geteuid().is_root() {
+        let limit = match getrlimit(Resource::RLIMIT_MEMLOCK) {
+            Ok((soft, _)) => format!("{} KiB", soft / 1024),
+            Err(errno) => format!("unknown ({})", errno.desc()),
+        };
+        return MemoryLock::Unlocked {
+            reason: format!(
+                "the memlock limit is {limit}, not unlimited, and locking future pages under a limit would \
+                 make later allocations fail"
+            ),
+        };
+    }
+    match mlockall(MlockAllFlags::MCL_CURRENT | MlockAllFlags::MCL_FUTURE) {
+        Ok(()) => MemoryLock::Locked,
+        Err(errno) => MemoryLock::Unlocked {
+            reason: match errno {
+                nix::errno::Errno::EPERM => "mlockall: not permitted".to_owned(),
+                nix::errno::Errno::ENOMEM => "mlockall: the memlock limit is too low".to_owned(),
+                other => format!("mlockall: {}", other.desc()),
+            },
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_lock_says_how_to_allow_it() {
+        let refused = MemoryLock::Unlocked {
+            reason: "mlockall: not permitted".to_owned(),
+        };
+        let text = refused.to_string();
+        assert!(
+            text.contains("not permitted") && text.contains("LimitMEMLOCK=infinity"),
+            "{text}"
+        );
+        assert_eq!(
+            MemoryLock::Locked.to_string(),
+            "memory locked (current and future pages)"
+        );
     }
 }
