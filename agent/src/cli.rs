@@ -20,8 +20,8 @@ pub enum BodyKind {
 #[derive(Debug, Parser)]
 #[command(name = "agent", version, about)]
 pub struct AgentCli {
-    /// The body to drive (not needed with `--print-fingerprint`).
-    #[arg(long, value_enum, required_unless_present = "print_fingerprint")]
+    /// The body to drive (not needed with `--print-fingerprint` or `--status`).
+    #[arg(long, value_enum, required_unless_present_any = ["print_fingerprint", "status"])]
     pub body: Option<BodyKind>,
     /// The LoLA socket (with `--body lola`).
     #[arg(long, value_name = "PATH", default_value = crate::body::lola::DEFAULT_SOCKET)]
@@ -45,6 +45,14 @@ pub struct AgentCli {
     /// Print the agent's fingerprint and exit.
     #[arg(long)]
     pub print_fingerprint: bool,
+    /// Print the running agent's counters and state (from its status file) and exit: 0 if it runs, 1 if
+    /// not.
+    #[arg(long)]
+    pub status: bool,
+    /// The status file the agent rewrites every second and `--status` reads (default
+    /// `$RUNTIME_DIRECTORY/status`; `--status` falls back to /run/nao-agent/status).
+    #[arg(long, value_name = "PATH")]
+    pub status_file: Option<PathBuf>,
 }
 
 impl AgentCli {

@@ -9,3 +9,4 @@ pub mod body;
 pub mod cli;
 pub mod log;
 pub mod server;
+pub mod status;

@@ -2,12 +2,13 @@
 //! until interrupted. See the library documentation and `docs/agent.md`.
 
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::{Duration, Instant, SystemTime};
 
 use agent::body::Body;
 use agent::body::lola::LolaBody;
 use agent::cli::{AgentCli, BodyKind};
 use agent::server::{AgentSettings, RunningAgent};
+use agent::status::{self, Status, StatusPublisher, StatusReport, StatusSetup};
 use clap::Parser;
 use link::{Fingerprint, Identity, Role, TrustStore};
 use robot::executor::ExecutorConfig;
@@ -49,6 +50,9 @@ fn simulator_body(_cli: &AgentCli) -> Result<Box<dyn Body>, String> {
 }
 
 fn run(cli: AgentCli) -> Result<ExitCode, String> {
+    if cli.status {
+        return print_status(&cli);
+    }
     let directory = cli.config_directory();
     let identity = Identity::load_or_generate(&directory, Role::Agent).map_err(|error| error.to_string())?;
     if cli.print_fingerprint {
@@ -83,6 +87,7 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         trust: trust.clone(),
         executor: ExecutorConfig::default(),
     };
+    let body_name = body.name();
     let agent = RunningAgent::start(body, settings).map_err(|error| error.to_string())?;
     eprintln!(
         "agent: listening on {} with fingerprint {}, trusting {} station(s)",
@@ -91,30 +96,56 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         trust.fingerprints().len()
     );
     // The body thread reports its scheduling as its first act; a short wait is enough to print it.
+    let mut scheduling = "scheduling unknown (the body thread did not report it)".to_owned();
     for _ in 0..50 {
-        if let Some(scheduling) = agent.body_scheduling() {
-            eprintln!("agent: body thread runs with {scheduling}");
+        if let Some(reported) = agent.body_scheduling() {
+            eprintln!("agent: body thread runs with {reported}");
+            scheduling = reported.to_string();
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
-    stop_when_signalled(&agent);
-    let statistics = agent.statistics();
-    eprintln!(
-        "agent: stopping after {} cycles ({} missed, {} late)",
-        statistics.cycles, statistics.missed_cycles, statistics.late_cycles
-    );
+    let setup = StatusSetup {
+        started: Instant::now(),
+        body: body_name.to_owned(),
+        scheduling,
+        memory: memory.to_string(),
+    };
+    let mut publisher = StatusPublisher::new(status::path_to_write(cli.status_file.as_deref()));
+    stop_when_signalled(&agent, &mut || publisher.publish(&snapshot(&agent, &setup)));
+    publisher.finish(&snapshot(&agent, &setup));
     agent.stop();
     Ok(ExitCode::SUCCESS)
+}
+
+fn snapshot(agent: &RunningAgent, setup: &StatusSetup) -> Status {
+    Status::from_agent(setup, &agent.statistics(), &agent.state())
+}
+
+/// `agent --status`: print the running agent's status file for a person; exit 0 only if it is running.
+fn print_status(cli: &AgentCli) -> Result<ExitCode, String> {
+    let path = status::path_to_read(cli.status_file.as_deref());
+    let status = status::read(&path).map_err(|error| error.to_string())?;
+    let report = StatusReport {
+        status: &status,
+        path: &path,
+        age: status.age(SystemTime::now()),
+    };
+    println!("{report}");
+    Ok(if report.is_live() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }
 
 /// The longest a controlled stop may take before the agent relaxes the robot and exits anyway.
 const STOP_BUDGET: Duration = Duration::from_millis(3500);
 
-/// Wait for SIGTERM or SIGINT, then stop in a controlled way: sit down and relax (within
-/// [`STOP_BUDGET`]), close the station link with the reason "agent stopping", and return. A second
-/// signal relaxes the robot at once.
-fn stop_when_signalled(agent: &RunningAgent) {
+/// Wait for SIGTERM or SIGINT, calling `every_second` meanwhile (the status file), then stop in a
+/// controlled way: sit down and relax (within [`STOP_BUDGET`]), close the station link with the reason
+/// "agent stopping", and return. A second signal relaxes the robot at once.
+fn stop_when_signalled(agent: &RunningAgent, every_second: &mut dyn FnMut()) {
     let Ok(runtime) = tokio::runtime::Builder::new_current_thread().enable_all().build() else {
         // Without a runtime for the signals, run until killed.
         loop {
@@ -130,7 +161,18 @@ fn stop_when_signalled(agent: &RunningAgent) {
                 _ = async { match terminate.as_mut() { Some(signal) => { signal.recv().await; } None => std::future::pending::<()>().await } } => {}
             }
         };
-        signalled().await;
+        let publishing = async {
+            let mut ticks = tokio::time::interval(status::STATUS_INTERVAL);
+            ticks.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+            loop {
+                ticks.tick().await;
+                every_second();
+            }
+        };
+        tokio::select! {
+            () = signalled() => {}
+            () = publishing => {}
+        }
         eprintln!("agent: stop requested: sitting the robot down and relaxing it (a second signal relaxes at once)");
         agent.begin_shutdown();
         let started = Instant::now();

@@ -13,6 +13,7 @@
 use std::io::{ErrorKind, Read, Write};
 use std::os::unix::net::UnixStream;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use protocol::lola::{
@@ -46,6 +47,9 @@ pub struct LolaCounters {
     pub frames: u64,
     /// Frames that could not be read (answered with the last good sensors).
     pub unreadable: u64,
+    /// Times the reader dropped bytes to find the start of the next frame (after a frame that did not
+    /// decode, bytes that cannot start one, or a frame cut short).
+    pub resyncs: u64,
     /// Bytes dropped while resynchronising.
     pub dropped_bytes: u64,
     /// Unknown keys skipped.
@@ -54,6 +58,47 @@ pub struct LolaCounters {
     pub incomplete_frames: u64,
     /// Connections made to the socket.
     pub connections: u64,
+}
+
+/// [`LolaCounters`] shared between the body thread, which stores them every cycle (a few relaxed stores, no
+/// allocation), and whoever reports them (the status file, the periodic summary).
+#[derive(Debug, Default)]
+pub struct SharedLolaCounters {
+    frames: AtomicU64,
+    unreadable: AtomicU64,
+    resyncs: AtomicU64,
+    dropped_bytes: AtomicU64,
+    unknown_keys: AtomicU64,
+    incomplete_frames: AtomicU64,
+    connections: AtomicU64,
+}
+
+impl SharedLolaCounters {
+    /// Publish `counters`.
+    pub fn store(&self, counters: &LolaCounters) {
+        let store = |atomic: &AtomicU64, value: u64| atomic.store(value, Ordering::Relaxed);
+        store(&self.frames, counters.frames);
+        store(&self.unreadable, counters.unreadable);
+        store(&self.resyncs, counters.resyncs);
+        store(&self.dropped_bytes, counters.dropped_bytes);
+        store(&self.unknown_keys, counters.unknown_keys);
+        store(&self.incomplete_frames, counters.incomplete_frames);
+        store(&self.connections, counters.connections);
+    }
+
+    /// The newest published counters.
+    pub fn load(&self) -> LolaCounters {
+        let load = |atomic: &AtomicU64| atomic.load(Ordering::Relaxed);
+        LolaCounters {
+            frames: load(&self.frames),
+            unreadable: load(&self.unreadable),
+            resyncs: load(&self.resyncs),
+            dropped_bytes: load(&self.dropped_bytes),
+            unknown_keys: load(&self.unknown_keys),
+            incomplete_frames: load(&self.incomplete_frames),
+            connections: load(&self.connections),
+        }
+    }
 }
 
 /// The LoLA body.
@@ -198,12 +243,14 @@ impl LolaBody {
                             self.splitter.consume(length);
                         }
                         Err(error) => {
+                            self.counters.resyncs += 1;
                             self.counters.dropped_bytes += self.splitter.resync() as u64;
                             problem = Some(Unreadable::Decode(error));
                         }
                     }
                 }
                 Piece::Garbage { length } => {
+                    self.counters.resyncs += 1;
                     self.splitter.consume(length);
                     self.counters.dropped_bytes += length as u64;
                     problem = Some(Unreadable::Garbage { bytes: length });
@@ -229,6 +276,7 @@ impl LolaBody {
             if !self.receive(timeout)? {
                 if self.partial_since.take().is_some() {
                     let bytes = self.splitter.clear();
+                    self.counters.resyncs += 1;
                     self.counters.dropped_bytes += bytes as u64;
                     self.counters.unreadable += 1;
                     return Err(BodyError::Unreadable(Unreadable::CutShort { bytes }));
@@ -329,17 +377,7 @@ impl Body for LolaBody {
         std::mem::take(&mut self.connected_news)
     }
 
-    fn status_line(&self) -> Option<String> {
-        let counters = self.counters;
-        Some(format!(
-            "LoLA: {} frames read, {} unreadable ({} bytes dropped), {} with missing keys, {} unknown keys, \
-             {} connections",
-            counters.frames,
-            counters.unreadable,
-            counters.dropped_bytes,
-            counters.incomplete_frames,
-            counters.unknown_keys,
-            counters.connections
-        ))
+    fn lola_counters(&self) -> Option<LolaCounters> {
+        Some(self.counters)
     }
 }

@@ -107,8 +107,8 @@ pub trait Body: Send {
     fn take_connection_news(&mut self) -> bool {
         false
     }
-    /// A one-line summary of the body's own counters, for the agent's periodic log line.
-    fn status_line(&self) -> Option<String> {
+    /// The LoLA stream's counters (only the LoLA body has them), for the status file and the summary.
+    fn lola_counters(&self) -> Option<lola::LolaCounters> {
         None
     }
 }

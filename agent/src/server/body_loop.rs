@@ -16,6 +16,7 @@ use protocol::lola::Leds;
 use protocol::{Actuation, AgentEvent, BodySensors, Joints, SensorFrame};
 use tokio::sync::{broadcast, watch};
 
+use crate::body::lola::SharedLolaCounters;
 use crate::body::{Body, BodyError, Pacing};
 use crate::log::{self, FAULT_LOG_INTERVAL, Throttle};
 use robot::executor::Executor;
@@ -27,9 +28,6 @@ const FAULT_REPORT_INTERVAL: Duration = Duration::from_secs(1);
 /// A body that delivered no sensors for longer than this may have gone limp or been moved: the executor
 /// ramps from the measured pose again (five LoLA cycles).
 const RESUME_GAP: Duration = Duration::from_millis(60);
-
-/// How often the loop writes its counters to the log.
-const SUMMARY_INTERVAL: Duration = Duration::from_secs(60);
 
 /// How long the loop's own failsafe takes to sit the robot down before relaxing it.
 const FAILSAFE_SIT: Duration = Duration::from_millis(1500);
@@ -58,6 +56,8 @@ pub struct LoopCounters {
     /// Longest time the loop woke after the deadline it slept to, ns (clocked bodies): the part of a
     /// miss that is the operating system's, not the agent's.
     pub longest_oversleep_ns: AtomicU64,
+    /// The LoLA body's own counters, stored every pass (zero for other bodies).
+    pub lola: SharedLolaCounters,
 }
 
 /// The channels and shared state the loop talks through.
@@ -127,7 +127,6 @@ pub fn run(mut body: Box<dyn Body>, shared: LoopShared) {
     let mut last_sensors_at: Option<Instant> = None;
     let mut last_fault_report: Option<Instant> = None;
     let mut fault_log = Throttle::new(FAULT_LOG_INTERVAL);
-    let mut last_summary = Instant::now();
     let mut deadline = Instant::now();
     let mut body_missed_before = 0u64;
     let mut last_actuation: Option<Actuation> = None;
@@ -203,9 +202,8 @@ pub fn run(mut body: Box<dyn Body>, shared: LoopShared) {
             }
             shared.counters.cycles.fetch_add(1, Ordering::Relaxed);
         }
-        if last_summary.elapsed() >= SUMMARY_INTERVAL {
-            last_summary = Instant::now();
-            log_summary(&shared.counters, body.as_ref());
+        if let Some(lola) = body.lola_counters() {
+            shared.counters.lola.store(&lola);
         }
         let work = u64::try_from(work_started.elapsed().as_nanos()).unwrap_or(u64::MAX);
         shared
@@ -222,7 +220,6 @@ pub fn run(mut body: Box<dyn Body>, shared: LoopShared) {
             pace(&shared.counters, &mut deadline, period);
         }
     }
-    log_summary(&shared.counters, body.as_ref());
 }
 
 /// One executor cycle: the actuation and LEDs to write, after publishing the frame and events. `None` if the
@@ -270,21 +267,6 @@ fn report_fault(
     if last_report.is_none_or(|at| at.elapsed() >= FAULT_REPORT_INTERVAL) {
         *last_report = Some(now);
         let _ = shared.events.send(AgentEvent::LolaFault(error.to_string()));
-    }
-}
-
-fn log_summary(counters: &LoopCounters, body: &dyn Body) {
-    log::line(format_args!(
-        "{} cycles answered, {} missed, {} late, {} unreadable frames, {} silent passes, {} body errors",
-        counters.cycles.load(Ordering::Relaxed),
-        counters.missed_cycles.load(Ordering::Relaxed),
-        counters.late_cycles.load(Ordering::Relaxed),
-        counters.unreadable_frames.load(Ordering::Relaxed),
-        counters.silent_cycles.load(Ordering::Relaxed),
-        counters.body_errors.load(Ordering::Relaxed),
-    ));
-    if let Some(status) = body.status_line() {
-        log::line(format_args!("{status}"));
     }
 }
 

@@ -61,6 +61,12 @@ pub struct AgentStatistics {
     pub late_cycles: u64,
     /// Body read or write errors.
     pub body_errors: u64,
+    /// Frames that arrived but could not be decoded (each answered with the last good sensors).
+    pub unreadable_frames: u64,
+    /// Passes on which the body had nothing new and the executor ran on its timer.
+    pub silent_cycles: u64,
+    /// The LoLA stream's counters (zero for other bodies).
+    pub lola: crate::body::lola::LolaCounters,
     /// Longest single cycle of work.
     pub longest_cycle: Duration,
     /// Longest wait for the executor's lock in one cycle (contention with the network threads).
@@ -241,6 +247,9 @@ impl RunningAgent {
             missed_cycles: load(&self.counters.missed_cycles),
             late_cycles: load(&self.counters.late_cycles),
             body_errors: load(&self.counters.body_errors),
+            unreadable_frames: load(&self.counters.unreadable_frames),
+            silent_cycles: load(&self.counters.silent_cycles),
+            lola: self.counters.lola.load(),
             longest_cycle: Duration::from_nanos(load(&self.counters.longest_cycle_ns)),
             longest_executor_wait: Duration::from_nanos(load(&self.counters.longest_executor_wait_ns)),
             longest_oversleep: Duration::from_nanos(load(&self.counters.longest_oversleep_ns)),
