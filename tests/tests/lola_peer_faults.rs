@@ -4,11 +4,13 @@
 //!
 //! - after the fault, at least 98 % of the frames LoLA sends get an answer within 50 ms, and every answer
 //!   decodes in the peer as a full 11-key reference control frame;
-//! - then the station is dropped, and the robot is seated with stiffness 0 within 3 s of that.
+//! - then the robot walks, the station is dropped mid-walk, and the walk stops (the chest turns to the
+//!   failsafe's yellow) within 0.5 s and the robot is seated with stiffness 0 within 3 s of that.
 //!
 //! The cases are: one frame with an extra key, one with a missing key, one truncated, statuses as floats,
 //! a frame split in two writes, a 3 s LoLA restart, a 700 ms stall, 100 Hz, and 50 ms gaps.
-//! Each case prints its figures (frames answered, reply latency p50/p99, time to seated) for the docs.
+//! Each case prints its figures (frames answered, reply latency p50/p99, walk stopped, seated), and the
+//! test ends with them as one table (`cargo test -p tests --test lola_peer_faults -- --nocapture`).
 #![allow(clippy::panic)] // Test plumbing fails the test loudly.
 
 mod link_support;
@@ -20,7 +22,7 @@ use std::time::Duration;
 
 use link::ControlState;
 use link_support::{connect, paired, spawn_agent};
-use protocol::{Command as StationCommand, Reply};
+use protocol::{Command as StationCommand, GaitTag, HipCorrection, Reply, StationDatagram, WalkProgram};
 use serde_json::Value;
 
 /// The peer process, with its stdin for commands and its stdout for the report.
@@ -105,12 +107,63 @@ fn standing_robot(name: &str) -> (Peer, link_support::AgentProcess, link::Blocki
     (peer, agent, station)
 }
 
-/// Run one fault on a standing robot, then drop the station; check and print the figures.
-fn fault_case(fault: &str, settle: Duration) {
+/// The paper's slow gait, which any test machine keeps up with.
+fn gait() -> WalkProgram {
+    WalkProgram::Gait {
+        tag: GaitTag::Flat,
+        parameters: control::gait::parameters::paper_parameters(),
+    }
+}
+
+/// How long the robot walks after the fault, before the station goes.
+const WALK: Duration = Duration::from_millis(1200);
+
+/// The chest colour a failsafe shows (docs/agent.md: yellow, "a failsafe has taken over").
+fn chest_is_failsafe(reply: &Value) -> bool {
+    let chest = |index: usize| reply["chest"][index].as_f64().unwrap_or(-1.0);
+    chest(0) > 0.9 && chest(1) > 0.9 && chest(2) < 0.1
+}
+
+/// One case's figures, for the table.
+struct CaseFigures {
+    fault: &'static str,
+    frames: u64,
+    answered: u64,
+    p50: f64,
+    p99: f64,
+    walk_stopped: f64,
+    seated: f64,
+}
+
+/// Run one fault on a standing robot with stiff legs, then walk, then drop the station mid-walk; check
+/// and return the figures.
+fn fault_case(fault: &'static str, settle: Duration) -> CaseFigures {
     let (mut peer, agent, station) = standing_robot(fault);
     peer.say("mark standing");
     peer.say(&format!("fault {fault}"));
     std::thread::sleep(settle);
+    // Walk, keeping the walk alive as the station does (a correction every 20 ms, valid for 150 ms).
+    assert!(
+        matches!(
+            station
+                .command(StationCommand::SetWalkProgram(gait()))
+                .expect("reply"),
+            Reply::Ack { .. }
+        ),
+        "{fault}: the walk was refused after the fault"
+    );
+    peer.say("mark walking");
+    let walking = std::time::Instant::now();
+    let mut sequence = 0;
+    while walking.elapsed() < WALK {
+        sequence += 1;
+        let _ = station.send_datagram(&StationDatagram::Correction {
+            sequence,
+            correction: HipCorrection::default(),
+            valid_for_ms: 150,
+        });
+        std::thread::sleep(Duration::from_millis(20));
+    }
     peer.say("mark station_lost");
     drop(station);
     std::thread::sleep(Duration::from_millis(3600));
@@ -120,6 +173,7 @@ fn fault_case(fault: &str, settle: Duration) {
     let replies = report["replies"].as_array().expect("replies");
     let markers = &report["markers"];
     let standing = number(markers, "standing");
+    let walk_started = number(markers, "walking");
     let lost = number(markers, "station_lost");
     let errors = report["decode_errors"].as_array().map_or(0, Vec::len);
     assert_eq!(
@@ -133,7 +187,7 @@ fn fault_case(fault: &str, settle: Duration) {
         .count();
     assert_eq!(
         not_full, 0,
-        "{fault}: {not_full} replies were not full 11-key frames"
+        "{fault}: {not_full} replies were not full 11-key reference control frames"
     );
 
     // A standing robot with stiff legs before the fault.
@@ -156,32 +210,97 @@ fn fault_case(fault: &str, settle: Duration) {
         .as_array()
         .and_then(|faults| faults.iter().find(|entry| entry["name"] == fault))
         .unwrap_or_else(|| panic!("{fault}: no summary in {}", report["summary"]));
+    assert_eq!(
+        summary["window_complete"],
+        Value::Bool(true),
+        "{fault}: {summary}"
+    );
     let answered = number(summary, "fraction_answered");
     assert_eq!(summary["all_full"], Value::Bool(true), "{fault}: {summary}");
     let p50 = number(summary, "latency_p50_ms");
     let p99 = number(summary, "latency_p99_ms");
     assert!(
         answered >= 0.98,
-        "{fault}: {:.1} % of the frames after the fault were answered, not 98 %",
+        "{fault}: {:.1} % of the frames in the 2 s after the fault were answered within 50 ms, not 98 %",
         answered * 100.0
     );
 
-    // Seated with stiffness 0 within 3 s of the station's loss, and stiff until the sit began.
+    // The robot walked: the legs moved while the station kept the walk alive (so the stop below is a real
+    // stop), and the chest did not show a failsafe. Leg joints are 8..=17 in LoLA's order.
+    let during: Vec<&Value> = replies
+        .iter()
+        .filter(|reply| {
+            let t = number(reply, "t");
+            t > walk_started + 0.3 && t < lost
+        })
+        .collect();
+    let joint = |reply: &Value, index: usize| reply["position"][index].as_f64().unwrap_or(f64::NAN);
+    let moved = (8..=17)
+        .map(|index| {
+            let (low, high) = during.iter().fold((f64::MAX, f64::MIN), |(low, high), reply| {
+                (low.min(joint(reply, index)), high.max(joint(reply, index)))
+            });
+            high - low
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        moved > 0.02,
+        "{fault}: no leg joint moved more than {moved:.3} rad while walking: the robot did not walk"
+    );
+    assert!(
+        !during.iter().any(|reply| chest_is_failsafe(reply)),
+        "{fault}: a failsafe took over while the station kept the walk alive"
+    );
+
+    // Walking stopped (the failsafe's chest colour: holding a stand) within 0.5 s of the station's loss,
+    // and seated with stiffness 0 within 3 s, stiff until the sit began.
+    let after = |reply: &&Value| number(reply, "t") > lost;
+    let walk_stopped = replies
+        .iter()
+        .filter(after)
+        .find(|reply| chest_is_failsafe(reply))
+        .map(|reply| number(reply, "t") - lost)
+        .unwrap_or_else(|| panic!("{fault}: walking never stopped after the station was lost"));
+    assert!(
+        walk_stopped <= 0.5,
+        "{fault}: walking stopped {walk_stopped:.2} s after the station was lost, not within 0.5 s"
+    );
     let seated = replies
         .iter()
-        .filter(|reply| number(reply, "t") > lost)
+        .filter(after)
         .find(|reply| number(reply, "leg_stiffness_max") == 0.0)
-        .map(|reply| number(reply, "t") - lost);
-    let seated = seated.unwrap_or_else(|| panic!("{fault}: never seated after the station was lost"));
+        .map(|reply| number(reply, "t") - lost)
+        .unwrap_or_else(|| panic!("{fault}: never seated after the station was lost"));
     assert!(
         seated <= 3.0,
-        "{fault}: seated {seated:.2} s after the station was lost"
+        "{fault}: seated {seated:.2} s after the station was lost, not within 3 s"
     );
-    println!(
-        "LOLA-FAULT {fault}: {:.1} % of frames answered after the fault (p50 {p50:.2} ms, p99 {p99:.2} ms), \
-         seated with stiffness 0 {seated:.2} s after the station was lost",
-        answered * 100.0
-    );
+    let figures = CaseFigures {
+        fault,
+        frames: number(summary, "frames_sent") as u64,
+        answered: number(summary, "frames_answered_within_50ms") as u64,
+        p50,
+        p99,
+        walk_stopped,
+        seated,
+    };
+    println!("LOLA-FAULT {}", row(&figures));
+    figures
+}
+
+/// One row of the table.
+fn row(figures: &CaseFigures) -> String {
+    format!(
+        "| {} | {}/{} ({:.1} %) | {:.2} | {:.2} | {:.2} | {:.2} |",
+        figures.fault,
+        figures.answered,
+        figures.frames,
+        100.0 * figures.answered as f64 / figures.frames.max(1) as f64,
+        figures.p50,
+        figures.p99,
+        figures.walk_stopped,
+        figures.seated
+    )
 }
 
 /// The cases run one after another: each is a real-time agent and a real-time peer, and two at once on a
@@ -199,8 +318,17 @@ fn every_lola_fault_is_survived_on_a_standing_robot() {
         ("rate_100hz", 4500),
         ("gaps_50ms", 4500),
     ];
-    for (fault, settle_ms) in cases {
-        fault_case(fault, Duration::from_millis(settle_ms));
+    let rows: Vec<String> = cases
+        .into_iter()
+        .map(|(fault, settle_ms)| row(&fault_case(fault, Duration::from_millis(settle_ms))))
+        .collect();
+    println!(
+        "\nLoLA fault cases (frames answered within 50 ms in the 2 s after the fault; walking stopped and \
+         seated with stiffness 0, s after the station's loss)\n\
+         | case | frames answered | p50 ms | p99 ms | walk stopped s | seated s |\n|---|---|---|---|---|---|"
+    );
+    for line in rows {
+        println!("{line}");
     }
 }
 
