@@ -11,6 +11,10 @@ ensure_system_packages() {
   pkg-config --exists libudev 2>/dev/null || missing+=(libudev-dev pkg-config)
   command -v tmux >/dev/null 2>&1 || missing+=(tmux)
   command -v cc >/dev/null 2>&1 || missing+=(build-essential)
+  # The NAO build's checks: `file` (static?), objdump (no AVX), systemd-analyze (the unit).
+  command -v file >/dev/null 2>&1 || missing+=(file)
+  command -v objdump >/dev/null 2>&1 || missing+=(binutils)
+  command -v systemd-analyze >/dev/null 2>&1 || missing+=(systemd)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "x: installing ${missing[*]}" >&2
     need_root apt-get update -qq
