@@ -27,6 +27,15 @@ pub enum LinkError {
         /// What is wrong.
         reason: String,
     },
+    /// A key, certificate or trust file (or its directory) is not safe to use: a symbolic link, not a
+    /// regular file, too large, or open to other users.
+    #[error("{}", .problem.describe(.path))]
+    UnsafeFile {
+        /// The file or directory.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: crate::files::FileProblem,
+    },
     /// A fingerprint was not 64 hex digits.
     #[error("fingerprint {text:?} is not 64 hexadecimal digits")]
     BadFingerprint {

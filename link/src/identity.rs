@@ -1,5 +1,8 @@
 //! A side's own key pair and self-signed certificate, generated on first use and stored in the config
-//! directory the caller passes in (`<role>-key.der`, mode 0600, and `<role>-certificate.der`).
+//! directory the caller passes in (`<role>-key.der` and `<role>-certificate.der`, both mode 0600 in a 0700
+//! directory, written and read as [`crate::files`] describes). A stored pair is checked when it is loaded:
+//! the certificate must parse and belong to the key, so a damaged file is named at once rather than
+//! surfacing later as an anonymous "invalid peer certificate".
 //!
 //! The private key never leaves this type except into rustls, and its `Debug` shows only the fingerprint.
 
@@ -9,8 +12,8 @@ use std::path::{Path, PathBuf};
 use rustls::pki_types::{CertificateDer, PrivateKeyDer, PrivatePkcs8KeyDer};
 
 use crate::error::LinkError;
+use crate::files::{self, Privacy};
 use crate::fingerprint::Fingerprint;
-use crate::storage::write_atomically;
 
 /// Which side an identity belongs to; it names the files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,18 +83,31 @@ impl Identity {
     /// Load the identity stored in `directory`, or generate and store one there if there is none.
     pub fn load_or_generate(directory: &Path, role: Role) -> Result<Self, LinkError> {
         let (certificate_path, key_path) = Self::paths(directory, role);
-        if certificate_path.exists() || key_path.exists() {
-            return Self::load(&certificate_path, &key_path);
+        files::private_directory(directory)?;
+        let key = files::read_checked(&key_path, Privacy::Secret)?;
+        let certificate = files::read_checked(&certificate_path, Privacy::Public)?;
+        match (certificate, key) {
+            (Some(certificate), Some(key)) => Self::check(&certificate_path, certificate, &key_path, key),
+            (None, None) => {
+                let identity = Self::generate(role)?;
+                files::write_private(&key_path, &identity.key)?;
+                files::write_private(&certificate_path, &identity.certificate)?;
+                Ok(identity)
+            }
+            (Some(_), None) => Err(Self::half(&key_path, &certificate_path)),
+            (None, Some(_)) => Err(Self::half(&certificate_path, &key_path)),
         }
-        std::fs::create_dir_all(directory).map_err(|source| LinkError::File {
-            operation: "creating config directory",
-            path: directory.to_owned(),
-            source,
-        })?;
-        let identity = Self::generate(role)?;
-        write_atomically(&key_path, &identity.key, true)?;
-        write_atomically(&certificate_path, &identity.certificate, false)?;
-        Ok(identity)
+    }
+
+    fn half(missing: &Path, present: &Path) -> LinkError {
+        LinkError::BadKeyFile {
+            path: missing.to_owned(),
+            reason: format!(
+                "missing, but {} exists; restore it, or remove both to generate a new identity (which \
+                 must then be paired again)",
+                present.display()
+            ),
+        }
     }
 
     fn paths(directory: &Path, role: Role) -> (PathBuf, PathBuf) {
@@ -102,33 +118,53 @@ impl Identity {
         )
     }
 
-    fn load(certificate_path: &Path, key_path: &Path) -> Result<Self, LinkError> {
-        let read = |path: &Path| {
-            std::fs::read(path).map_err(|source| LinkError::File {
-                operation: "reading",
-                path: path.to_owned(),
-                source,
-            })
-        };
-        let certificate = read(certificate_path)?;
-        let key = read(key_path)?;
-        if certificate.is_empty() {
-            return Err(LinkError::BadKeyFile {
-                path: certificate_path.to_owned(),
-                reason: "empty".into(),
-            });
-        }
-        // Check that the pair is usable now rather than at the first handshake.
+    /// Check that the pair is usable now rather than at the first handshake: the key loads, the
+    /// certificate parses, and the certificate is the key's.
+    fn check(
+        certificate_path: &Path,
+        certificate: Vec<u8>,
+        key_path: &Path,
+        key: Vec<u8>,
+    ) -> Result<Self, LinkError> {
         let provider = crate::transport::provider();
         let private = PrivateKeyDer::Pkcs8(PrivatePkcs8KeyDer::from(key.clone()));
-        provider
-            .key_provider
-            .load_private_key(private)
-            .map_err(|error| LinkError::BadKeyFile {
-                path: key_path.to_owned(),
-                reason: format!("not a usable PKCS#8 key ({error})"),
-            })?;
-        Ok(Self::from_parts(CertificateDer::from(certificate), key))
+        let signing =
+            provider
+                .key_provider
+                .load_private_key(private)
+                .map_err(|error| LinkError::BadKeyFile {
+                    path: key_path.to_owned(),
+                    reason: format!("not a usable PKCS#8 key ({error})"),
+                })?;
+        let certificate = CertificateDer::from(certificate);
+        let pair = rustls::sign::CertifiedKey::new(vec![certificate.clone()], signing);
+        match pair.keys_match() {
+            Ok(()) => {}
+            // The signing key cannot give its public half: nothing to compare, the parse is still due.
+            Err(rustls::Error::InconsistentKeys(rustls::InconsistentKeys::Unknown)) => {
+                rustls::server::ParsedCertificate::try_from(&certificate)
+                    .map_err(|error| Self::unparsable(certificate_path, &error))?;
+            }
+            Err(rustls::Error::InconsistentKeys(_)) => {
+                return Err(LinkError::BadKeyFile {
+                    path: certificate_path.to_owned(),
+                    reason: format!(
+                        "this certificate is not the one of the key in {}; restore the matching pair, \
+                         or remove both to generate a new identity (which must then be paired again)",
+                        key_path.display()
+                    ),
+                });
+            }
+            Err(error) => return Err(Self::unparsable(certificate_path, &error)),
+        }
+        Ok(Self::from_parts(certificate, key))
+    }
+
+    fn unparsable(certificate_path: &Path, error: &rustls::Error) -> LinkError {
+        LinkError::BadKeyFile {
+            path: certificate_path.to_owned(),
+            reason: format!("not a DER X.509 certificate ({error})"),
+        }
     }
 
     /// This identity's fingerprint, to give to the peer for pinning.

@@ -82,9 +82,9 @@ impl AgentListener {
         limits: HandshakeLimits,
     ) -> Result<Self, LinkError> {
         let counters = Arc::new(DropCounters::default());
-        let endpoint = transport::server_endpoint(address, identity, trust, &counters)?;
+        let endpoint = transport::server_endpoint(address, identity, trust.clone(), &counters)?;
         let (sender, finished) = mpsc::channel(16);
-        tokio::spawn(admit(endpoint.clone(), sender, limits));
+        tokio::spawn(admit(endpoint.clone(), sender, limits, trust));
         Ok(AgentListener {
             endpoint,
             counters,
@@ -199,7 +199,12 @@ enum Admission {
 }
 
 /// Take every incoming connection at once and finish its handshake in a task of its own.
-async fn admit(endpoint: quinn::Endpoint, finished: mpsc::Sender<Finished>, limits: HandshakeLimits) {
+async fn admit(
+    endpoint: quinn::Endpoint,
+    finished: mpsc::Sender<Finished>,
+    limits: HandshakeLimits,
+    trust: TrustStore,
+) {
     let in_progress = Arc::new(Mutex::new(InProgress::default()));
     while let Some(incoming) = endpoint.accept().await {
         match admission(&in_progress, &limits, &incoming) {
@@ -220,11 +225,16 @@ async fn admit(endpoint: quinn::Endpoint, finished: mpsc::Sender<Finished>, limi
             address: address.ip(),
         };
         let finished = finished.clone();
+        let trust = trust.clone();
         tokio::spawn(async move {
             let _slot = slot;
             let result = match tokio::time::timeout(limits.timeout, incoming).await {
                 Ok(Ok(connection)) => {
                     let peer = peer_fingerprint(&connection);
+                    // Revoking the station closes its connection at once, whoever holds it.
+                    if let Some(peer) = peer {
+                        tokio::spawn(trust.close_when_revoked(connection.clone(), peer));
+                    }
                     Ok(AgentConnection { connection, peer })
                 }
                 Ok(Err(error)) => Err(LinkError::Connect {
