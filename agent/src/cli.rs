@@ -20,8 +20,13 @@ pub enum BodyKind {
 #[derive(Debug, Parser)]
 #[command(name = "agent", version, about)]
 pub struct AgentCli {
-    /// The body to drive (not needed with `--print-fingerprint`).
-    #[arg(long, value_enum, required_unless_present = "print_fingerprint")]
+    /// The body to drive (not needed with `--print-fingerprint`, `--trust` or `--revoke`, which then
+    /// only edit the config directory and exit).
+    #[arg(
+        long,
+        value_enum,
+        required_unless_present_any = ["print_fingerprint", "trust", "revoke"]
+    )]
     pub body: Option<BodyKind>,
     /// The LoLA socket (with `--body lola`).
     #[arg(long, value_name = "PATH", default_value = crate::body::lola::DEFAULT_SOCKET)]
@@ -39,9 +44,14 @@ pub struct AgentCli {
     /// (default `$HOME/.config/nao-agent`).
     #[arg(long, value_name = "DIR")]
     pub config_dir: Option<PathBuf>,
-    /// Trust this station fingerprint (saved in the config directory) before starting.
+    /// Trust this station fingerprint (saved in the config directory; a running agent picks it up within a
+    /// second).
     #[arg(long, value_name = "FINGERPRINT")]
     pub trust: Vec<String>,
+    /// Stop trusting this station fingerprint (removed from the config directory; a running agent drops
+    /// the station's connection within a second, or at once on SIGHUP).
+    #[arg(long, value_name = "FINGERPRINT")]
+    pub revoke: Vec<String>,
     /// Print the agent's fingerprint and exit.
     #[arg(long)]
     pub print_fingerprint: bool,

@@ -1,6 +1,9 @@
 //! The `agent` binary: load or create the agent's keys, start the body loop and the QUIC server, and run
-//! until interrupted. See the library documentation and `docs/agent.md`.
+//! until interrupted, following the trusted-stations file meanwhile (a revoked station's connection is
+//! closed within a second of the edit, at once on SIGHUP). See the library documentation and
+//! `docs/agent.md`.
 
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
@@ -9,7 +12,7 @@ use agent::body::lola::LolaBody;
 use agent::cli::{AgentCli, BodyKind};
 use agent::server::{AgentSettings, RunningAgent};
 use clap::Parser;
-use link::{Fingerprint, Identity, Role, TrustStore};
+use link::{Fingerprint, Identity, Role, TrustFile, TrustFileWatch, TrustStore};
 use robot::executor::ExecutorConfig;
 
 fn main() -> ExitCode {
@@ -55,20 +58,12 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         println!("{}", identity.fingerprint());
         return Ok(ExitCode::SUCCESS);
     }
-    let trust = TrustStore::load(&directory, Role::Station).map_err(|error| error.to_string())?;
-    if !cli.trust.is_empty() {
-        for text in &cli.trust {
-            let fingerprint: Fingerprint =
-                text.parse().map_err(|error: link::LinkError| error.to_string())?;
-            trust.add(fingerprint);
-        }
-        trust
-            .save(&directory, Role::Station)
-            .map_err(|error| error.to_string())?;
-    }
+    edit_trust(&cli, &directory)?;
     let Some(kind) = cli.body else {
-        return Err("--body is required to run the agent (lola, sim or stand-in)".to_owned());
+        // `--trust` or `--revoke` alone: the edit is done (a running agent follows the file).
+        return Ok(ExitCode::SUCCESS);
     };
+    let trust = TrustStore::load(&directory, Role::Station).map_err(|error| error.to_string())?;
     let body: Box<dyn Body> = match kind {
         BodyKind::Lola => Box::new(LolaBody::new(&cli.lola_socket)),
         BodyKind::Sim => simulator_body(&cli)?,
@@ -95,7 +90,7 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         }
         std::thread::sleep(std::time::Duration::from_millis(2));
     }
-    stop_when_signalled(&agent);
+    stop_when_signalled(&agent, TrustFileWatch::new(&directory, Role::Station, trust));
     let statistics = agent.statistics();
     eprintln!(
         "agent: stopping after {} cycles ({} missed, {} late)",
@@ -105,13 +100,89 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Apply `--trust` and `--revoke` to the trusted-stations file, keeping its comments and order. Nothing
+/// is written if any of them is refused (a bad fingerprint, or revoking one that is not trusted).
+fn edit_trust(cli: &AgentCli, directory: &Path) -> Result<(), String> {
+    if cli.trust.is_empty() && cli.revoke.is_empty() {
+        return Ok(());
+    }
+    let mut file = TrustFile::open(directory, Role::Station).map_err(|error| error.to_string())?;
+    let parse = |text: &String| -> Result<Fingerprint, String> {
+        text.parse().map_err(|error: link::LinkError| error.to_string())
+    };
+    let mut done = Vec::new();
+    for text in &cli.trust {
+        let fingerprint = parse(text)?;
+        if file.add(fingerprint) {
+            done.push(format!("trusting station {fingerprint}"));
+        } else {
+            done.push(format!("station {fingerprint} was already trusted"));
+        }
+    }
+    for text in &cli.revoke {
+        let fingerprint = parse(text)?;
+        if !file.remove(fingerprint) {
+            return Err(format!(
+                "--revoke {fingerprint}: that station is not in {}; nothing changed",
+                file.path().display()
+            ));
+        }
+        done.push(format!(
+            "revoked station {fingerprint}; a running agent closes its connection within a second"
+        ));
+    }
+    file.save().map_err(|error| error.to_string())?;
+    for line in done {
+        eprintln!("agent: {line} ({})", file.path().display());
+    }
+    Ok(())
+}
+
+/// How often the running agent looks at the trusted-stations file's metadata.
+const TRUST_POLL: Duration = Duration::from_secs(1);
+
+/// Reload the trusted stations if the file changed (or at once, when `forced` by SIGHUP), and say what
+/// changed. A refused file (a bad line, open to other users) leaves the stations trusted so far.
+fn follow_trust(watch: &mut TrustFileWatch, forced: bool) {
+    let result = if forced {
+        Some(watch.reload())
+    } else {
+        watch.poll()
+    };
+    let path = watch.path();
+    match result {
+        None => {}
+        Some(Ok(change)) => {
+            for station in &change.removed {
+                agent::log::line(format_args!(
+                    "station {station} revoked ({}): its connection, if any, is closed",
+                    path.display()
+                ));
+            }
+            for station in &change.added {
+                agent::log::line(format_args!("station {station} now trusted ({})", path.display()));
+            }
+            if forced && change.is_empty() {
+                agent::log::line(format_args!(
+                    "trusted stations reloaded: unchanged ({})",
+                    path.display()
+                ));
+            }
+        }
+        Some(Err(error)) => agent::log::line(format_args!(
+            "trusted stations not reloaded, the previous list stays in force: {error}"
+        )),
+    }
+}
+
 /// The longest a controlled stop may take before the agent relaxes the robot and exits anyway.
 const STOP_BUDGET: Duration = Duration::from_millis(3500);
 
-/// Wait for SIGTERM or SIGINT, then stop in a controlled way: sit down and relax (within
+/// Follow the trusted-stations file (every [`TRUST_POLL`], and on SIGHUP) until SIGTERM or SIGINT, then
+/// stop in a controlled way: sit down and relax (within
 /// [`STOP_BUDGET`]), close the station link with the reason "agent stopping", and return. A second
 /// signal relaxes the robot at once.
-fn stop_when_signalled(agent: &RunningAgent) {
+fn stop_when_signalled(agent: &RunningAgent, mut trust: TrustFileWatch) {
     let Ok(runtime) = tokio::runtime::Builder::new_current_thread().enable_all().build() else {
         // Without a runtime for the signals, run until killed.
         loop {
@@ -127,7 +198,15 @@ fn stop_when_signalled(agent: &RunningAgent) {
                 _ = async { match terminate.as_mut() { Some(signal) => { signal.recv().await; } None => std::future::pending::<()>().await } } => {}
             }
         };
-        signalled().await;
+        let mut hangup = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::hangup()).ok();
+        let mut poll = tokio::time::interval(TRUST_POLL);
+        loop {
+            tokio::select! {
+                () = signalled() => break,
+                _ = poll.tick() => follow_trust(&mut trust, false),
+                _ = async { match hangup.as_mut() { Some(signal) => { signal.recv().await; } None => std::future::pending::<()>().await } } => follow_trust(&mut trust, true),
+            }
+        }
         eprintln!("agent: stop requested: sitting the robot down and relaxing it (a second signal relaxes at once)");
         agent.begin_shutdown();
         let started = Instant::now();

@@ -2,13 +2,15 @@
 //!
 //! Pairing is mutual and manual: give the agent this station's fingerprint (`agent --trust FINGERPRINT`)
 //! and give the station the agent's (`station pair --accept FINGERPRINT`, the agent prints it with
-//! `agent --print-fingerprint`). Keys live in the config directory; only fingerprints are ever printed.
+//! `agent --print-fingerprint`). `station pair --revoke FINGERPRINT` stops trusting an agent (and `agent
+//! --revoke FINGERPRINT` a station). Keys live in the config directory, private whatever the umask; only
+//! fingerprints are ever printed. Edits keep the trust file's comments and order.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use link::{Fingerprint, Identity, Role, TrustStore};
+use link::{Fingerprint, Identity, Role, TrustFile};
 
 use super::CommandResult;
 use crate::link_client::default_config_dir;
@@ -19,6 +21,9 @@ pub struct PairArgs {
     /// Fingerprint of an agent to trust (64 hex digits, `:` separators allowed).
     #[arg(long, value_name = "FINGERPRINT")]
     pub accept: Option<String>,
+    /// Fingerprint of an agent to stop trusting (removed from the trust file; its comments stay).
+    #[arg(long, value_name = "FINGERPRINT")]
+    pub revoke: Option<String>,
     /// Configuration directory holding the station's key and its trusted agents (default: the user's
     /// config directory, `~/.config/nao-station` on Linux).
     #[arg(long, value_name = "DIR")]
@@ -32,12 +37,31 @@ pub fn run(args: PairArgs) -> CommandResult {
         None => default_config_dir()?,
     };
     let identity = Identity::load_or_generate(&directory, Role::Station)?;
-    let trust = TrustStore::load(&directory, Role::Agent)?;
+    let mut trust = TrustFile::open(&directory, Role::Agent)?;
+    let mut changed = false;
     if let Some(text) = args.accept {
         let fingerprint: Fingerprint = text.parse()?;
-        trust.add(fingerprint);
-        trust.save(&directory, Role::Agent)?;
-        println!("accepted agent {fingerprint}");
+        if trust.add(fingerprint) {
+            changed = true;
+            println!("accepted agent {fingerprint}");
+        } else {
+            println!("agent {fingerprint} was already trusted");
+        }
+    }
+    if let Some(text) = args.revoke {
+        let fingerprint: Fingerprint = text.parse()?;
+        if !trust.remove(fingerprint) {
+            return Err(format!(
+                "--revoke {fingerprint}: that agent is not in {}; nothing changed",
+                trust.path().display()
+            )
+            .into());
+        }
+        changed = true;
+        println!("revoked agent {fingerprint}: station sessions started from now on refuse it");
+    }
+    if changed {
+        trust.save()?;
     }
     println!("station fingerprint: {}", identity.fingerprint());
     println!(
@@ -63,22 +87,26 @@ mod tests {
         let directory = std::env::temp_dir().join(format!("station-pair-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&directory);
         let agent = Identity::generate(Role::Agent).expect("identity").fingerprint();
-        run(PairArgs {
-            accept: Some(agent.to_string()),
-            config_dir: Some(directory.clone()),
-        })
-        .expect("pairs");
-        assert!(
-            TrustStore::load(&directory, Role::Agent)
+        let pair = |accept: Option<String>, revoke: Option<String>| {
+            run(PairArgs {
+                accept,
+                revoke,
+                config_dir: Some(directory.clone()),
+            })
+        };
+        pair(Some(agent.to_string()), None).expect("pairs");
+        let trusted = || {
+            TrustFile::open(&directory, Role::Agent)
                 .expect("loads")
-                .contains(&agent)
-        );
-        let error = run(PairArgs {
-            accept: Some("nonsense".into()),
-            config_dir: Some(directory.clone()),
-        })
-        .expect_err("bad fingerprint");
+                .contains(agent)
+        };
+        assert!(trusted());
+        let error = pair(Some("nonsense".into()), None).expect_err("bad fingerprint");
         assert!(error.to_string().contains("nonsense"), "{error}");
+        pair(None, Some(agent.to_string())).expect("revokes");
+        assert!(!trusted());
+        let error = pair(None, Some(agent.to_string())).expect_err("not trusted any more");
+        assert!(error.to_string().contains("trusted-agents.txt"), "{error}");
         let _ = std::fs::remove_dir_all(&directory);
     }
 }
