@@ -9,8 +9,9 @@ version. Each run plays one case and prints one JSON line saying how the agent a
     quic_refusals.py HOST PORT wrong-alpn --identity DIR
     quic_refusals.py HOST PORT old-protocol --identity DIR --send HEX   # HEX: the frames to send on the stream
 
-The JSON line: {"case", "connected" (the QUIC handshake completed), "ms" (from the first packet to the
-agent's close, or to the last byte it sent on the stream), "error_code", "reason", "received" (hex of what
+The JSON line: {"case", "connected" (the handshake completed as the client sees it: in TLS 1.3 the agent
+checks the client's certificate after that), "ms" (from the first packet to the agent's close, or to the
+last byte it sent on the stream), "error_code", "reason", "received" (hex of what
 the agent sent on the command stream, for old-protocol)}.
 """
 import argparse
@@ -124,13 +125,19 @@ async def play(host: str, port: int, case: str, identity: pathlib.Path | None, s
                     last = time.monotonic()
                 result["received"] = received.hex()
                 result["ms"] = round((last - started) * 1e3, 1)
-            protocol.close()
+                protocol.close()
+            else:
+                # In TLS 1.3 the client finishes first; the agent checks our certificate after that.
+                try:
+                    await asyncio.wait_for(protocol.wait_closed(), DEADLINE_S)
+                except asyncio.TimeoutError:
+                    result["reason"] = "the agent kept the connection open"
     except ConnectionError:
         pass
     except asyncio.TimeoutError:
         result["reason"] = "no answer"
     protocol = holder.get("protocol")
-    if protocol is not None and protocol.terminated is not None and not result["connected"]:
+    if protocol is not None and protocol.terminated is not None and not send:
         result["ms"] = round((protocol.terminated_at - started) * 1e3, 1)
         result["error_code"] = protocol.terminated.error_code
         result["reason"] = protocol.terminated.reason_phrase
