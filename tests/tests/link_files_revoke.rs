@@ -56,7 +56,6 @@ fn a_revoked_station_is_dropped_and_refused_and_comments_survive() {
         link.wait_for_handshake(Duration::from_secs(5)),
         ControlState::Allowed
     );
-    let connections = link.statistics().connections;
     agent_tool(&["--revoke", &station, "--config-dir", config]);
     let revoked = Instant::now();
     assert!(
@@ -69,15 +68,11 @@ fn a_revoked_station_is_dropped_and_refused_and_comments_survive() {
         format!("# lab stations (ask Ana before adding one)\n\n{other} spare\n"),
         "the comments did not survive the revocation"
     );
-    // It keeps trying, and is refused every time.
+    // It keeps trying (the client may count a QUIC connection before the agent checks its certificate),
+    // and never gets a handshake answered again.
     assert!(
-        !wait_until(Duration::from_secs(2), || link.statistics().connected),
-        "the revoked station reconnected"
-    );
-    assert_eq!(
-        link.statistics().connections,
-        connections,
-        "a reconnection was admitted"
+        !wait_until(Duration::from_secs(2), || link.control() == ControlState::Allowed),
+        "the revoked station was admitted again"
     );
     let fresh = connect(agent.address, &pairing.station, pairing.agent, false);
     assert_eq!(

@@ -47,8 +47,7 @@ fn play(agent: &AgentProcess, case: &str, extra: &[&str]) -> Outcome {
     let mut arguments = vec![host.as_str(), port.as_str(), case];
     arguments.extend_from_slice(extra);
     let line = python(&arguments);
-    let json: serde_json::Value =
-        serde_json::from_str(&line).expect("quic_refusals.py prints one JSON line");
+    let json: serde_json::Value = serde_json::from_str(&line).expect("quic_refusals.py prints one JSON line");
     let received = json["received"].as_str().unwrap_or_default();
     Outcome {
         connected: json["connected"].as_bool().unwrap_or(false),
