@@ -11,6 +11,7 @@ ensure_system_packages() {
   pkg-config --exists libudev 2>/dev/null || missing+=(libudev-dev pkg-config)
   command -v tmux >/dev/null 2>&1 || missing+=(tmux)
   command -v cc >/dev/null 2>&1 || missing+=(build-essential)
+  command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "x: installing ${missing[*]}" >&2
     need_root apt-get update -qq
@@ -22,6 +23,15 @@ ensure_python_packages() {
   if ! python3 -c 'import mcap, jsonschema, msgpack, numpy, aioquic' 2>/dev/null; then
     echo "x: installing Python test helpers" >&2
     python3 -m pip install --quiet --disable-pip-version-check -r ci/requirements.txt
+  fi
+}
+
+# Foxglove Studio's own JSON-schema parser, for tests/tests/foxglove_schemas.rs (docs/logs.md says why the
+# whole @foxglove/studio-base package: no smaller package publishes it). Exactly the locked versions.
+ensure_node_packages() {
+  if [ ! -d tests/node/node_modules/@foxglove/studio-base ]; then
+    echo "x: installing the Foxglove schema checker's npm packages" >&2
+    npm ci --prefix tests/node --no-audit --no-fund --loglevel=error >/dev/null
   fi
 }
 
@@ -41,6 +51,7 @@ case "${1:-help}" in
   test)
     ensure_system_packages
     ensure_python_packages
+    ensure_node_packages
     start=$(date +%s)
     step cargo fmt --all --check
     step python3 ci/dependency_guard.py --self-test
