@@ -7,6 +7,7 @@
 pub mod body;
 pub mod joints;
 pub mod limits;
+pub mod log_form;
 pub mod lola;
 pub mod messages;
 pub mod program;

@@ -25,6 +25,7 @@ pub struct Hello {
 
 /// A command from the station, executed by the agent and answered by exactly one [`Reply`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum Command {
     /// Allow motion. Also the only way out of any watchdog fallback.
     Arm,
@@ -77,6 +78,7 @@ impl CommandEnvelope {
 
 /// Why a command was refused.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum NackReason {
     /// No valid `Hello` has been exchanged on this connection.
     HandshakeRequired,
@@ -151,6 +153,7 @@ impl std::fmt::Display for NackReason {
 
 /// The answer to one command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum Reply {
     /// Executed.
     Ack {
@@ -168,6 +171,7 @@ pub enum Reply {
 
 /// Something the agent did on its own and wants the operator to know.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum AgentEvent {
     /// The torso tilted too far or dropped too low.
     Fall,
@@ -224,6 +228,7 @@ pub enum StationMessage {
 
 /// Station → agent datagrams, where the latest value wins.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum StationDatagram {
     /// Proof of life at 10 Hz; echoed for round-trip time.
     Heartbeat {
@@ -261,3 +266,5 @@ pub enum AgentDatagram {
         robot_time_ns: u64,
     },
 }
+
+crate::log_tagged_enum!(Command, NackReason, Reply, AgentEvent, StationDatagram);

@@ -77,6 +77,7 @@ pub struct WalkCycle {
 
 /// What the agent should be doing with the legs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum WalkProgram {
     /// Hold the stand pose.
     Stand,
@@ -178,6 +179,7 @@ pub struct BinnedTerm {
 
 /// A closed-loop correction policy, executed on the agent so that a WiFi dropout does not remove it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum CorrectionPolicy {
     /// No correction: open-loop.
     OpenLoop,
@@ -196,3 +198,5 @@ pub enum CorrectionPolicy {
         interval: u32,
     },
 }
+
+crate::log_tagged_enum!(WalkProgram, CorrectionPolicy);

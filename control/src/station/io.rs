@@ -9,6 +9,7 @@ use crate::tdsm::Terrain;
 
 /// Something the operator asked for (a key in the UI, a pad button, a scripted session).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(remote = "Self")]
 pub enum OperatorEvent {
     /// Latching emergency stop.
     EmergencyStop,
@@ -93,3 +94,5 @@ impl StepOutput {
         self.telemetry = Telemetry::default();
     }
 }
+
+protocol::log_tagged_enum!(OperatorEvent);

@@ -49,6 +49,7 @@ pub enum GaitMode {
 
 /// How the robot walks when the operator says "walk".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(remote = "Self")]
 pub enum WalkSource {
     /// The analytical gait from the database.
     Gait,
@@ -292,3 +293,5 @@ impl Station {
 fn duration_ns(time: Duration) -> u64 {
     u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
 }
+
+protocol::log_tagged_enum!(WalkSource);
