@@ -28,6 +28,7 @@ pub mod error;
 pub mod event;
 pub mod reader;
 pub mod recorder;
+pub mod schema;
 pub mod session;
 pub mod topic;
 

@@ -59,8 +59,26 @@ impl<T: Serialize + JsonSchema> Topic<T> {
     }
 }
 
+/// `T`'s schema in the subset Foxglove reads ([`crate::schema::foxglove_schema`]).
 fn schema_json<T: JsonSchema>() -> Vec<u8> {
-    serde_json::to_vec(&schemars::schema_for!(T)).unwrap_or_else(|_| b"{}".to_vec())
+    let generated = schemars::schema_for!(T);
+    serde_json::to_vec(&crate::schema::foxglove_schema(generated.as_value()))
+        .unwrap_or_else(|_| b"{}".to_vec())
+}
+
+/// Append `message` as JSON to `data` in the form its schema describes: empty optionals absent
+/// ([`crate::schema::strip_nulls`]). Messages without a `null` (most, while walking) are written in one
+/// pass; the others are rewritten once more without their nulls.
+pub(crate) fn encode<T: Serialize>(message: &T, data: &mut Vec<u8>) -> Result<(), serde_json::Error> {
+    let start = data.len();
+    serde_json::to_writer(&mut *data, message)?;
+    if !data[start..].windows(4).any(|window| window == b"null") {
+        return Ok(());
+    }
+    let mut value: serde_json::Value = serde_json::from_slice(&data[start..])?;
+    crate::schema::strip_nulls(&mut value);
+    data.truncate(start);
+    serde_json::to_writer(&mut *data, &value)
 }
 
 #[cfg(test)]

@@ -298,7 +298,7 @@ impl Recorder {
             return None;
         }
         let mut data = self.shared.take_buffer();
-        if serde_json::to_writer(&mut data, message).is_err() {
+        if crate::topic::encode(message, &mut data).is_err() {
             self.shared.return_buffer(data);
             Counters::add(&self.shared.counters.rejected);
             return None;
