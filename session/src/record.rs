@@ -84,6 +84,10 @@ pub struct SessionRecorder {
     stamping: Stamping,
     backpressure: Backpressure,
     not_recorded: u64,
+    /// `/events`, the recorder's own `foxglove.Log` topic, recorded with the session's back-pressure rule.
+    events: Topic<logs::LogEvent>,
+    /// What a lockstep session's `/events` have told so far.
+    pub(crate) lockstep_events: crate::lockstep::events::SessionEvents,
 }
 
 /// The log record of the simulator's truth for the frame `sequence`.
@@ -160,6 +164,8 @@ impl SessionRecorder {
             stamping,
             backpressure,
             not_recorded: 0,
+            events: Topic::new(logs::EVENTS_TOPIC),
+            lockstep_events: Default::default(),
         };
         let topic = this.topics.config.clone();
         this.put(&topic, config, MessageTime::at(start));
@@ -304,9 +310,16 @@ impl SessionRecorder {
     /// Record an event the operator was shown, on `/events` (`foxglove.Log`), so Foxglove's Log panel and
     /// `logs info` list what the operator saw.
     pub fn record_event(&mut self, level: logs::LogLevel, text: &str) {
-        if self.recorder.try_log(level, "station", text) != Recorded::Queued {
-            self.not_recorded += 1;
-        }
+        self.record_event_as(level, "station", text);
+    }
+
+    /// Record an event told by `name` (`operator`, `agent`, `simulator`, `station`) on `/events`, at the
+    /// time of the last recorded cycle on a virtual clock.
+    pub fn record_event_as(&mut self, level: logs::LogLevel, name: &str, text: &str) {
+        let now = self.recorder.now_unix_ns();
+        let event = logs::LogEvent::new(now, level, name, text);
+        let topic = self.events.clone();
+        self.put(&topic, &event, MessageTime::at(now));
     }
 
     /// Write the summary and close the file; returns its path.

@@ -7,6 +7,7 @@
 //! the new frame, and its output is delivered before the next cycle.
 
 pub mod demonstration;
+pub mod events;
 mod record;
 pub mod walk;
 

@@ -19,7 +19,7 @@ impl SessionRecorder {
         events: &[OperatorEvent],
         demonstration: Option<HipCorrection>,
     ) {
-        self.record_cycle(&RecordedCycle {
+        let cycle = RecordedCycle {
             time: std::time::Duration::from_nanos(report.frame.robot_time_ns),
             frame: Some(report.frame),
             events,
@@ -28,6 +28,11 @@ impl SessionRecorder {
             truth: Some(&report.truth),
             outcomes: report.outcomes,
             agent_events: report.agent_events,
-        });
+        };
+        self.record_cycle(&cycle);
+        // A lockstep session has no events panel whose lines could be recorded: tell them from the cycle.
+        for event in self.lockstep_events.of(&cycle) {
+            self.record_event_as(event.level, event.name, &event.text);
+        }
     }
 }
