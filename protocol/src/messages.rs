@@ -25,7 +25,10 @@ pub struct Hello {
 
 /// A command from the station, executed by the agent and answered by exactly one [`Reply`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "Command")]
 pub enum Command {
     /// Allow motion. Also the only way out of any watchdog fallback.
     Arm,
@@ -78,7 +81,10 @@ impl CommandEnvelope {
 
 /// Why a command was refused.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "NackReason")]
 pub enum NackReason {
     /// No valid `Hello` has been exchanged on this connection.
     HandshakeRequired,
@@ -153,7 +159,10 @@ impl std::fmt::Display for NackReason {
 
 /// The answer to one command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "Reply")]
 pub enum Reply {
     /// Executed.
     Ack {
@@ -171,7 +180,10 @@ pub enum Reply {
 
 /// Something the agent did on its own and wants the operator to know.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "AgentEvent")]
 pub enum AgentEvent {
     /// The torso tilted too far or dropped too low.
     Fall,
@@ -228,7 +240,10 @@ pub enum StationMessage {
 
 /// Station → agent datagrams, where the latest value wins.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "StationDatagram")]
 pub enum StationDatagram {
     /// Proof of life at 10 Hz; echoed for round-trip time.
     Heartbeat {

@@ -77,7 +77,10 @@ pub struct WalkCycle {
 
 /// What the agent should be doing with the legs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "WalkProgram")]
 pub enum WalkProgram {
     /// Hold the stand pose.
     Stand,
@@ -179,7 +182,10 @@ pub struct BinnedTerm {
 
 /// A closed-loop correction policy, executed on the agent so that a WiFi dropout does not remove it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "CorrectionPolicy")]
 pub enum CorrectionPolicy {
     /// No correction: open-loop.
     OpenLoop,

@@ -9,7 +9,10 @@ use crate::tdsm::Terrain;
 
 /// Something the operator asked for (a key in the UI, a pad button, a scripted session).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "OperatorEvent")]
 pub enum OperatorEvent {
     /// Latching emergency stop.
     EmergencyStop,

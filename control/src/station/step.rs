@@ -49,7 +49,10 @@ pub enum GaitMode {
 
 /// How the robot walks when the operator says "walk".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
 #[serde(remote = "Self")]
+#[schemars(rename = "WalkSource")]
 pub enum WalkSource {
     /// The analytical gait from the database.
     Gait,

@@ -180,3 +180,20 @@ fn a_non_finite_float_leaves_a_required_field_missing() {
             .is_some_and(|names| names.iter().any(|name| name == "x"))
     );
 }
+
+#[test]
+fn tagged_enums_keep_their_schema_names() {
+    // `#[serde(remote = "Self")]` would make schemars name them `Self`: the MCAP schema names and
+    // Foxglove's datatypes (one map across channels) need the real ones.
+    let names = [
+        Reply::schema_name(),
+        AgentEvent::schema_name(),
+        Command::schema_name(),
+    ];
+    assert_eq!(
+        names.map(|name| name.into_owned()),
+        ["Reply", "AgentEvent", "Command"]
+    );
+    let schema = converted::<StationDatagram>();
+    assert_eq!(schema["title"], "StationDatagram", "{schema}");
+}
