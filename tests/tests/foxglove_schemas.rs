@@ -250,7 +250,7 @@ fn foxglove_reads_every_channel_of_lockstep_live_and_cut_logs() {
     for report in &reports {
         has_fields(
             channel(report, "/robot/sensors"),
-            &["imu", "joints", "agent", "sequence"],
+            &["imu", "position", "agent", "phase", "sequence"],
         );
         has_fields(channel(report, "/station/inputs"), &["time_ns", "events"]);
         has_fields(
