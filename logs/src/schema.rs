@@ -105,10 +105,10 @@ impl Converter<'_> {
             }
             _ => {}
         }
-        if converted.get("type").is_none() && converted.contains_key("const") {
-            if let Some(kind) = json_type(&converted["const"]) {
-                converted.insert("type".to_owned(), Value::String(kind.to_owned()));
-            }
+        if converted.get("type").is_none()
+            && let Some(kind) = converted.get("const").and_then(json_type)
+        {
+            converted.insert("type".to_owned(), Value::String(kind.to_owned()));
         }
         if converted.get("type").is_none() {
             // `true`-like schemas (e.g. a `serde_json::Value` field): anything. Foxglove needs a type.
