@@ -89,7 +89,7 @@ fn record_live(path: &Path) {
             outcomes: report.outcomes,
             agent_events: report.agent_events,
         });
-        if cycles % 80 == 0 {
+        if cycles.is_multiple_of(80) {
             recorder.record_link(&statistics);
             recorder.record_pad(now, &control::pad::PadSample::default(), None);
             recorder.record_event(LogLevel::Warning, "link lost");
@@ -173,7 +173,11 @@ fn foxglove_check(files: &[&Path]) -> Vec<FileReport> {
     let stderr = String::from_utf8_lossy(&output.stderr);
     let reports: Vec<FileReport> = stdout
         .lines()
-        .map(|line| file_report(line).unwrap_or_else(|error| panic!("{error}: {line}\n{stderr}")))
+        .map(|line| {
+            file_report(line)
+                .map_err(|error| format!("{error}: {line}\n{stderr}"))
+                .expect("the checker prints JSON")
+        })
         .collect();
     for report in &reports {
         for channel in &report.channels {
@@ -201,7 +205,8 @@ fn channel<'a>(report: &'a FileReport, topic: &str) -> &'a Channel {
         .channels
         .iter()
         .find(|channel| channel.topic == topic)
-        .unwrap_or_else(|| panic!("no {topic} in {}: {:?}", report.file, report.channels))
+        .ok_or_else(|| format!("no {topic} in {}: {:?}", report.file, report.channels))
+        .expect("the channel is in the file")
 }
 
 fn has_fields(channel: &Channel, fields: &[&str]) {
