@@ -19,6 +19,9 @@ pub struct ControlNotice {
 
 /// Why a connection's role changed.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+// The log's tagged JSON form, like the other data enums (see `protocol::log_form`).
+#[serde(remote = "Self")]
+#[schemars(rename = "ControlCause")]
 pub enum ControlCause {
     /// The handshake finished: control was free (or held by this same station's dead connection).
     Connected,
@@ -39,6 +42,8 @@ pub enum ControlCause {
     /// The station in control released it or disconnected: control is free to take.
     Freed,
 }
+
+crate::log_tagged_enum!(ControlCause);
 
 /// A fingerprint shortened for people: the first 8 and last 4 hex digits.
 pub fn short_fingerprint(fingerprint: &str) -> String {
@@ -104,5 +109,17 @@ mod tests {
             "station abababab…abab took control; the robot was disarmed and this station is read-only"
         );
         assert_eq!(short_fingerprint("abc"), "abc");
+    }
+
+    #[test]
+    fn the_log_form_keeps_field_paths_and_reads_back() {
+        let cause = ControlCause::TookOver {
+            from: Some("ab".into()),
+        };
+        let json = serde_json::to_value(&cause).expect("json");
+        assert_eq!(json["kind"], "TookOver");
+        assert_eq!(json["TookOver"]["from"], "ab");
+        let back: ControlCause = serde_json::from_value(json).expect("read back");
+        assert_eq!(back, cause);
     }
 }

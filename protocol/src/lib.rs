@@ -8,6 +8,7 @@ pub mod body;
 pub mod control;
 pub mod joints;
 pub mod limits;
+pub mod log_form;
 pub mod lola;
 pub mod messages;
 pub mod program;

@@ -25,6 +25,10 @@ pub struct Hello {
 
 /// A command from the station, executed by the agent and answered by exactly one [`Reply`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "Command")]
 pub enum Command {
     /// Allow motion. Also the only way out of any watchdog fallback.
     Arm,
@@ -85,6 +89,10 @@ impl CommandEnvelope {
 
 /// Why a command was refused.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "NackReason")]
 pub enum NackReason {
     /// No valid `Hello` has been exchanged on this connection.
     HandshakeRequired,
@@ -173,6 +181,10 @@ impl std::fmt::Display for NackReason {
 
 /// The answer to one command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "Reply")]
 pub enum Reply {
     /// Executed.
     Ack {
@@ -190,6 +202,10 @@ pub enum Reply {
 
 /// Something the agent did on its own and wants the operator to know.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "AgentEvent")]
 pub enum AgentEvent {
     /// The torso tilted too far or dropped too low.
     Fall,
@@ -248,6 +264,10 @@ pub enum StationMessage {
 
 /// Station → agent datagrams, where the latest value wins.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "StationDatagram")]
 pub enum StationDatagram {
     /// Proof of life at 10 Hz; echoed for round-trip time.
     Heartbeat {
@@ -285,3 +305,5 @@ pub enum AgentDatagram {
         robot_time_ns: u64,
     },
 }
+
+crate::log_tagged_enum!(Command, NackReason, Reply, AgentEvent, StationDatagram);

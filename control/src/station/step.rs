@@ -49,6 +49,10 @@ pub enum GaitMode {
 
 /// How the robot walks when the operator says "walk".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "WalkSource")]
 pub enum WalkSource {
     /// The analytical gait from the database.
     Gait,
@@ -307,3 +311,5 @@ impl Station {
 fn duration_ns(time: Duration) -> u64 {
     u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
 }
+
+protocol::log_tagged_enum!(WalkSource);
