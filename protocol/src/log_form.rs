@@ -5,7 +5,7 @@
 //!
 //! Only human-readable formats (JSON) get this form. The wire's postcard encoding is unchanged: each enum
 //! keeps serde's derived code (`#[serde(remote = "Self")]` makes it an inherent function) and the trait
-//! impls [`log_tagged_enum!`] writes call it directly when the format is not human-readable. Reading
+//! impls [`log_tagged_enum!`](crate::log_tagged_enum) writes call it directly when the format is not human-readable. Reading
 //! accepts both the tagged form and serde's default form, so JSON written before still reads.
 
 use serde_json::Map;
@@ -13,7 +13,7 @@ use serde_json::Map;
 /// The key naming the variant.
 pub const KIND: &str = "kind";
 
-/// The JSON value type, for [`log_tagged_enum!`] in crates that do not depend on `serde_json`.
+/// The JSON value type, for [`log_tagged_enum!`](crate::log_tagged_enum) in crates that do not depend on `serde_json`.
 pub use serde_json::Value;
 
 /// Serde's default JSON form of an enum value → the tagged form. A newtype variant whose content is
