@@ -8,6 +8,7 @@ version. Each run plays one case and prints one JSON line saying how the agent a
     quic_refusals.py HOST PORT no-certificate
     quic_refusals.py HOST PORT wrong-alpn --identity DIR
     quic_refusals.py HOST PORT old-protocol --identity DIR --send HEX   # HEX: the frames to send on the stream
+    quic_refusals.py HOST PORT takeover-attempt --identity DIR --send HEX   # a second paired station
 
 The JSON line: {"case", "connected" (the handshake completed as the client sees it: in TLS 1.3 the agent
 checks the client's certificate after that), "ms" (from the first packet to the agent's close, or to the
@@ -150,7 +151,8 @@ def main() -> int:
     parser.add_argument("host", nargs="?")
     parser.add_argument("port", nargs="?", type=int)
     parser.add_argument("case", nargs="?",
-                        choices=["fresh-certificate", "no-certificate", "wrong-alpn", "old-protocol"])
+                        choices=["fresh-certificate", "no-certificate", "wrong-alpn", "old-protocol",
+                                 "takeover-attempt"])
     parser.add_argument("--identity", type=pathlib.Path)
     parser.add_argument("--send", default="")
     arguments = parser.parse_args()

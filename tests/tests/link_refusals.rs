@@ -2,7 +2,9 @@
 //! against a real `agent` process: a fresh certificate, no certificate and a wrong ALPN are refused
 //! during the handshake, each logged by the agent; a paired key (made by Python, trusted with
 //! `agent --trust`) speaking an old protocol version gets the agent's `Hello` back and its command is
-//! refused with `VersionMismatch`. Each case's time and the agent's log line are printed.
+//! refused with `VersionMismatch`; a second paired key, while the project's station controls the robot, is
+//! told it is read-only and its commands are refused naming the holder. Each case's time and the agent's
+//! log line are printed.
 
 mod link_support;
 
@@ -186,6 +188,119 @@ fn an_independent_client_is_refused_in_each_way_and_the_agent_says_why() {
     for line in &report {
         println!("{line}");
     }
+    drop(agent);
+    let _ = std::fs::remove_dir_all(&pairing.agent_directory);
+    let _ = std::fs::remove_dir_all(&identities);
+}
+
+/// A second paired station's stream: a current `Hello`, then commands that would take the robot over.
+fn second_station_frames() -> Vec<u8> {
+    let mut frames = Vec::new();
+    let hello = Hello {
+        protocol_version: PROTOCOL_VERSION,
+        schema_hash: schema_hash(),
+        software: "second station (aioquic)".into(),
+    };
+    encode_frame(&StationMessage::Hello(hello), &mut frames).expect("encodes");
+    for (id, command) in [
+        (1, protocol::Command::Disarm),
+        (2, protocol::Command::SetWalkProgram(protocol::WalkProgram::Sit)),
+    ] {
+        let envelope = CommandEnvelope {
+            id,
+            command,
+            expires_at_robot_ns: CommandEnvelope::NEVER_EXPIRES,
+        };
+        encode_frame(&StationMessage::Command(envelope), &mut frames).expect("encodes");
+    }
+    frames
+}
+
+#[test]
+fn a_second_paired_client_cannot_take_the_robot_without_taking_control() {
+    let pairing = paired("takeover-attempt");
+    let identities = scratch_directory("takeover-identities");
+    let second_identity = identities.join("second");
+    let second = python(&["--make-identity", second_identity.to_str().expect("utf-8")]);
+    trust(&pairing.agent_directory, &second);
+    let agent = spawn_agent(&["--body", "stand-in"], &pairing.agent_directory);
+    // The station in control (the project's client) arms the robot.
+    let first = link_support::connect(agent.address, &pairing.station, pairing.agent, false);
+    assert_eq!(
+        first.wait_for_handshake(Duration::from_secs(5)),
+        link::ControlState::Allowed
+    );
+    assert!(matches!(
+        first.command(protocol::Command::Arm),
+        Ok(Reply::Ack { .. })
+    ));
+    let _ = agent_said(&agent);
+
+    let frames: String = second_station_frames()
+        .iter()
+        .map(|byte| format!("{byte:02x}"))
+        .collect();
+    let outcome = play(
+        &agent,
+        "takeover-attempt",
+        &[
+            "--identity",
+            second_identity.to_str().expect("utf-8"),
+            "--send",
+            &frames,
+        ],
+    );
+    assert!(
+        outcome.connected,
+        "the paired key was refused: {}",
+        outcome.reason
+    );
+    let mut decoder = FrameDecoder::<AgentMessage>::new();
+    decoder.push(&outcome.received);
+    let mut messages = Vec::new();
+    while let Ok(Some(message)) = decoder.next_message() {
+        messages.push(message);
+    }
+    let holder = pairing.station.fingerprint().to_string();
+    let told_read_only = messages.iter().any(|message| {
+        matches!(message, protocol::AgentMessage::Event(protocol::AgentEvent::Control(notice))
+            if !notice.in_control && notice.holder.as_deref() == Some(holder.as_str()))
+    });
+    assert!(
+        told_read_only,
+        "the second station was not told it is read-only: {messages:?}"
+    );
+    for id in [1, 2] {
+        assert!(
+            messages.iter().any(|message| matches!(
+                message,
+                AgentMessage::Reply(Reply::Nack {
+                    id: got,
+                    reason: NackReason::NotInControl { holder: Some(h) }
+                }) if *got == id && *h == holder
+            )),
+            "command {id} of the second station was not refused naming the holder: {messages:?}"
+        );
+    }
+    assert_eq!(
+        first.latest_frame().map(|frame| frame.agent.arm),
+        Some(protocol::ArmState::Armed),
+        "the second station changed the robot"
+    );
+    assert_eq!(first.control(), link::ControlState::Allowed);
+    let logged = agent_said(&agent);
+    assert!(
+        logged
+            .iter()
+            .any(|line| line.contains(&format!("station {second} is read-only"))),
+        "{logged:?}"
+    );
+    println!(
+        "REFUSAL takeover-attempt: {:.1} ms to the Nacks (NotInControl, naming the holder); agent logged: {}",
+        outcome.milliseconds,
+        logged.join(" | ")
+    );
+    drop(first);
     drop(agent);
     let _ = std::fs::remove_dir_all(&pairing.agent_directory);
     let _ = std::fs::remove_dir_all(&identities);
