@@ -161,6 +161,10 @@ fn an_independent_client_is_refused_in_each_way_and_the_agent_says_why() {
                 )),
                 "the old station's command was not refused: {messages:?}"
             );
+            assert!(
+                logged.iter().any(|line| line.contains("runs another version")),
+                "the agent did not log the version mismatch: {logged:?}"
+            );
             report.push(format!(
                 "REFUSAL old-protocol: {:.1} ms to the agent's Hello and Nack(VersionMismatch) for Arm; agent \
                  logged: {}",

@@ -124,6 +124,12 @@ impl Registry {
             StationMessage::Hello(theirs) => {
                 gate.hello(executor.hello(), &theirs);
                 let ours = AgentMessage::Hello(executor.hello().clone());
+                if let robot::executor::session::Handshake::Mismatch(reason) = gate.handshake() {
+                    crate::log::line(format_args!(
+                        "station {} runs another version ({reason}; it says \"{}\"): telemetry only",
+                        peer.station, theirs.software
+                    ));
+                }
                 if gate.agreed() {
                     self.admit(executor, connection, now, notices);
                 }
