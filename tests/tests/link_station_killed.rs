@@ -174,11 +174,23 @@ fn station_kill_makes_the_agent_safe_and_it_stays_safe_until_armed() {
     );
     drop(observer);
 
-    // A station reconnects: heartbeats and corrections flow, but the robot stays in fallback until Arm.
+    // Another station connects: heartbeats and corrections flow, but the robot stays in fallback until Arm.
+    // The killed station's connection holds control until the agent's idle timeout ends it (3 s), so the
+    // newcomer may be read-only at first: it takes control explicitly, as an operator would with `T`.
     let station = connect(agent.address, &pairing.station, pairing.agent, false);
-    assert_eq!(
-        station.wait_for_handshake(Duration::from_secs(5)),
-        ControlState::Allowed
+    let control = station.wait_for_handshake(Duration::from_secs(5));
+    if control != ControlState::Allowed {
+        assert!(matches!(control, ControlState::ReadOnly { .. }), "{control:?}");
+        assert!(matches!(
+            station.command(Command::TakeControl),
+            Ok(Reply::Ack { .. })
+        ));
+    }
+    assert!(
+        wait_until(Duration::from_secs(2), || station.control()
+            == ControlState::Allowed),
+        "{:?}",
+        station.control()
     );
     let mut sequence = 0;
     let until = Instant::now() + Duration::from_millis(800);
