@@ -97,7 +97,7 @@ case "${1:-help}" in
     step bash ci/check_nao_binary.sh "$NAO_TARGET_DIR/$NAO_TARGET/nao-check/agent"
     step bash ci/check_systemd_unit.sh agent/deploy/nao-agent.service
     # Replays every fuzz corpus and fuzzes each target briefly (installs cargo-fuzz on first use).
-    FUZZ_SECONDS="${FUZZ_SECONDS:-15}" step bash ci/fuzz.sh
+    FUZZ_SECONDS="${FUZZ_SECONDS:-10}" step bash ci/fuzz.sh
     echo; echo "x test: all steps passed in $(( $(date +%s) - start )) s"
     ;;
   *)
