@@ -288,7 +288,7 @@ fn a_read_only_station_says_who_controls_and_how_to_take_over_at_120x40() {
     assert_eq!(background_at(buffer, "READ-ONLY"), Color::Cyan);
     let screen: String = (0..buffer.area.height).map(|y| row(buffer, y)).collect();
     assert!(
-        screen.contains("Station 3fa23fa2…3fa2 controls the robot: read-only here. T takes control"),
+        screen.contains("Read-only: station 3fa23fa2…3fa2 controls the robot; T takes control"),
         "{screen}"
     );
     // Arming is refused with the way out; T asks before taking control.

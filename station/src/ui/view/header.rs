@@ -167,11 +167,17 @@ pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
             .problem
             .as_ref()
             .map_or_else(String::new, |(problem, attempts)| {
-                format!(" Reconnecting (attempt {attempts}): {problem}.")
+                format!(" {problem}; retrying (attempt {attempts}).")
             });
+        let then = if why.is_empty() {
+            " the robot"
+        } else {
+            " The robot"
+        };
+        // The reason first: at 80 columns the end of the line is cut.
         (
             format!(
-                " LINK LOST {}: the robot stands, then sits, by itself; re-arm once it is back.{why}",
+                " LINK LOST {}:{why}{then} stands, then sits, by itself; re-arm once it is back",
                 optional_duration(snapshot.link.since_last_frame)
             ),
             EMERGENCY_STYLE,
@@ -218,10 +224,10 @@ pub fn render_banner(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
         let holder = snapshot
             .link
             .holder
-            .map_or_else(|| "No station".to_owned(), |holder| format!("Station {holder}"));
+            .map_or_else(|| "no station".to_owned(), |holder| format!("station {holder}"));
         (
             format!(
-                " {holder} controls the robot: read-only here. {} takes control (disarms the robot)",
+                " Read-only: {holder} controls the robot; {} takes control (disarms)",
                 state.bindings().control
             ),
             Style::new().fg(Color::Black).bg(Color::Cyan),

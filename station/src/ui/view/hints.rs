@@ -66,7 +66,10 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
     }
     let arm = snapshot.agent.arm;
     let mut hints = vec![stop];
-    if state.emergency_latched() || arm == ArmState::EmergencyStopped {
+    if snapshot.link.state == crate::ui::snapshot::LinkState::ReadOnly {
+        // Nothing but the stop and taking control does anything on a read-only station.
+        hints.push((key(keys.control), "take control"));
+    } else if state.emergency_latched() || arm == ArmState::EmergencyStopped {
         hints.push((key(keys.disarm), "disarm (clears stop)"));
     } else if arm == ArmState::Armed {
         hints.extend([
