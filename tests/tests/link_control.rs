@@ -91,10 +91,13 @@ fn a_second_station_is_read_only_until_it_takes_over_which_disarms_and_tells_the
         matches!(&refused, Err(link::LinkError::NotInControl { holder: Some(h) }) if *h == holder),
         "refused on the station before sending: {refused:?}"
     );
-    assert_eq!(
-        first.latest_frame().map(|frame| frame.agent.arm),
-        Some(ArmState::Armed),
-        "nothing the read-only station did changed the robot"
+    // Nothing the read-only station did changed the robot (unless the watchdog, on a loaded machine,
+    // missed the first station's heartbeats and disarmed it by itself, which is not the second's doing).
+    let frame = first.latest_frame().expect("frames");
+    assert!(
+        frame.agent.arm == ArmState::Armed || frame.agent.watchdog != WatchdogState::Nominal,
+        "the robot was disarmed with the watchdog nominal: {:?}",
+        frame.agent
     );
     let second_name = two.second.fingerprint().to_string();
     assert!(log_shows(

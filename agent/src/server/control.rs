@@ -163,12 +163,7 @@ impl Registry {
             .map_or(Duration::MAX, |peer| now.saturating_sub(peer.last_heard));
         match self.seat.admit(connection, &station, silence) {
             Admission::Control { replaces } => {
-                let gate = self
-                    .peers
-                    .get_mut(&connection)
-                    .and_then(|peer| peer.gate.take())
-                    .unwrap_or_default();
-                executor.adopt(gate);
+                executor.adopt(self.take_gate(connection));
                 if let Some(old) = replaces.and_then(|old| self.peers.get(&old)) {
                     crate::log::line(format_args!(
                         "station {station} reconnected: its silent older connection is closed"
@@ -196,11 +191,7 @@ impl Registry {
         notices: &mut Vec<(ConnectionId, ControlNotice)>,
     ) {
         let station = self.station(connection);
-        let gate = self
-            .peers
-            .get_mut(&connection)
-            .and_then(|peer| peer.gate.take())
-            .unwrap_or_default();
+        let gate = self.take_gate(connection);
         let previous = self.seat.take_over(connection, &station);
         let old_gate = executor.hand_over(now, gate);
         let from = previous.as_ref().map(|holder| holder.station.clone());
@@ -270,11 +261,7 @@ impl Registry {
                 "station {station}: its older connection closed; its newer one controls the robot"
             ));
             self.seat.take_over(successor, &station);
-            let gate = self
-                .peers
-                .get_mut(&successor)
-                .and_then(|peer| peer.gate.take())
-                .unwrap_or_default();
+            let gate = self.take_gate(successor);
             executor.adopt(gate);
             notices.push((
                 successor,
@@ -296,6 +283,14 @@ impl Registry {
             self.peers.len(),
             self.seat.holder().map(|holder| holder.station.clone()),
         )
+    }
+
+    /// A read-only connection's gate, taken out as it becomes the holder (the executor keeps the holder's).
+    fn take_gate(&mut self, connection: ConnectionId) -> Session {
+        self.peers
+            .get_mut(&connection)
+            .and_then(|peer| peer.gate.take())
+            .unwrap_or_default()
     }
 
     fn station(&self, connection: ConnectionId) -> String {
