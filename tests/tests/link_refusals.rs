@@ -71,6 +71,13 @@ fn agent_said(agent: &AgentProcess) -> Vec<String> {
     lines
 }
 
+/// Every agent message in what the agent sent on the command stream.
+fn agent_messages(received: &[u8]) -> Vec<AgentMessage> {
+    let mut decoder = FrameDecoder::<AgentMessage>::new();
+    decoder.push(received);
+    std::iter::from_fn(|| decoder.next_message().ok().flatten()).collect()
+}
+
 fn trust(directory: &Path, fingerprint: &str) {
     let output = Command::new(tests::binary("agent").expect("agent binary"))
         .args(["--trust", fingerprint, "--config-dir"])
@@ -141,12 +148,7 @@ fn an_independent_client_is_refused_in_each_way_and_the_agent_says_why() {
                 "the paired key was refused: {}",
                 outcome.reason
             );
-            let mut decoder = FrameDecoder::<AgentMessage>::new();
-            decoder.push(&outcome.received);
-            let mut messages = Vec::new();
-            while let Ok(Some(message)) = decoder.next_message() {
-                messages.push(message);
-            }
+            let messages = agent_messages(&outcome.received);
             assert!(
                 matches!(messages.first(), Some(AgentMessage::Hello(hello)) if hello.protocol_version == PROTOCOL_VERSION),
                 "no agent Hello first: {messages:?}"
@@ -259,12 +261,7 @@ fn a_second_paired_client_cannot_take_the_robot_without_taking_control() {
         "the paired key was refused: {}",
         outcome.reason
     );
-    let mut decoder = FrameDecoder::<AgentMessage>::new();
-    decoder.push(&outcome.received);
-    let mut messages = Vec::new();
-    while let Ok(Some(message)) = decoder.next_message() {
-        messages.push(message);
-    }
+    let messages = agent_messages(&outcome.received);
     let holder = pairing.station.fingerprint().to_string();
     let told_read_only = messages.iter().any(|message| {
         matches!(message, protocol::AgentMessage::Event(protocol::AgentEvent::Control(notice))
