@@ -11,7 +11,9 @@ seconds="${FUZZ_SECONDS:-20}"
 targets=(lola_sensor lola_actuator wire_decode wire_stream calibration_file mcap_read)
 # Targets with a known, reported, not yet fixed crash (regression test ignored in
 # tests/tests/fuzz_regressions.rs). Their corpus replay must pass; their fuzzing run is reported but does
-# not fail the script unless FUZZ_STRICT=1. Remove a target from here once its bug is fixed. None today.
+# not fail the script unless FUZZ_STRICT=1. Remove a target from here once its bug is fixed. None today:
+# mcap_read's out-of-memory of 2026-12-20 (a footer of the wrong length let a schema name claiming 2.5 GB
+# past the reader's length guard) is fixed and kept as fuzz/regressions/mcap_read/footer_length_schema_name.
 known_crashing=()
 export RUSTC_BOOTSTRAP=1
 known_failures=()

@@ -20,8 +20,13 @@ pub enum BodyKind {
 #[derive(Debug, Parser)]
 #[command(name = "agent", version, about)]
 pub struct AgentCli {
-    /// The body to drive (not needed with `--print-fingerprint`).
-    #[arg(long, value_enum, required_unless_present = "print_fingerprint")]
+    /// The body to drive (not needed with `--print-fingerprint` or `--status`, nor with `--trust` or
+    /// `--revoke`, which then only edit the config directory and exit).
+    #[arg(
+        long,
+        value_enum,
+        required_unless_present_any = ["print_fingerprint", "status", "trust", "revoke"]
+    )]
     pub body: Option<BodyKind>,
     /// The LoLA socket (with `--body lola`).
     #[arg(long, value_name = "PATH", default_value = crate::body::lola::DEFAULT_SOCKET)]
@@ -32,6 +37,10 @@ pub struct AgentCli {
     /// Seed of the simulator's noise and disturbances.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// With `--body sim`: no random pushes (noise and backlash stay), as `sim lola --no-pushes`; for a
+    /// test about something else than falls.
+    #[arg(long)]
+    pub no_pushes: bool,
     /// UDP address to listen on for the station.
     #[arg(long, value_name = "ADDR", default_value = "0.0.0.0:47800")]
     pub listen: SocketAddr,
@@ -39,12 +48,25 @@ pub struct AgentCli {
     /// (default `$HOME/.config/nao-agent`).
     #[arg(long, value_name = "DIR")]
     pub config_dir: Option<PathBuf>,
-    /// Trust this station fingerprint (saved in the config directory) before starting.
+    /// Trust this station fingerprint (saved in the config directory; a running agent picks it up within a
+    /// second).
     #[arg(long, value_name = "FINGERPRINT")]
     pub trust: Vec<String>,
+    /// Stop trusting this station fingerprint (removed from the config directory; a running agent drops
+    /// the station's connection within a second, or at once on SIGHUP).
+    #[arg(long, value_name = "FINGERPRINT")]
+    pub revoke: Vec<String>,
     /// Print the agent's fingerprint and exit.
     #[arg(long)]
     pub print_fingerprint: bool,
+    /// Print the running agent's counters and state (from its status file) and exit: 0 if it runs, 1 if
+    /// not.
+    #[arg(long)]
+    pub status: bool,
+    /// The status file the agent rewrites every second and `--status` reads (default
+    /// `$RUNTIME_DIRECTORY/status`; `--status` falls back to /run/nao-agent/status).
+    #[arg(long, value_name = "PATH")]
+    pub status_file: Option<PathBuf>,
 }
 
 impl AgentCli {

@@ -12,8 +12,8 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use protocol::{
-    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, Hello, Reply, RobotIdentity,
-    SensorFrame, StationDatagram, StationMessage,
+    AgentDatagram, AgentEvent, AgentMessage, Command, CommandEnvelope, ControlNotice, Hello, Reply,
+    RobotIdentity, SensorFrame, StationDatagram, StationMessage,
 };
 use tokio::sync::{broadcast, mpsc, oneshot, watch};
 
@@ -21,6 +21,7 @@ use crate::backoff::Backoff;
 use crate::channel::{MessageReader, MessageWriter, receive_datagram, send_datagram};
 use crate::counters::{DropCounters, DropCounts};
 use crate::error::LinkError;
+use crate::failure::LinkFailure;
 use crate::health::{HealthSnapshot, LinkHealth};
 use crate::identity::Identity;
 use crate::transport;
@@ -86,8 +87,14 @@ pub enum ControlState {
     /// Not connected, or the handshake has not finished.
     #[default]
     NotConnected,
-    /// The handshake agreed.
+    /// The handshake agreed and this station controls the robot.
     Allowed,
+    /// The handshake agreed but another station controls the robot (or nobody does since it released
+    /// or left): read-only until this one takes control.
+    ReadOnly {
+        /// The fingerprint (hex) of the station in control, if any.
+        holder: Option<String>,
+    },
     /// The handshake disagreed: telemetry only, for this reason.
     TelemetryOnly(String),
 }
@@ -109,6 +116,11 @@ pub struct LinkStatistics {
     pub control: ControlState,
     /// The last connection error, for the operator.
     pub last_error: Option<String>,
+    /// The last connection error, classified.
+    pub failure: Option<LinkFailure>,
+    /// Connection attempts since the last one that reached an agreed handshake (the current one
+    /// included), for "retry N".
+    pub attempts: u64,
 }
 
 struct Live {
@@ -129,6 +141,8 @@ struct Shared {
     connections: AtomicU64,
     heartbeats_sent: AtomicU64,
     last_error: Mutex<Option<String>>,
+    failure: Mutex<Option<LinkFailure>>,
+    attempts: AtomicU64,
     stopping: AtomicBool,
     robot: Mutex<Option<RobotIdentity>>,
 }
@@ -144,9 +158,12 @@ impl Shared {
         }
     }
 
-    fn set_error(&self, error: &LinkError) {
+    fn set_failure(&self, failure: LinkFailure, agent: SocketAddr) {
         if let Ok(mut last) = self.last_error.lock() {
-            *last = Some(error.to_string());
+            *last = Some(failure.describe(agent));
+        }
+        if let Ok(mut last) = self.failure.lock() {
+            *last = Some(failure);
         }
     }
 }
@@ -156,6 +173,7 @@ pub struct StationLink {
     shared: Arc<Shared>,
     task: tokio::task::JoinHandle<()>,
     command_timeout: Duration,
+    endpoint: quinn::Endpoint,
 }
 
 impl std::fmt::Debug for StationLink {
@@ -197,15 +215,18 @@ impl StationLink {
             connections: AtomicU64::new(0),
             heartbeats_sent: AtomicU64::new(0),
             last_error: Mutex::new(None),
+            failure: Mutex::new(None),
+            attempts: AtomicU64::new(0),
             stopping: AtomicBool::new(false),
             robot: Mutex::new(None),
         });
         let command_timeout = settings.command_timeout;
-        let task = runtime.spawn(run(endpoint, settings, Arc::clone(&shared)));
+        let task = runtime.spawn(run(endpoint.clone(), settings, Arc::clone(&shared)));
         Ok(StationLink {
             shared,
             task,
             command_timeout,
+            endpoint,
         })
     }
 
@@ -254,6 +275,13 @@ impl StationLink {
             heartbeats_sent: self.shared.heartbeats_sent.load(Ordering::Relaxed),
             control: self.control(),
             last_error: self.shared.last_error.lock().ok().and_then(|error| error.clone()),
+            failure: self
+                .shared
+                .failure
+                .lock()
+                .ok()
+                .and_then(|failure| failure.clone()),
+            attempts: self.shared.attempts.load(Ordering::Relaxed),
         }
     }
 
@@ -263,7 +291,11 @@ impl StationLink {
     pub async fn command(&self, command: Command) -> Result<Reply, LinkError> {
         let deadline = tokio::time::Instant::now() + self.command_timeout;
         let timeout_ms = u64::try_from(self.command_timeout.as_millis()).unwrap_or(u64::MAX);
-        self.ensure_control()?;
+        // A read-only station may still stop the robot, and ask for control.
+        let read_only_allowed = matches!(command, Command::EmergencyStop | Command::TakeControl);
+        if !(read_only_allowed && matches!(self.control(), ControlState::ReadOnly { .. })) {
+            self.ensure_control()?;
+        }
         let expires_at_robot_ns = if command.is_safe_when_late() {
             CommandEnvelope::NEVER_EXPIRES
         } else {
@@ -328,7 +360,10 @@ impl StationLink {
     /// measured; with [`HeartbeatSource::Link`] the link sends its own and a heartbeat passed here is sent
     /// as well, harmlessly.
     pub fn send_datagram(&self, datagram: &StationDatagram) -> Result<(), LinkError> {
-        if matches!(datagram, StationDatagram::Correction { .. }) {
+        if matches!(
+            datagram,
+            StationDatagram::Correction { .. } | StationDatagram::WalkVelocity { .. }
+        ) {
             self.ensure_control()?;
         }
         let live = self.shared.live.lock().map_err(|_| LinkError::NotConnected)?;
@@ -352,11 +387,22 @@ impl StationLink {
         match self.control() {
             ControlState::Allowed => Ok(()),
             ControlState::NotConnected => Err(LinkError::NotConnected),
+            ControlState::ReadOnly { holder } => {
+                self.shared.counters.refused_control();
+                Err(LinkError::NotInControl { holder })
+            }
             ControlState::TelemetryOnly(reason) => {
                 self.shared.counters.refused_control();
                 Err(LinkError::ControlRefused { reason })
             }
         }
+    }
+
+    /// After [`StationLink::shutdown`]: wait (at most `timeout`) until the close has left, so the agent
+    /// learns at once that this station is gone instead of after its idle timeout, and hands control to
+    /// this station's next connection without delay.
+    pub async fn wait_closed(&self, timeout: Duration) {
+        let _ = tokio::time::timeout(timeout, self.endpoint.wait_idle()).await;
     }
 
     /// Stop: close the connection and end the task.
@@ -372,12 +418,21 @@ impl StationLink {
 }
 
 async fn run(endpoint: quinn::Endpoint, settings: ClientSettings, shared: Arc<Shared>) {
-    let mut backoff = settings.backoff.clone();
+    let seed = u64::from(std::process::id()) ^ u64::from(settings.agent.port()).rotate_left(32);
+    let mut backoff = settings.backoff.clone().seeded(seed);
+    let station = settings.identity.fingerprint().to_string();
     while !shared.stopping.load(Ordering::Relaxed) {
-        match session(&endpoint, &settings, &shared, &mut backoff).await {
-            Ok(()) => {}
-            Err(error) => shared.set_error(&error),
+        shared.attempts.fetch_add(1, Ordering::Relaxed);
+        let end = session(&endpoint, &settings, &shared, &station).await;
+        if end.established {
+            // Only a connection that got as far as an agreed handshake proves the settings right.
+            backoff.reset();
+            shared.attempts.store(0, Ordering::Relaxed);
         }
+        if end.failure.needs_an_operator() {
+            backoff.slowest();
+        }
+        shared.set_failure(end.failure, settings.agent);
         if let Ok(mut live) = shared.live.lock() {
             *live = None;
         }
@@ -389,31 +444,71 @@ async fn run(endpoint: quinn::Endpoint, settings: ClientSettings, shared: Arc<Sh
     }
 }
 
+/// How one connection attempt ended.
+struct SessionEnd {
+    failure: LinkFailure,
+    /// Whether the handshake had agreed (the connection worked for a while).
+    established: bool,
+}
+
+impl SessionEnd {
+    fn before_handshake(failure: LinkFailure) -> SessionEnd {
+        SessionEnd {
+            failure,
+            established: false,
+        }
+    }
+}
+
+/// The failure of an open connection that broke: QUIC's own close reason if it has one (the robot may
+/// have refused this station's certificate after the QUIC handshake), else `error`.
+fn failure_of(
+    connection: &quinn::Connection,
+    station: &str,
+    established: bool,
+    error: &LinkError,
+) -> LinkFailure {
+    match connection.close_reason() {
+        Some(reason) => LinkFailure::of(&reason, station, established),
+        None => LinkFailure::Other(error.to_string()),
+    }
+}
+
 async fn session(
     endpoint: &quinn::Endpoint,
     settings: &ClientSettings,
     shared: &Arc<Shared>,
-    backoff: &mut Backoff,
-) -> Result<(), LinkError> {
+    station: &str,
+) -> SessionEnd {
     let address = settings.agent;
-    let connect_error = |reason: String| LinkError::Connect { address, reason };
-    let connecting = endpoint
-        .connect(address, transport::SERVER_NAME)
-        .map_err(|e| connect_error(e.to_string()))?;
-    let connection = connecting.await.map_err(|e| connect_error(e.to_string()))?;
-    backoff.reset();
-    shared.connections.fetch_add(1, Ordering::Relaxed);
-    let (send, receive) = connection
-        .open_bi()
-        .await
-        .map_err(|e| LinkError::Connection(format!("opening the command stream: {e}")))?;
+    let connecting = match endpoint.connect(address, transport::SERVER_NAME) {
+        Ok(connecting) => connecting,
+        Err(error) => return SessionEnd::before_handshake(LinkFailure::Other(error.to_string())),
+    };
+    let connection = match connecting.await {
+        Ok(connection) => connection,
+        Err(error) => return SessionEnd::before_handshake(LinkFailure::of(&error, station, false)),
+    };
+    let (send, receive) = match connection.open_bi().await {
+        Ok(stream) => stream,
+        Err(error) => return SessionEnd::before_handshake(LinkFailure::of(&error, station, false)),
+    };
     let mut writer = MessageWriter::<StationMessage>::new(send);
     let mut reader = MessageReader::<AgentMessage>::new(receive, Arc::clone(&shared.counters));
     let control = if settings.observe_only {
         ControlState::TelemetryOnly("observer: no handshake sent".into())
     } else {
-        handshake(&mut writer, &mut reader, &settings.hello).await?
+        match handshake(&mut writer, &mut reader, &settings.hello, shared).await {
+            Ok(control) => control,
+            Err(error) => {
+                // A refusal of our certificate arrives as the connection's close just after the QUIC
+                // handshake; give it a moment to land so it is reported as what it is.
+                let _ = tokio::time::timeout(Duration::from_millis(200), connection.closed()).await;
+                return SessionEnd::before_handshake(failure_of(&connection, station, false, &error));
+            }
+        }
     };
+    shared.connections.fetch_add(1, Ordering::Relaxed);
     if let Ok(mut health) = shared.health.lock() {
         health.reconnected();
     }
@@ -445,16 +540,20 @@ async fn session(
     for task in [heartbeat, datagrams, replies, commands] {
         task.abort();
     }
-    Err(LinkError::Connection(reason.to_string()))
+    SessionEnd {
+        failure: LinkFailure::of(&reason, station, true),
+        established: !settings.observe_only,
+    }
 }
 
 async fn handshake(
     writer: &mut MessageWriter<StationMessage>,
     reader: &mut MessageReader<AgentMessage>,
     hello: &Hello,
+    shared: &Shared,
 ) -> Result<ControlState, LinkError> {
     writer.send(&StationMessage::Hello(hello.clone())).await?;
-    let agent_hello = tokio::time::timeout(Duration::from_secs(2), async {
+    let agent_hello = tokio::time::timeout(HANDSHAKE_TIMEOUT, async {
         loop {
             match reader.next().await? {
                 Some(AgentMessage::Hello(hello)) => return Ok(hello),
@@ -465,10 +564,48 @@ async fn handshake(
     })
     .await
     .map_err(|_| LinkError::Handshake("no Hello from the agent within 2 s".into()))??;
-    Ok(match compare(hello, &agent_hello) {
-        None => ControlState::Allowed,
-        Some(reason) => ControlState::TelemetryOnly(reason),
+    if let Some(reason) = compare(hello, &agent_hello) {
+        return Ok(ControlState::TelemetryOnly(reason));
+    }
+    // After an agreed Hello the agent says which robot it drives and whether this station controls it.
+    let notice = tokio::time::timeout(HANDSHAKE_TIMEOUT, async {
+        loop {
+            match reader.next().await? {
+                Some(AgentMessage::Event(AgentEvent::Control(notice))) => return Ok(notice),
+                Some(AgentMessage::Robot(identity)) => {
+                    if let Ok(mut robot) = shared.robot.lock() {
+                        *robot = Some(identity);
+                    }
+                }
+                Some(AgentMessage::Event(event)) => {
+                    let _ = shared.events.send(event);
+                }
+                Some(_) => continue,
+                None => return Err(LinkError::Handshake("the agent closed the stream".into())),
+            }
+        }
     })
+    .await
+    .map_err(|_| {
+        LinkError::Handshake("the agent did not say within 2 s whether this station controls it".into())
+    })??;
+    let state = control_of(&notice);
+    let _ = shared.events.send(AgentEvent::Control(notice));
+    Ok(state)
+}
+
+/// How long each step of the handshake may take.
+const HANDSHAKE_TIMEOUT: Duration = Duration::from_secs(2);
+
+/// The control state a notice puts this station in.
+fn control_of(notice: &ControlNotice) -> ControlState {
+    if notice.in_control {
+        ControlState::Allowed
+    } else {
+        ControlState::ReadOnly {
+            holder: notice.holder.clone(),
+        }
+    }
 }
 
 fn compare(ours: &Hello, theirs: &Hello) -> Option<String> {
@@ -574,6 +711,9 @@ async fn replies(mut reader: MessageReader<AgentMessage>, shared: Arc<Shared>) {
                 }
             }
             AgentMessage::Event(event) => {
+                if let AgentEvent::Control(notice) = &event {
+                    shared.set_control(control_of(notice));
+                }
                 let _ = shared.events.send(event);
             }
             AgentMessage::Robot(identity) => {

@@ -14,6 +14,8 @@ pub(crate) struct TopicInfo {
     pub(crate) schema_name: Cow<'static, str>,
     /// Generates the JSON schema; called once, on the recorder thread, when the topic is first used.
     pub(crate) schema: fn() -> Vec<u8>,
+    /// Whether the last message is repeated at the start of every new part of a split session.
+    pub(crate) latched: bool,
 }
 
 /// A topic carrying messages of type `T`, JSON-encoded with a JSON schema generated from `T`.
@@ -43,9 +45,22 @@ impl<T: Serialize + JsonSchema> Topic<T> {
                 name: name.into(),
                 schema_name: T::schema_name(),
                 schema: schema_json::<T>,
+                latched: false,
             }),
             message_type: PhantomData,
         }
+    }
+
+    /// A topic whose last message is written again at the start of every new part when a long session
+    /// is split (a robot description, a configuration sent once): a part opened alone, in Foxglove or in
+    /// review, still has it. The repeat carries the time the part starts, so the part's timeline does not
+    /// reach back before it.
+    pub fn latched(name: impl Into<Cow<'static, str>>) -> Self {
+        let mut topic = Topic::new(name);
+        if let Some(info) = Arc::get_mut(&mut topic.info) {
+            info.latched = true;
+        }
+        topic
     }
 
     /// The topic's name.
@@ -59,8 +74,26 @@ impl<T: Serialize + JsonSchema> Topic<T> {
     }
 }
 
+/// `T`'s schema in the subset Foxglove reads ([`crate::schema::foxglove_schema`]).
 fn schema_json<T: JsonSchema>() -> Vec<u8> {
-    serde_json::to_vec(&schemars::schema_for!(T)).unwrap_or_else(|_| b"{}".to_vec())
+    let generated = schemars::schema_for!(T);
+    serde_json::to_vec(&crate::schema::foxglove_schema(generated.as_value()))
+        .unwrap_or_else(|_| b"{}".to_vec())
+}
+
+/// Append `message` as JSON to `data` in the form its schema describes: empty optionals absent
+/// ([`crate::schema::strip_nulls`]). Messages without a `null` (most, while walking) are written in one
+/// pass; the others are rewritten once more without their nulls.
+pub(crate) fn encode<T: Serialize>(message: &T, data: &mut Vec<u8>) -> Result<(), serde_json::Error> {
+    let start = data.len();
+    serde_json::to_writer(&mut *data, message)?;
+    if !data[start..].windows(4).any(|window| window == b"null") {
+        return Ok(());
+    }
+    let mut value: serde_json::Value = serde_json::from_slice(&data[start..])?;
+    crate::schema::strip_nulls(&mut value);
+    data.truncate(start);
+    serde_json::to_writer(&mut *data, &value)
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use crate::sensors::SensorFrame;
 
 /// Bumped whenever a message changes meaning. Paired with [`crate::schema_hash`], which catches changes of
 /// shape that nobody remembered to version.
-pub const PROTOCOL_VERSION: u32 = 2;
+pub const PROTOCOL_VERSION: u32 = 4;
 
 /// The first message on the command stream, in both directions.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -25,6 +25,10 @@ pub struct Hello {
 
 /// A command from the station, executed by the agent and answered by exactly one [`Reply`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "Command")]
 pub enum Command {
     /// Allow motion. Also the only way out of any watchdog fallback.
     Arm,
@@ -45,6 +49,14 @@ pub enum Command {
     },
     /// Install a correction policy that the agent runs itself.
     UploadPolicy(CorrectionPolicy),
+    /// Take control from whichever station holds it (the operator confirmed). Disarms the robot; the
+    /// station that held control is told and becomes read-only. Accepted from a read-only station.
+    TakeControl,
+    /// Give up control: the robot is disarmed and this station becomes read-only.
+    ReleaseControl,
+    /// Remove stiffness whatever the pose: a standing robot collapses. Only after the operator confirmed
+    /// (a robot caught or held by a person, a motor that must stop now); [`Command::Relax`] is the safe one.
+    ForceRelax,
 }
 
 impl Command {
@@ -77,6 +89,10 @@ impl CommandEnvelope {
 
 /// Why a command was refused.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "NackReason")]
 pub enum NackReason {
     /// No valid `Hello` has been exchanged on this connection.
     HandshakeRequired,
@@ -102,6 +118,11 @@ pub enum NackReason {
     },
     /// A walk was requested while the battery is critical.
     BatteryCritical,
+    /// Another station controls the robot; this one is read-only until it takes control.
+    NotInControl {
+        /// The fingerprint (hex) of the station in control, if any.
+        holder: Option<String>,
+    },
     /// The command arrived after its expiry; the station had already given up on it.
     Expired {
         /// The envelope's `expires_at_robot_ns`.
@@ -137,6 +158,15 @@ impl std::fmt::Display for NackReason {
                 level.word()
             ),
             NackReason::BatteryCritical => write!(formatter, "the battery is critical; charge it first"),
+            NackReason::NotInControl { holder: Some(holder) } => write!(
+                formatter,
+                "station {} controls the robot; this station is read-only until it takes control",
+                crate::control::short_fingerprint(holder)
+            ),
+            NackReason::NotInControl { holder: None } => write!(
+                formatter,
+                "this station does not control the robot; take control first"
+            ),
             NackReason::Expired {
                 expires_at_robot_ns,
                 robot_time_ns,
@@ -151,6 +181,10 @@ impl std::fmt::Display for NackReason {
 
 /// The answer to one command.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "Reply")]
 pub enum Reply {
     /// Executed.
     Ack {
@@ -168,6 +202,10 @@ pub enum Reply {
 
 /// Something the agent did on its own and wants the operator to know.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "AgentEvent")]
 pub enum AgentEvent {
     /// The torso tilted too far or dropped too low.
     Fall,
@@ -198,6 +236,8 @@ pub enum AgentEvent {
         /// The charge, 0..1.
         charge: f32,
     },
+    /// This connection's role changed: it gained or lost control (sent to that station only).
+    Control(crate::control::ControlNotice),
 }
 
 /// Agent → station on the reliable stream.
@@ -224,6 +264,10 @@ pub enum StationMessage {
 
 /// Station → agent datagrams, where the latest value wins.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "StationDatagram")]
 pub enum StationDatagram {
     /// Proof of life at 10 Hz; echoed for round-trip time.
     Heartbeat {
@@ -239,6 +283,16 @@ pub enum StationDatagram {
         /// The hip offsets.
         correction: HipCorrection,
         /// After this long without a newer one, the correction decays to zero.
+        valid_for_ms: u32,
+    },
+    /// The operator's walk request (sticks, keys, a scripted operator) with an expiry; see
+    /// [`crate::steering`]. Added in protocol version 4.
+    WalkVelocity {
+        /// Increases per request; older ones are dropped.
+        sequence: u64,
+        /// The body velocity asked for, clamped by the agent to [`crate::WALK_VELOCITY_LIMITS`].
+        velocity: crate::WalkVelocity,
+        /// After this long without a newer one, the request decays to zero (the robot steps in place).
         valid_for_ms: u32,
     },
 }
@@ -261,3 +315,5 @@ pub enum AgentDatagram {
         robot_time_ns: u64,
     },
 }
+
+crate::log_tagged_enum!(Command, NackReason, Reply, AgentEvent, StationDatagram);

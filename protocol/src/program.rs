@@ -61,6 +61,19 @@ pub enum GaitTag {
     Custom,
 }
 
+impl std::fmt::Display for GaitTag {
+    /// The gait's name as people read it (and as `--json` outputs write it): lower case.
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(match self {
+            GaitTag::None => "none",
+            GaitTag::Flat => "flat",
+            GaitTag::Uphill => "uphill",
+            GaitTag::Downhill => "downhill",
+            GaitTag::Custom => "custom",
+        })
+    }
+}
+
 /// A recorded walk cycle: per-timestep mean (and variance) of the 10 leg-joint commands.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -77,6 +90,10 @@ pub struct WalkCycle {
 
 /// What the agent should be doing with the legs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "WalkProgram")]
 pub enum WalkProgram {
     /// Hold the stand pose.
     Stand,
@@ -142,6 +159,21 @@ pub enum PolicyInput {
     GyroscopeY,
 }
 
+impl std::fmt::Display for PolicyInput {
+    /// The sensor in words, as `policy show` prints it.
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(match self {
+            PolicyInput::TorsoRoll => "torso roll",
+            PolicyInput::TorsoPitch => "torso pitch",
+            PolicyInput::AccelerometerX => "accelerometer x",
+            PolicyInput::AccelerometerY => "accelerometer y",
+            PolicyInput::AccelerometerZ => "accelerometer z",
+            PolicyInput::GyroscopeX => "gyroscope x",
+            PolicyInput::GyroscopeY => "gyroscope y",
+        })
+    }
+}
+
 /// One term per corrected hip joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[allow(missing_docs)]
@@ -178,6 +210,10 @@ pub struct BinnedTerm {
 
 /// A closed-loop correction policy, executed on the agent so that a WiFi dropout does not remove it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "CorrectionPolicy")]
 pub enum CorrectionPolicy {
     /// No correction: open-loop.
     OpenLoop,
@@ -196,3 +232,5 @@ pub enum CorrectionPolicy {
         interval: u32,
     },
 }
+
+crate::log_tagged_enum!(WalkProgram, CorrectionPolicy);

@@ -84,6 +84,12 @@ pub struct SessionRecorder {
     stamping: Stamping,
     backpressure: Backpressure,
     not_recorded: u64,
+    /// Taken out while its messages are recorded (moving it out allocates nothing).
+    body: Option<crate::transforms::BodyFrames>,
+    /// `/events`, the recorder's own `foxglove.Log` topic, recorded with the session's back-pressure rule.
+    events: Topic<logs::LogEvent>,
+    /// What a lockstep session's `/events` have told so far.
+    pub(crate) lockstep_events: crate::lockstep::events::SessionEvents,
 }
 
 /// The log record of the simulator's truth for the frame `sequence`.
@@ -113,13 +119,28 @@ pub fn terrain_label(kind: sim::SegmentKind) -> crate::topics::TerrainLabel {
     }
 }
 
+/// The recorder settings every session recorder of this process uses: the defaults, until the station's
+/// flags (`--split-size`, `--split-minutes`, `--keep-parts`, `--keep-size`) set them once at start-up.
+static RECORDING_OPTIONS: std::sync::OnceLock<RecorderOptions> = std::sync::OnceLock::new();
+
+/// Set the recorder settings (rotation and retention) for every recording this process starts. The first
+/// call wins; returns false if they were already set.
+pub fn set_recording_options(options: RecorderOptions) -> bool {
+    RECORDING_OPTIONS.set(options).is_ok()
+}
+
+/// The recorder settings in force ([`set_recording_options`], or the defaults).
+pub fn recording_options() -> RecorderOptions {
+    RECORDING_OPTIONS.get().cloned().unwrap_or_default()
+}
+
 impl SessionRecorder {
     /// Record a virtual-clock session to `path` (which must not exist), beginning with the station's
     /// configuration so replay can rebuild the same core. Until it is finished, a SIGINT or SIGTERM
     /// finishes it.
     pub fn create(path: &Path, session: &SessionInfo, config: &StationConfig) -> Result<Self, LogsError> {
         let clock = logs::VirtualClock::starting_at(FIXED_EPOCH_UNIX_NS);
-        let recorder = Recorder::create(path, session, RecorderOptions::default(), clock.clone())?;
+        let recorder = Recorder::create(path, session, recording_options(), clock.clone())?;
         SessionRecorder::begin(recorder, Stamping::Virtual(clock), Backpressure::Wait, config)
     }
 
@@ -134,7 +155,7 @@ impl SessionRecorder {
             Some(path) => path.to_owned(),
             None => logs::default_log_path(&session, SystemTime::now())?,
         };
-        let recorder = Recorder::create(&path, &session, RecorderOptions::default(), MonotonicClock::new())?;
+        let recorder = Recorder::create(&path, &session, recording_options(), MonotonicClock::new())?;
         let stamping = Stamping::Wall(PublishTimeMapper::new());
         SessionRecorder::begin(recorder, stamping, Backpressure::DropAndCount, config)
     }
@@ -160,12 +181,19 @@ impl SessionRecorder {
             stamping,
             backpressure,
             not_recorded: 0,
+            body: Some(crate::transforms::BodyFrames::default()),
+            events: Topic::new(logs::EVENTS_TOPIC),
+            lockstep_events: Default::default(),
         };
         let topic = this.topics.config.clone();
         this.put(&topic, config, MessageTime::at(start));
         if let Some(file) = crate::topics::config_as_loaded_file(config) {
             this.recorder.record_loaded_file(&file)?;
         }
+        let description = crate::transforms::RobotDescription::nao();
+        let topic = this.topics.robot_description.clone();
+        this.put(&topic, &description, MessageTime::at(start));
+        this.recorder.record_loaded_file(&description.as_loaded_file())?;
         crate::signals::set_current_recording(Some(this.recorder.finish_handle()));
         Ok(this)
     }
@@ -190,14 +218,13 @@ impl SessionRecorder {
         self.recorder.path()
     }
 
-    /// What the header shows.
+    /// What the header shows: the part being written (its own name once a long session has split).
     pub fn status(&self) -> RecordingStatus {
         let stats = self.recorder.stats();
+        let part = self.recorder.current_part();
         RecordingStatus {
-            file: Some(self.recorder.path().to_owned()),
-            bytes: std::fs::metadata(self.recorder.path())
-                .map(|m| m.len())
-                .unwrap_or(0),
+            bytes: std::fs::metadata(&part).map(|m| m.len()).unwrap_or(0),
+            file: Some(part),
             dropped_messages: stats.dropped_queue_full + stats.dropped_stopped,
             alert: self.recorder.alert().map(|alert| alert.to_string()),
         }
@@ -252,6 +279,7 @@ impl SessionRecorder {
                     truth_time,
                 );
             }
+            self.record_body(&topics, frame, cycle.truth, stamped);
         }
         let time_ns = nanoseconds(cycle.time);
         // Every cycle, even an empty one: the core schedules heartbeats and keep-alives from tick times,
@@ -273,6 +301,27 @@ impl SessionRecorder {
         for event in cycle.agent_events {
             self.put(&topics.agent_events, event, plain);
         }
+    }
+
+    /// The robot in 3-D (every few frames): transforms, joint states and the simulator's true pose.
+    fn record_body(
+        &mut self,
+        topics: &Topics,
+        frame: &SensorFrame,
+        truth: Option<&GroundTruth>,
+        time: MessageTime,
+    ) {
+        let Some(mut body) = self.body.take() else {
+            return;
+        };
+        if body.update(frame, truth, time.log_time_unix_ns) {
+            self.put(&topics.transforms, body.transforms(), time);
+            self.put(&topics.joint_states, body.joint_states(), time);
+            if body.has_truth() {
+                self.put(&topics.true_transforms, body.truth(), time);
+            }
+        }
+        self.body = Some(body);
     }
 
     /// Record the link's health (once a second is enough: its figures are windowed already).
@@ -304,18 +353,24 @@ impl SessionRecorder {
     /// Record an event the operator was shown, on `/events` (`foxglove.Log`), so Foxglove's Log panel and
     /// `logs info` list what the operator saw.
     pub fn record_event(&mut self, level: logs::LogLevel, text: &str) {
-        if self.recorder.try_log(level, "station", text) != Recorded::Queued {
-            self.not_recorded += 1;
-        }
+        self.record_event_as(level, "station", text);
     }
 
-    /// Write the summary and close the file; returns its path.
+    /// Record an event told by `name` (`operator`, `agent`, `simulator`, `station`) on `/events`, at the
+    /// time of the last recorded cycle on a virtual clock.
+    pub fn record_event_as(&mut self, level: logs::LogLevel, name: &str, text: &str) {
+        let now = self.recorder.now_unix_ns();
+        let event = logs::LogEvent::new(now, level, name, text);
+        let topic = self.events.clone();
+        self.put(&topic, &event, MessageTime::at(now));
+    }
+
+    /// Write the summary and close the file; returns its path (the first part still on disk, if the
+    /// session was split: [`logs::LogIndex::open`] and `logs info` open the whole session from it).
     pub fn finish(self) -> Result<PathBuf, LogsError> {
-        let path = self.recorder.path().to_owned();
         let finished = self.recorder.finish();
         crate::signals::set_current_recording(None);
-        finished?;
-        Ok(path)
+        Ok(finished?.path)
     }
 }
 

@@ -175,25 +175,52 @@ pub struct SimConfig {
     pub servo: ServoConfig,
     /// Fall detection.
     pub fall: FallConfig,
-    /// The yaw-only torque that keeps the walk on its heading (docs/sim.md, "Heading").
+    /// The heading assist experiment: a yaw torque from the true world yaw (docs/sim.md, "Heading"); off
+    /// by default, and any run with it on says so.
     #[serde(default)]
     pub heading_assist: HeadingAssist,
     /// Whether the shoulders and elbows are servoed joints or the arms are rigid on the torso.
     #[serde(default)]
     pub arms: ArmModel,
+    /// rapier's solver substeps per physics step (its `num_solver_iterations`): each physics step is
+    /// integrated in this many substeps of `timestep / solver_iterations`. Fewer are faster and softer.
+    #[serde(default = "default_solver_iterations")]
+    pub solver_iterations: u32,
+}
+
+/// rapier's default, and what every figure before the knob existed was measured with.
+const DEFAULT_SOLVER_ITERATIONS: u32 = 4;
+
+fn default_solver_iterations() -> u32 {
+    DEFAULT_SOLVER_ITERATIONS
 }
 
 /// How the simulator builds the arms.
+///
+/// Rigid is the default because the actuated arms make a physics step about 2.3 times as costly (rapier's
+/// multibody mass matrix grows with the square of the degrees of freedom; docs/sim.md, "Speed"), and
+/// lockstep batch work (trials, terrain data, tests) walks with the arms hanging anyway. The simulators
+/// that stand in for a robot in real time (the station's loopback simulator, `agent --body sim`,
+/// `sim lola`) build [`ArmModel::Actuated`], so that fall protection's poses move real arms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ArmModel {
     /// ShoulderPitch, ShoulderRoll, ElbowYaw and ElbowRoll on each side are multibody joints driven by
     /// the legs' servo model; WristYaw and the hand ride on the forearm.
-    #[default]
     Actuated,
-    /// Each arm is one rigid piece on the torso at the initial hanging pose (the model before the arms
-    /// moved; kept to measure what actuation costs). Arm commands are ignored.
+    /// Each arm is one rigid piece on the torso at the initial hanging pose. Arm commands are ignored
+    /// and the arms report the hanging pose.
+    #[default]
     Rigid,
+}
+
+impl std::fmt::Display for ArmModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ArmModel::Actuated => "actuated arms",
+            ArmModel::Rigid => "rigid arms",
+        })
+    }
 }
 
 impl Default for SimConfig {
@@ -209,6 +236,7 @@ impl Default for SimConfig {
             fall: FallConfig::default(),
             heading_assist: HeadingAssist::default(),
             arms: ArmModel::default(),
+            solver_iterations: DEFAULT_SOLVER_ITERATIONS,
         }
     }
 }
@@ -265,6 +293,13 @@ impl SimConfig {
     /// Check every field; the error names the first bad one.
     pub fn validate(&self) -> Result<(), SimError> {
         self.substeps()?;
+        check(
+            "solver_iterations",
+            f64::from(self.solver_iterations),
+            1.0,
+            16.0,
+            "must be a whole number from 1 to 16",
+        )?;
         const NONNEG: &str = "must be finite and not negative";
         let n = &self.noise;
         check(

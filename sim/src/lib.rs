@@ -29,6 +29,7 @@ pub mod body;
 pub mod config;
 pub mod course;
 pub mod disturbance;
+pub mod feet;
 pub mod fsr;
 pub mod heading;
 pub mod impact;
@@ -45,6 +46,7 @@ pub use config::{
 };
 pub use course::{Course, CourseError, Segment, SegmentKind};
 pub use disturbance::Push;
+pub use feet::{FeetTruth, FootTruth};
 pub use heading::HeadingAssist;
 pub use impact::{Impact, Impacts};
 pub use simulation::{Simulation, robot_config, stand_actuation};

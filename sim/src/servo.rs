@@ -104,6 +104,16 @@ impl<const N: usize> ServoBank<N> {
         }
     }
 
+    /// Every motor's temperature, °C, per side.
+    pub fn temperatures(&self) -> [[f32; N]; 2] {
+        self.temperature
+    }
+
+    /// Take over motor temperatures, °C (a robot put back on its feet is no cooler).
+    pub fn set_temperatures(&mut self, temperatures: [[f32; N]; 2]) {
+        self.temperature = temperatures;
+    }
+
     /// Take the (already delayed and sanitized) command for the coming cycle: targets and stiffness in
     /// chain order, and the joints' ranges the effective targets are clamped to.
     pub fn begin_cycle(

@@ -93,6 +93,7 @@ impl Simulation {
         };
         let parameters = &mut world.integration_parameters;
         parameters.dt = config.timestep.as_secs_f32();
+        parameters.num_solver_iterations = config.solver_iterations as usize;
         // Without friction in the bias pass the feet creep and a standing robot turns (docs/experiments/rapier3d-prototype.md).
         parameters.friction_in_bias_pass = true;
         let friction = config.friction as f32;
@@ -466,6 +467,7 @@ impl Simulation {
             fallen: self.fallen,
             pushes: self.pushes.count(),
             last_push: self.pushes.last(),
+            feet: crate::feet::feet_truth(&self.world, &self.robot, &self.profile, &self.config.course),
         }
     }
 
@@ -478,6 +480,26 @@ impl Simulation {
     /// right) applied since the last call, N·m; zero with rigid arms.
     pub fn take_peak_arm_torques(&mut self) -> [[f32; ARM_JOINT_COUNT]; 2] {
         self.arm_servos.take_peak_torques()
+    }
+
+    /// How far the whole-body centre of mass lies ahead (+) of the midpoint between the two sole centres,
+    /// along the world x axis (the course's direction), m. Each sole reaches
+    /// `nao::dimensions::FOOT_BOX.half_length` (times the slope's cosine) either side of its centre, so this
+    /// tells how much of the support polygon is left before the robot tips. Ground truth, like
+    /// [`Simulation::ground_truth`]: not a sensor.
+    pub fn centre_of_mass_over_soles(&self) -> f64 {
+        let (_, centre_of_mass, _) = self.mass_state();
+        let half = model::FOOT_HALF_EXTENTS;
+        let centre = model::FOOT_BOX_CENTRE;
+        let mut sum = 0.0;
+        for (side, leg) in self.robot.legs.iter().enumerate() {
+            let side_sign = if side == 0 { 1.0 } else { -1.0 };
+            if let Some(foot) = self.world.bodies.get(leg.bodies[LEG_JOINT_COUNT - 1]) {
+                let sole = Vector::new(centre.x, centre.y * side_sign, centre.z - half.z);
+                sum += foot.position().transform_point(sole).x;
+            }
+        }
+        f64::from(centre_of_mass.x - sum / 2.0)
     }
 
     /// Start the run again from the start pose, with the same seed: the same inputs replay exactly.
@@ -507,5 +529,23 @@ impl Simulation {
     pub fn set_course(&mut self, course: Course) {
         self.config.course = course;
         self.reset();
+    }
+
+    /// Stand the robot up again at the start of the course, keeping what a real robot keeps when it is
+    /// put back on its feet: its battery charge and motor temperatures. The position, the clock, the
+    /// pushes and the noise start again (as in [`Simulation::reset`]).
+    pub fn restart_robot(&mut self) {
+        let charge = self.battery_charge;
+        let temperatures = self.servos.temperatures();
+        self.reset();
+        self.battery_charge = charge;
+        self.servos.set_temperatures(temperatures);
+    }
+
+    /// Replace the terrain and stand the robot at its start, keeping battery and motor temperatures
+    /// ([`Simulation::restart_robot`]).
+    pub fn change_course(&mut self, course: Course) {
+        self.config.course = course;
+        self.restart_robot();
     }
 }

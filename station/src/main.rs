@@ -28,6 +28,7 @@ fn exit_quietly_on_broken_pipe() {
 fn main() -> ExitCode {
     exit_quietly_on_broken_pipe();
     let cli = cli::parse();
+    session::record::set_recording_options(cli.recording.options());
     let batch = matches!(cli.command, Some(Command::Run(_)))
         || matches!(&cli.command, Some(Command::Lab(tool)) if tool.records_logs());
     // Batch tools record lockstep logs; a SIGINT or SIGTERM finishes the open one before exiting.
@@ -35,7 +36,9 @@ fn main() -> ExitCode {
         eprintln!("station: cannot watch for signals ({error}); a kill leaves an unfinished log");
     }
     let result: CommandResult = match cli.command {
-        Some(Command::Run(args)) => commands::run::run(args),
+        Some(Command::Run(args)) => commands::run::run(args, |path, title, summary| {
+            Ok(lab::tdsm::write_timeline_png(path, title, summary)?)
+        }),
         Some(Command::Lab(tool)) => tool.run(),
         Some(Command::Logs(args)) => commands::logs::run(args),
         Some(Command::Pair(args)) => commands::pair::run(args),
@@ -45,8 +48,9 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(error) => {
+            // One line: a refused argument exits 2, a runtime failure 1 (README, "Exit status").
             eprintln!("station: {error}");
-            ExitCode::FAILURE
+            commands::failure_code(error.as_ref())
         }
     }
 }

@@ -182,6 +182,17 @@ fn review_mode() {
     assert!(find(buffer, "STOP").is_none(), "no robot to stop in review");
     let (x, y) = find(buffer, "F").filter(|(_, y)| *y > 3).unwrap_or_default();
     assert!(y > 0 && buffer[(x, y)].fg == Color::Red, "the fall mark is red");
+    // Review cannot be taken for live: a REVIEW badge on a magenta header, and the recorded states in
+    // words, never the live ARMED / LINK OK badges.
+    assert_eq!(find(buffer, "REVIEW"), Some((1, 0)));
+    assert_eq!(
+        background_at(buffer, "recorded log, no robot connected"),
+        Color::Magenta
+    );
+    for y in 0..2 {
+        let line = row(buffer, y);
+        assert!(!line.contains("ARMED") && !line.contains("LINK OK"), "{line}");
+    }
     insta::assert_snapshot!(terminal.backend());
 }
 
@@ -191,6 +202,7 @@ fn review_mode_fits_80x24() {
     let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
     assert!(find(terminal.backend().buffer(), "Review").is_some());
     assert!(find(terminal.backend().buffer(), "Events").is_some());
+    assert!(find(terminal.backend().buffer(), "REVIEW").is_some());
 }
 
 #[test]
@@ -241,10 +253,9 @@ fn the_loopback_simulator_says_it_has_no_link_at_80x24() {
     let buffer = terminal.backend().buffer();
     assert_eq!(background_at(buffer, "LOCAL SIM"), Color::Green);
     let header = row(buffer, 0);
-    assert!(
-        header.contains("simulator and robot core in this process"),
-        "{header}"
-    );
+    assert!(header.contains("✓ LOCAL SIM"), "{header}");
+    assert!(header.contains("✓ watchdog nominal"), "{header}");
+    assert!(header.contains("in-process"), "{header}");
     assert!(!header.contains("RTT"), "{header}");
 }
 
@@ -273,4 +284,252 @@ fn heat_and_battery_states_are_shown_in_colour_with_a_banner_when_they_stop_the_
         .map(|y| row(buffer, y))
         .find(|line| line.contains("JOINT CRITICAL"));
     assert!(banner.is_some_and(|line| line.contains("sits down and relaxes")));
+}
+
+#[test]
+fn a_read_only_station_says_who_controls_and_how_to_take_over_at_120x40() {
+    use station::ui::snapshot::{LinkState, ShortFingerprint};
+    let mut snapshot = walking_snapshot();
+    snapshot.robot.kind = station::ui::snapshot::RobotKind::Real;
+    snapshot.link.state = LinkState::ReadOnly;
+    snapshot.link.holder = ShortFingerprint::of(&"3fa2".repeat(16));
+    let mut state = observed(&snapshot);
+    let terminal = draw(&state, &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert_eq!(background_at(buffer, "READ-ONLY"), Color::Cyan);
+    let screen: String = (0..buffer.area.height).map(|y| row(buffer, y)).collect();
+    assert!(
+        screen.contains("Read-only: station 3fa23fa2…3fa2 controls the robot; T takes control"),
+        "{screen}"
+    );
+    // Arming is refused with the way out; T asks before taking control.
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('a'))).is_empty());
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('T'))).is_empty());
+    let terminal = draw(&state, &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    assert!(find(buffer, "Take control?").is_some());
+    let actions = update(&mut state, UiInput::Key(KeyPress::char('y')));
+    assert_eq!(actions, vec![station::ui::OperatorAction::TakeControl]);
+}
+
+#[test]
+fn an_unconnected_station_says_why_and_counts_attempts_at_120x40() {
+    let mut snapshot = walking_snapshot();
+    snapshot.robot.kind = station::ui::snapshot::RobotKind::Real;
+    snapshot.link.state = station::ui::snapshot::LinkState::Connecting;
+    snapshot.link.problem = Some((
+        "the robot at 10.0.0.7:47800 does not trust this station (fingerprint ab12…)".to_owned(),
+        4,
+    ));
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    let screen: String = (0..buffer.area.height).map(|y| row(buffer, y)).collect();
+    assert!(
+        screen.contains("Not connected after 4 attempts, retrying: the robot at 10.0.0.7:47800"),
+        "{screen}"
+    );
+}
+
+fn screen_text(buffer: &Buffer) -> String {
+    (0..buffer.area.height).map(|y| row(buffer, y) + "\n").collect()
+}
+
+#[test]
+fn normal_walking_200x60() {
+    let snapshot = walking_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 200, 60);
+    let header = row(terminal.backend().buffer(), 0);
+    for figure in ["RTT 3 ms/9 ms", "frame 12 ms ago", "loss 0.2%"] {
+        assert!(
+            header.contains(figure),
+            "`{figure}` dropped at 200 columns: {header}"
+        );
+    }
+    insta::assert_snapshot!(terminal.backend());
+}
+
+/// At 80×24 the arm, link, watchdog and recorder states show in full, with their symbols, and no line
+/// on screen ends in a cut word without `…`.
+#[test]
+fn the_80x24_header_keeps_every_state_in_full() {
+    let snapshot = walking_snapshot();
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let header = row(terminal.backend().buffer(), 0);
+    for state in ["ARMED", "✓ LINK OK", "✓ watchdog nominal", "● REC 12.3 MB"] {
+        assert!(header.contains(state), "`{state}` not in full: {header}");
+    }
+    let second = row(terminal.backend().buffer(), 1);
+    for state in ["✓ battery 87%", "✓ LKneePitch 48°C", "6.42 m · 0.08 m/s"] {
+        assert!(second.contains(state), "`{state}` not in full: {second}");
+    }
+    let mut holding = walking_snapshot();
+    holding.agent.watchdog = protocol::WatchdogState::SittingDown;
+    holding.recording.dropped_messages = 3232;
+    let terminal = draw(&observed(&holding), &holding, 80, 24);
+    let header = row(terminal.backend().buffer(), 0);
+    for state in ["✖ watchdog SITTING DOWN", "▲ ● REC 12.3 MB 3232 dropped"] {
+        assert!(header.contains(state), "`{state}` not in full: {header}");
+    }
+}
+
+#[test]
+fn a_dead_recorder_is_an_alarm_not_a_red_rec() {
+    let mut snapshot = walking_snapshot();
+    snapshot.recording.alert = Some(
+        "RECORDING STOPPED: flush failed: No space left on device (os error 28) (/tmp/a.mcap); 3232 messages kept, control goes on".into(),
+    );
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    let header = row(buffer, 0);
+    assert!(header.contains("✖ REC STOPPED"), "{header}");
+    assert!(
+        !header.contains("● REC"),
+        "a dead recorder must not look alive: {header}"
+    );
+    let banner = row(buffer, 2);
+    assert!(
+        banner.starts_with(" ✖ RECORDER: RECORDING STOPPED: flush failed"),
+        "{banner}"
+    );
+    assert!(
+        banner.trim_end().ends_with('…'),
+        "a cut banner is marked: {banner}"
+    );
+    assert_eq!(buffer[(1, 2)].bg, Color::Red);
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn a_fallen_robot_is_told_to_stand_up_and_the_banner_follows_it() {
+    let mut snapshot = walking_snapshot();
+    snapshot.agent.fall_detected = true;
+    snapshot.agent.arm = ArmState::Disarmed;
+    snapshot.pose.torso.pitch = 1.4;
+    let mut state = observed(&snapshot);
+    // Lying: a and w do nothing but say why.
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('a'))).is_empty());
+    assert!(
+        state
+            .notice()
+            .is_some_and(|notice| notice.contains("stand it upright first"))
+    );
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('w'))).is_empty());
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    let banner = row(buffer, 2);
+    assert!(
+        banner.contains("FELL: stand the robot upright (R stands the simulated one)"),
+        "{banner}"
+    );
+    assert!(find(buffer, "stand it up").is_some(), "the hint bar offers R");
+    insta::assert_snapshot!(terminal.backend());
+    // R resets the simulated robot.
+    assert_eq!(
+        update(&mut state, UiInput::Key(KeyPress::char('R'))),
+        vec![station::ui::OperatorAction::ResetRobot]
+    );
+    // Upright again: arming is allowed and the banner says so.
+    snapshot.pose.torso.pitch = 0.02;
+    let mut state = observed(&snapshot);
+    let terminal = draw(&state, &snapshot, 80, 24);
+    assert!(row(terminal.backend().buffer(), 2).contains("upright again: press a to arm"));
+    // The fixture's pad is off centre, so arming asks first: no longer refused for the fall.
+    assert!(update(&mut state, UiInput::Key(KeyPress::char('a'))).is_empty());
+    assert_eq!(state.overlay(), &station::ui::state::Overlay::ConfirmArm);
+    // Cleared by the agent: the banner is gone.
+    snapshot.agent.fall_detected = false;
+    snapshot.agent.arm = ArmState::Armed;
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    assert_eq!(row(terminal.backend().buffer(), 2).trim(), "");
+}
+
+#[test]
+fn the_events_panel_wraps_and_scrolls_back_with_a_marker() {
+    let mut snapshot = walking_snapshot();
+    for index in 0..20 {
+        snapshot.events.push(
+            std::time::Duration::from_secs(90 + index),
+            station::ui::events::Severity::Warning,
+            format!("event {index}: a long sentence that has to wrap onto a second line at 80 columns"),
+        );
+    }
+    let mut state = observed(&snapshot);
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let screen = screen_text(terminal.backend().buffer());
+    assert!(screen.contains("event 19: a long"), "{screen}");
+    assert!(screen.contains("columns"), "the wrapped rest is shown: {screen}");
+    assert!(screen.contains("Events ↑"), "older events are marked: {screen}");
+    for _ in 0..2 {
+        update(&mut state, UiInput::Key(KeyPress::plain(Key::PageUp)));
+    }
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let screen = screen_text(terminal.backend().buffer());
+    assert!(screen.contains("↓10 newer"), "{screen}");
+    assert!(screen.contains("event 9: a long"), "{screen}");
+    assert!(!screen.contains("event 19:"), "{screen}");
+    for _ in 0..2 {
+        update(&mut state, UiInput::Key(KeyPress::plain(Key::PageDown)));
+    }
+    let terminal = draw(&state, &snapshot, 80, 24);
+    assert!(screen_text(terminal.backend().buffer()).contains("event 19:"));
+}
+
+#[test]
+fn the_joint_table_shows_every_reading_hottest_first_with_its_level() {
+    let mut snapshot = walking_snapshot();
+    let mut frame = protocol::SensorFrame::default();
+    frame.temperature.legs.left.ankle_pitch = 106.0;
+    frame.status.legs.left.ankle_pitch = 2;
+    frame.stiffness.legs.left.ankle_pitch = 0.6;
+    frame.current.legs.left.ankle_pitch = 1.25;
+    assert!(snapshot.apply_frame(&frame).is_ok());
+    let mut state = observed(&snapshot);
+    update(&mut state, UiInput::Key(KeyPress::char('j')));
+    let terminal = draw(&state, &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    let screen = screen_text(buffer);
+    assert!(screen.contains("Joints, hottest first"), "{screen}");
+    // The table's row (the header names the joint too, without the padding).
+    let found = find(buffer, "✖ LAnklePitch   ").unwrap_or_default();
+    assert!(
+        row(buffer, found.1).contains("0.60  1.25 106.0"),
+        "{}",
+        row(buffer, found.1)
+    );
+    assert_eq!(buffer[found].fg, Color::Red, "a very hot joint is red");
+    assert!(screen.contains("JOINT VERY HOT (LAnklePitch"), "{screen}");
+    insta::assert_snapshot!(terminal.backend());
+}
+
+#[test]
+fn no_color_keeps_every_state_readable_without_colour() {
+    let mut snapshot = walking_snapshot();
+    snapshot.agent.battery = protocol::BatteryLevel::Low;
+    let mut state = observed(&snapshot);
+    state.set_monochrome(true);
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let buffer = terminal.backend().buffer();
+    assert!(
+        buffer
+            .content
+            .iter()
+            .all(|cell| cell.fg == Color::Reset && cell.bg == Color::Reset),
+        "a colour is left"
+    );
+    let (x, y) = find(buffer, "ARMED").unwrap_or_default();
+    assert!(
+        buffer[(x, y)]
+            .modifier
+            .contains(ratatui::style::Modifier::REVERSED),
+        "badges stand out"
+    );
+    assert!(row(buffer, 1).contains("▲ battery 87%"), "{}", row(buffer, 1));
+    assert!(row(buffer, 2).contains("▲ BATTERY LOW"), "{}", row(buffer, 2));
+}
+
+#[test]
+fn no_pose_is_drawn_from_no_data() {
+    let snapshot = UiSnapshot::default();
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    assert!(find(terminal.backend().buffer(), "no pose from the").is_some());
 }

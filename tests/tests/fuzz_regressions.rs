@@ -106,6 +106,19 @@ fn wire_decode_seeds() -> Seeds {
     };
     seeds.push(("station_heartbeat".into(), with_selector(2, body(&heartbeat))));
     seeds.push(("station_correction".into(), with_selector(2, body(&correction))));
+    let walk_request = StationDatagram::WalkVelocity {
+        sequence: 9,
+        velocity: protocol::WalkVelocity {
+            forward: 0.1,
+            left: -0.02,
+            turn: 0.3,
+        },
+        valid_for_ms: 100,
+    };
+    seeds.push((
+        "station_walk_velocity".into(),
+        with_selector(2, body(&walk_request)),
+    ));
     let frame = AgentDatagram::Sensors(SensorFrame::default());
     let echo = AgentDatagram::HeartbeatEcho {
         sequence: 7,
@@ -383,7 +396,9 @@ fn child_reads_every_damaged_mcap_regression() {
 ///   linear reader passed to `reserve_exact`;
 /// - `metadata_name_length`: a metadata record whose name claims 3.4 GB inside a small record (binrw reserves
 ///   a string's declared length before reading it);
-/// - `record_length_oom`: a record length of a few GB.
+/// - `record_length_oom`: a record length of a few GB;
+/// - `footer_length_schema_name`: a footer whose length says 21 instead of 20 and a summary schema whose name
+///   claims 2.5 GB: mcap's summary reader ignores the footer's length, the guard skipped the summary for it.
 ///
 /// Each once aborted the process on a failed allocation. A station that opens a damaged log must get an
 /// error instead; `logs/src/reader/guard.rs` checks every length prefix first.

@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use protocol::{
     ArmState, Command, CorrectionPolicy, GaitParameters, GaitTag, HipCorrection, SensorFrame,
-    StationDatagram, WalkCycle, WalkProgram, WatchdogState,
+    StationDatagram, WalkCycle, WalkProgram, WalkVelocity, WatchdogState,
 };
 
 use schemars::JsonSchema;
@@ -49,6 +49,10 @@ pub enum GaitMode {
 
 /// How the robot walks when the operator says "walk".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+// `remote = "Self"` keeps serde's derived code for the wire (see `protocol::log_form`); schemars
+// would name the schema after it.
+#[serde(remote = "Self")]
+#[schemars(rename = "WalkSource")]
 pub enum WalkSource {
     /// The analytical gait from the database.
     Gait,
@@ -77,6 +81,9 @@ pub struct StationConfig {
     pub initial_gait: GaitTag,
     /// Terrain recognition; `None` walks with the operator's (or the initial) gait.
     pub terrain: Option<TerrainSetup>,
+    /// Why `terrain` is `None`, for the operator (e.g. no model for this gait timing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain_unavailable: Option<String>,
 }
 
 impl StationConfig {
@@ -91,6 +98,7 @@ impl StationConfig {
             policy: None,
             initial_gait: GaitTag::Flat,
             terrain: None,
+            terrain_unavailable: None,
         }
     }
 }
@@ -107,6 +115,8 @@ pub struct Station {
     next_heartbeat: Duration,
     correction_sequence: u64,
     next_correction: Duration,
+    steer: Option<WalkVelocity>,
+    steer_sequence: u64,
     recognition: Recognition,
     terrain_label: Option<Terrain>,
 }
@@ -115,7 +125,10 @@ impl Station {
     /// A station that is not walking, with terrain recognition choosing the gait.
     pub fn new(config: StationConfig) -> Self {
         let gait = config.initial_gait;
-        let recognition = Recognition::new(config.terrain.as_ref());
+        let mut recognition = Recognition::new(config.terrain.as_ref());
+        if config.terrain.is_none() {
+            recognition.set_unavailable(config.terrain_unavailable.clone());
+        }
         Station {
             recognition,
             config,
@@ -127,6 +140,8 @@ impl Station {
             next_heartbeat: Duration::ZERO,
             correction_sequence: 0,
             next_correction: Duration::ZERO,
+            steer: None,
+            steer_sequence: 0,
             terrain_label: None,
         }
     }
@@ -146,7 +161,7 @@ impl Station {
         self.gait
     }
 
-    /// Why terrain recognition is off although a model was given.
+    /// Why terrain recognition is off: a model that cannot be used, or none for this gait timing.
     pub fn recognition_problem(&self) -> Option<&str> {
         self.recognition.problem()
     }
@@ -171,8 +186,13 @@ impl Station {
         for event in tick.events {
             self.handle_event(*event, out);
         }
+        if !self.walking {
+            // A walk that ended forgets its request: the next one cruises until the operator steers.
+            self.steer = None;
+        }
         self.keep_alive(tick, out);
         out.telemetry.walking = self.walking;
+        out.telemetry.steer = self.steer.filter(|_| self.walking);
         out.telemetry.gait = self.gait;
         out.telemetry.automatic = self.mode == GaitMode::Automatic;
         out.telemetry.terrain_label = self.terrain_label;
@@ -224,6 +244,26 @@ impl Station {
             }
             OperatorEvent::AutomaticGait => self.mode = GaitMode::Automatic,
             OperatorEvent::LabelTerrain(label) => self.terrain_label = label,
+            OperatorEvent::ForceRelax => {
+                self.walking = false;
+                out.commands.push(Command::ForceRelax);
+            }
+            OperatorEvent::TakeControl => {
+                // The agent disarms on every change of hands and forgets the old station's policy.
+                self.walking = false;
+                self.policy_uploaded = false;
+                out.commands.push(Command::TakeControl);
+            }
+            OperatorEvent::ReleaseControl => {
+                self.walking = false;
+                self.policy_uploaded = false;
+                out.commands.push(Command::ReleaseControl);
+            }
+            OperatorEvent::Steer(velocity) => {
+                if velocity.is_finite() {
+                    self.steer = Some(velocity);
+                }
+            }
         }
     }
 
@@ -274,6 +314,16 @@ impl Station {
         }
         let correcting = self.walking || tick.demonstration.is_some();
         if correcting && tick.time >= self.next_correction {
+            if let Some(velocity) = self.steer.filter(|_| self.walking) {
+                // The request shares the corrections' period and validity: both keep the walk alive.
+                self.steer_sequence += 1;
+                out.datagrams.push(StationDatagram::WalkVelocity {
+                    sequence: self.steer_sequence,
+                    velocity,
+                    valid_for_ms: u32::try_from(self.config.correction_validity.as_millis())
+                        .unwrap_or(u32::MAX),
+                });
+            }
             self.correction_sequence += 1;
             let correction = tick
                 .demonstration
@@ -292,3 +342,5 @@ impl Station {
 fn duration_ns(time: Duration) -> u64 {
     u64::try_from(time.as_nanos()).unwrap_or(u64::MAX)
 }
+
+protocol::log_tagged_enum!(WalkSource);

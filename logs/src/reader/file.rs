@@ -37,6 +37,14 @@ impl LogFile {
             .metadata()
             .map_err(|source| LogsError::io("stat log", path, source))?
             .len();
+        let mut magic = Vec::with_capacity(mcap::MAGIC.len());
+        (&mut file)
+            .take(mcap::MAGIC.len() as u64)
+            .read_to_end(&mut magic)
+            .map_err(|source| LogsError::io("read log", path, source))?;
+        require_magic(path, &magic)?;
+        file.seek(SeekFrom::Start(0))
+            .map_err(|source| LogsError::io("read log", path, source))?;
         let summary = read_summary(&mut file, bytes)
             .ok()
             .flatten()
@@ -115,6 +123,18 @@ impl LogFile {
     }
 }
 
+/// [`LogsError::NotMcap`] unless `start` (the first bytes of the file at `path`) is the MCAP magic. A file
+/// that has it but nothing else is an MCAP file that was never finished, not a foreign one.
+pub(crate) fn require_magic(path: &Path, start: &[u8]) -> Result<(), LogsError> {
+    if start.starts_with(mcap::MAGIC) {
+        Ok(())
+    } else {
+        Err(LogsError::NotMcap {
+            path: path.to_path_buf(),
+        })
+    }
+}
+
 /// The summary of a file, `Ok(None)` if it has none.
 pub(crate) fn read_summary(file: &mut File, bytes: u64) -> Result<Option<Summary>, McapError> {
     check_summary_of(file, bytes)?;
@@ -142,7 +162,7 @@ fn check_summary_of(file: &mut File, bytes: u64) -> Result<(), McapError> {
     let mut tail = vec![0_u8; usize::try_from(FOOTER_AND_MAGIC).unwrap_or(0)];
     file.seek(SeekFrom::Start(tail_start))?;
     file.read_exact(&mut tail)?;
-    let Some((start, end)) = summary_range(bytes, footer_of(&tail)) else {
+    let Some((start, end)) = summary_range(bytes, footer_of(&tail)).map_err(invalid)? else {
         return Ok(());
     };
     let length =

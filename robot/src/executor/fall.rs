@@ -78,7 +78,7 @@ impl FallConfig {
     /// stand pose at full leg stiffness. Kept to measure what protection changes.
     pub fn legacy() -> Self {
         FallConfig {
-            tilt: 1.0,
+            tilt: super::FALL_TILT,
             early_tilt: f32::INFINITY,
             unloaded_tilt: f32::INFINITY,
             protective: false,

@@ -11,11 +11,14 @@
 
 pub mod correction;
 pub mod fall;
+mod handover;
 pub mod leds;
 pub mod poses;
 mod protection;
+pub use handover::ObserverRequest;
 pub mod session;
 pub mod validate;
+pub mod walk_request;
 
 use std::time::Duration;
 
@@ -29,11 +32,23 @@ use protocol::{
 use control::smoothing::ImuSmoother;
 use control::walk::{WalkEngine, WalkOutput};
 
+use crate::heading::HeadingHold;
 use crate::health::{Health, HealthConfig};
 use crate::watchdog::{Activity, Watchdog, WatchdogConfig};
 use correction::{CorrectionIssue, LiveCorrection};
 use poses::{PoseTransition, active_stiffness, sit_pose, stand_pose};
 use session::Session;
+use walk_request::{LiveWalkRequest, WalkRequestIssue};
+
+/// Torso tilt beyond which the robot is certainly lying, rad (about 57°): the fall rule before fall
+/// protection ([`fall::FallConfig::legacy`]).
+pub const FALL_TILT: f32 = 1.0;
+
+/// Why `Arm` is refused for a robot lying after a fall.
+pub const FALLEN_ARM_REFUSAL: &str = "the robot is lying after a fall: stand it upright first, then arm";
+
+/// Why a walk is refused after a fall until the re-armed robot stands.
+pub const FALLEN_WALK_REFUSAL: &str = "the robot fell: stand it upright and arm again before walking";
 
 /// How often accumulated limit clamps are reported as an event.
 pub const CLAMP_REPORT_INTERVAL: Duration = Duration::from_secs(1);
@@ -107,6 +122,8 @@ pub struct Executor {
     pending_gait: Option<GaitTag>,
     transition: Option<PoseTransition>,
     correction: LiveCorrection,
+    walk_request: LiveWalkRequest,
+    heading: HeadingHold,
     policy: Option<CorrectionPolicy>,
     limiter: Option<ActuationLimiter>,
     sequence: u64,
@@ -143,6 +160,8 @@ impl Executor {
             pending_gait: None,
             transition: None,
             correction: LiveCorrection::default(),
+            walk_request: LiveWalkRequest::default(),
+            heading: HeadingHold::default(),
             policy: None,
             limiter: None,
             sequence: 0,
@@ -219,6 +238,12 @@ impl Executor {
         self.counters.refused_commands += self.session.refused();
         self.session = Session::default();
         self.correction.reset();
+        self.walk_request.reset();
+    }
+
+    /// The robot's heading estimate and hold (gyroscope only).
+    pub fn heading(&self) -> &HeadingHold {
+        &self.heading
     }
 
     /// The agent's own `Hello`, sent first on every connection.
@@ -305,14 +330,16 @@ impl Executor {
                 if let Some(reason) = self.health.refuse_arm() {
                     return Err(reason);
                 }
+                // A fallen robot is armed again only once it is upright: arming one lying on the ground
+                // would stiffen it into a stand it cannot reach.
+                if self.fall_detected && self.fall.tilted(&self.config.fall) {
+                    return Err(NackReason::Invalid(FALLEN_ARM_REFUSAL.to_owned()));
+                }
                 self.relax_when_seated = false;
                 let was_fallback = self.watchdog.in_fallback();
                 self.watchdog.arm(now);
                 self.arm = ArmState::Armed;
-                // Re-arming a robot that lies after a fall does not stand it up from the ground.
-                let lying = self.fall.active() && self.fall.tilted(&self.config.fall);
-                if (was_fallback || matches!(self.program, ProgramKind::Relaxed | ProgramKind::Sit)) && !lying
-                {
+                if was_fallback || matches!(self.program, ProgramKind::Relaxed | ProgramKind::Sit) {
                     self.begin_pose(now, ProgramKind::Stand);
                 }
                 if was_fallback {
@@ -329,10 +356,7 @@ impl Executor {
                 Ok(())
             }
             Command::EmergencyStop => {
-                self.arm = ArmState::EmergencyStopped;
-                if self.is_walking() {
-                    self.begin_pose(now, ProgramKind::Stand);
-                }
+                self.emergency_stop(now);
                 Ok(())
             }
             Command::Relax if self.is_walking() => Err(NackReason::Invalid(
@@ -369,6 +393,18 @@ impl Executor {
                 self.policy = Some(policy);
                 Ok(())
             }
+            // The holder already has control; releasing it is the server's to carry out after the Ack
+            // (it owns the seat), through [`Executor::release_control`].
+            Command::TakeControl | Command::ReleaseControl => Ok(()),
+            // The operator confirmed that the robot may collapse; it is disarmed so nothing resumes.
+            Command::ForceRelax => {
+                if self.arm == ArmState::Armed {
+                    self.arm = ArmState::Disarmed;
+                }
+                self.program = ProgramKind::Relaxed;
+                self.transition = None;
+                Ok(())
+            }
         }
     }
 
@@ -392,6 +428,11 @@ impl Executor {
         if self.arm != ArmState::Armed || self.watchdog.in_fallback() {
             return Err(NackReason::NotArmed);
         }
+        // The fall is cleared once the re-armed robot stands upright (`detect_fall`); until then a walk
+        // would start from the ground.
+        if self.fall_detected {
+            return Err(NackReason::Invalid(FALLEN_WALK_REFUSAL.to_owned()));
+        }
         Ok(())
     }
 
@@ -403,6 +444,9 @@ impl Executor {
             WalkProgram::Gait { tag, .. } => {
                 self.require_motion()?;
                 self.refuse_if_unhealthy()?;
+                if self.program != ProgramKind::Gait {
+                    self.walk_request.walk_started(now);
+                }
                 self.walk
                     .set_program(program.clone())
                     .map_err(|error| NackReason::Invalid(error.to_string()))?;
@@ -469,6 +513,32 @@ impl Executor {
                 }
                 None
             }
+            StationDatagram::WalkVelocity {
+                sequence,
+                velocity,
+                valid_for_ms,
+            } => {
+                if !self.session.agreed() {
+                    self.counters.rejected_corrections += 1;
+                    return None;
+                }
+                let valid_for = Duration::from_millis(u64::from(valid_for_ms));
+                let (taken, issue) = self.walk_request.offer(now, sequence, velocity, valid_for);
+                if taken {
+                    self.watchdog.setpoint(now);
+                }
+                match issue {
+                    Some(WalkRequestIssue::Stale { .. }) => self.counters.stale_corrections += 1,
+                    Some(issue) => {
+                        if !taken {
+                            self.counters.rejected_corrections += 1;
+                        }
+                        self.push_event(AgentEvent::CorrectionRejected(issue.to_string()));
+                    }
+                    None => {}
+                }
+                None
+            }
         }
     }
 
@@ -490,6 +560,7 @@ impl Executor {
         // Policies were learned on smoothed IMU readings (the playback paper's running mean of 5), so they
         // are evaluated on the same smoothing.
         self.smoothed_imu = self.imu_smoother.push(&sensors.imu);
+        self.steer(now, dt.as_secs_f64(), sensors);
         self.walk_output = if self.is_walking() {
             Some(self.walk.step(dt))
         } else {
@@ -539,6 +610,26 @@ impl Executor {
             events,
             leds,
         }
+    }
+
+    /// The heading estimate, the walk request and the heading hold's correction for this cycle's step.
+    fn steer(&mut self, now: Duration, dt: f64, sensors: &BodySensors) {
+        let still = matches!(self.program, ProgramKind::Stand | ProgramKind::Sit);
+        self.heading.update(dt, &sensors.imu, still);
+        if self.program != ProgramKind::Gait {
+            self.heading.end_walk();
+            return;
+        }
+        if self.heading.setpoint().is_none() {
+            self.heading.begin_walk();
+        }
+        self.walk.set_request(self.walk_request.at(now));
+        let commanded_turn = self
+            .walk
+            .executed_velocity()
+            .map_or(0.0, |velocity| f64::from(velocity.turn));
+        let correction = self.heading.correction(dt, commanded_turn);
+        self.walk.set_turn_correction(correction);
     }
 
     fn push_event(&mut self, event: AgentEvent) {

@@ -295,6 +295,24 @@ fn emergency_stop_latches_into_a_stand_until_disarm() {
 }
 
 #[test]
+fn a_forced_relax_drops_stiffness_from_a_standing_robot_and_disarms_it() {
+    let mut rig = Rig::new();
+    rig.command(Command::Arm);
+    rig.command(Command::SetWalkProgram(WalkProgram::Stand));
+    rig.run(Duration::from_millis(1500), true, true);
+    assert!(rig.stiffness_sum() > 1.0, "standing stiff first");
+    assert!(
+        !acked(rig.command(Command::Relax)),
+        "the safe relax refuses a standing robot"
+    );
+    assert!(acked(rig.command(Command::ForceRelax)));
+    rig.run(CYCLE, true, true);
+    assert_eq!(rig.stiffness_sum(), 0.0);
+    assert_eq!(rig.state().arm, ArmState::Disarmed);
+    assert_eq!(rig.state().program, ProgramKind::Relaxed);
+}
+
+#[test]
 fn corrections_move_hips_and_the_opposite_ankles_and_expire() {
     // Two identical executors walk the same gait; only one is corrected, so the difference between their
     // outputs is the correction alone, whatever the gait does meanwhile.
@@ -502,4 +520,40 @@ fn a_critical_battery_stops_a_walk_and_sits_the_robot_down() {
             ..
         }
     )));
+}
+
+#[test]
+fn a_fallen_robot_is_armed_only_upright_and_walks_only_after_standing() {
+    let mut rig = Rig::new();
+    assert!(matches!(rig.command(Command::Arm), Reply::Ack { .. }));
+    rig.run(Duration::from_secs(2), true, true);
+    // It falls over: tilted beyond the limit.
+    rig.sensors.imu.angles.pitch = FALL_TILT + 0.3;
+    // Long enough for fall protection to pass impact and settle (FallConfig::settle) and lie down.
+    rig.run(Duration::from_millis(1500), true, true);
+    assert!(rig.state().fall_detected);
+    assert_eq!(rig.state().arm, ArmState::Disarmed);
+    // Lying: arming is refused, with the reason.
+    match rig.command(Command::Arm) {
+        Reply::Nack { reason, .. } => assert_eq!(reason.to_string(), FALLEN_ARM_REFUSAL),
+        other => panic!("arming a lying robot: {other:?}"),
+    }
+    // Upright again (stood up by hand): arming works, the stand clears the fall, and it may walk.
+    rig.sensors.imu.angles.pitch = 0.0;
+    rig.run(Duration::from_millis(48), true, true);
+    assert!(
+        rig.state().fall_detected,
+        "the fall stays until the robot is armed and stands"
+    );
+    assert!(matches!(rig.command(Command::Arm), Reply::Ack { .. }));
+    match rig.command(Command::SetWalkProgram(gait())) {
+        Reply::Nack { reason, .. } => assert_eq!(reason.to_string(), FALLEN_WALK_REFUSAL),
+        other => panic!("walking before the re-armed robot stood: {other:?}"),
+    }
+    rig.run(Duration::from_millis(48), true, true);
+    assert!(!rig.state().fall_detected);
+    assert!(matches!(
+        rig.command(Command::SetWalkProgram(gait())),
+        Reply::Ack { .. }
+    ));
 }

@@ -7,6 +7,7 @@
 //! the new frame, and its output is delivered before the next cycle.
 
 pub mod demonstration;
+pub mod events;
 mod record;
 pub mod walk;
 
@@ -97,6 +98,11 @@ impl Lockstep {
     /// The simulator, for pushes and terrain changes.
     pub fn simulation_mut(&mut self) -> &mut Simulation {
         self.session.robot_mut().simulation_mut()
+    }
+
+    /// The robot's own heading estimate (gyroscope only, `robot::heading`), rad.
+    pub fn heading_estimate(&self) -> f64 {
+        self.session.robot().executor().heading().heading()
     }
 
     /// The station's core.

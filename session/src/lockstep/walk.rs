@@ -1,5 +1,6 @@
 //! A scripted lockstep walk: arm, stand up, walk until a fall or the time limit, optionally recording —
-//! the common core of `station run`, `collect`, `trial` and `demonstrate`.
+//! the common core of `station run`, `collect`, `trial` and `demonstrate`. [`run_course`] is the same walk
+//! driven by a scripted operator's [`VelocitySchedule`], so tests and batch tools can walk courses.
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -7,7 +8,7 @@ use std::time::Duration;
 use control::station::OperatorEvent;
 use control::tdsm::Terrain;
 use control::terrain::{OnlinePhase, OnlineScore, debounce_truth};
-use protocol::{GaitTag, HipCorrection};
+use protocol::{GaitTag, HipCorrection, WalkVelocity};
 use serde::Serialize;
 
 use super::{Lockstep, LockstepConfig, LockstepRecorder};
@@ -29,7 +30,9 @@ pub struct WalkSummary {
     pub fall_time_s: Option<f64>,
     /// Gait switches the station decided.
     pub gait_switches: u32,
-    /// The gait at the end.
+    /// The gait at the end, in lower case (`none`, `flat`, `uphill`, `downhill`, `custom`), as people
+    /// read it; the wire's `GaitTag` spelling stays in the logs.
+    #[serde(serialize_with = "lower_case_gait")]
     pub final_gait: GaitTag,
     /// The MCAP log, when recorded.
     pub log: Option<PathBuf>,
@@ -42,10 +45,88 @@ pub struct WalkSummary {
     pub seed: u64,
     /// Every random push of the run, in order.
     pub pushes: Vec<PushRecord>,
+    /// Every classified slot in order, for scoring in seconds and metres and for `--plot` (not in
+    /// `--json`, where it would dwarf the rest).
+    #[serde(skip)]
+    pub timeline: Vec<SlotRecord>,
+    /// Where the torso ended relative to where it was when the walk was asked for, world frame (x along
+    /// the course, y to its left), m, from ground truth.
+    pub displacement_m: [f64; 2],
+    /// How far the torso turned from when the walk was asked for, rad (positive left), from ground truth.
+    pub heading_change_rad: f64,
+    /// The robot's own heading estimate at the end (gyroscope only), rad, relative to the walk's start.
+    pub estimated_heading_change_rad: f64,
+    /// Set when the simulator's heading assist experiment was on: a run that no real robot could make.
+    pub heading_assist: Option<String>,
 }
 
-/// Truth runs shorter than this many phases (3.2 s at the paper's timing) between two phases of another
-/// terrain are the torso swaying across a slope's edge, not terrain changes (`debounce_truth`).
+/// A scripted operator's steering: from each time (after the walk was asked for, [`WALK_AFTER`]) the walk
+/// request it sends, as `OperatorEvent::Steer`. Empty: the walk cruises straight ahead.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VelocitySchedule {
+    /// (time after the walk request, request from then on), in time order.
+    pub steps: Vec<(Duration, WalkVelocity)>,
+    /// When the operator asks to walk, if not at [`WALK_AFTER`]: a longer stand lets the robot learn its
+    /// gyroscope's bias for longer (`robot::heading`).
+    pub walk_after: Option<Duration>,
+}
+
+impl VelocitySchedule {
+    /// Send `velocity` from `after` the walk request on.
+    pub fn then(mut self, after: Duration, velocity: WalkVelocity) -> Self {
+        self.steps.push((after, velocity));
+        self
+    }
+
+    /// A course of legs, each `(duration, velocity)` run one after the other from the walk request, ending
+    /// with a request of zero.
+    pub fn legs(legs: &[(Duration, WalkVelocity)]) -> Self {
+        let mut schedule = VelocitySchedule::default();
+        let mut at = Duration::ZERO;
+        for (duration, velocity) in legs {
+            schedule = schedule.then(at, *velocity);
+            at += *duration;
+        }
+        schedule.then(at, WalkVelocity::ZERO)
+    }
+
+    /// When the last request is sent, after the walk request.
+    pub fn end(&self) -> Duration {
+        self.steps.last().map_or(Duration::ZERO, |(at, _)| *at)
+    }
+}
+
+fn lower_case_gait<S: serde::Serializer>(gait: &GaitTag, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.collect_str(gait)
+}
+
+/// One classified slot of a walk, with the truth it is scored against.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotRecord {
+    /// Simulated time the slot was classified (the first frame after it), s.
+    pub time_s: f64,
+    /// Robot time of the frame it was classified on, ns (to line other recognisers up with it).
+    pub frame_time_ns: u64,
+    /// Distance walked along the course since the walk started, from ground truth (scoring only), m.
+    pub distance_m: f64,
+    /// Distance walked by the robot's own count: gait periods completed (and the fraction of the current
+    /// one) times the active gait's stride (`2 × step_half_length`), m. No simulator truth.
+    pub odometry_m: f64,
+    /// The terrain under the stance foot (both feet in double support), debounced like `online`.
+    pub actual: Terrain,
+    /// The slot's own estimate.
+    pub estimate: Terrain,
+    /// Its probability.
+    pub confidence: f64,
+    /// The decision after the slot.
+    pub decision: Terrain,
+    /// The gait the agent ran.
+    pub gait: GaitTag,
+}
+
+/// Truth runs shorter than this many slots between two slots of another terrain are not terrain changes
+/// (`debounce_truth`). Scored by the stance foot, truth changes once at a slope's edge (the first foot
+/// down on the new segment), so this only merges a foot sliding back over the edge.
 pub const TRUTH_MINIMUM_RUN: usize = 8;
 
 /// One change of the terrain decision during a walk.
@@ -59,7 +140,7 @@ pub struct DecisionSwitch {
     pub phase: u16,
     /// The new decision.
     pub decision: Terrain,
-    /// The ground truth under the robot then.
+    /// The ground truth under the stance foot then.
     pub actual: Terrain,
     /// Distance along the course then, m.
     pub distance_m: f64,
@@ -115,13 +196,28 @@ impl WalkPlan {
 pub fn run_walk(
     config: LockstepConfig,
     plan: &WalkPlan,
+    recorder: Option<LockstepRecorder>,
+    corrector: &mut dyn Corrector,
+) -> Result<WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
+    run_course(config, plan, &VelocitySchedule::default(), recorder, corrector)
+}
+
+/// Run a scripted walk whose operator steers by `schedule`, asking to walk after
+/// `schedule.walk_after` (default [`WALK_AFTER`]).
+pub fn run_course(
+    config: LockstepConfig,
+    plan: &WalkPlan,
+    schedule: &VelocitySchedule,
     mut recorder: Option<LockstepRecorder>,
     corrector: &mut dyn Corrector,
 ) -> Result<WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
+    let walk_after = schedule.walk_after.unwrap_or(WALK_AFTER);
     let duration = plan.duration;
+    let heading_assist = config.sim.heading_assist.describe();
     let mut first_events = vec![OperatorEvent::Arm];
     first_events.extend(plan.setup.iter().copied());
     let seed = config.sim.seed;
+    let gaits = config.station.gaits.clone();
     let mut lockstep = Lockstep::new(config)?;
     let mut start_distance = None;
     let mut last_distance = 0.0;
@@ -134,25 +230,57 @@ pub fn run_walk(
     // frame before.
     let mut previous_truth = None;
     let mut pushes = Vec::new();
+    let mut timeline = Vec::new();
+    let mut odometry = Odometry::default();
+    let mut events = Vec::new();
+    let mut next_steer = 0;
+    let mut start_pose = None;
+    let mut start_estimate = 0.0;
     while lockstep.now() < duration {
         let now = lockstep.now();
-        let events: &[OperatorEvent] = if now.is_zero() {
-            &first_events
-        } else if now >= WALK_AFTER && !walk_requested {
+        events.clear();
+        if now.is_zero() {
+            events.extend(first_events.iter().copied());
+        } else if now >= walk_after && !walk_requested {
             walk_requested = true;
-            &[OperatorEvent::Walk]
-        } else {
-            &[]
-        };
+            events.push(OperatorEvent::Walk);
+        }
+        if walk_requested {
+            while let Some((at, velocity)) = schedule.steps.get(next_steer)
+                && now >= walk_after + *at
+            {
+                events.push(OperatorEvent::Steer(*velocity));
+                next_steer += 1;
+            }
+        }
+        let events = events.as_slice();
+        let estimate = lockstep.heading_estimate();
         let report = lockstep.cycle(events, demonstration);
+        if now >= walk_after && start_pose.is_none() {
+            start_pose = Some(report.truth.torso);
+            start_estimate = estimate;
+        }
         if report.output.telemetry.gait_switch.is_some() {
             switches += 1;
         }
+        let walked = start_distance.map_or(0.0, |start| report.truth.distance - start);
+        let odometry_m = odometry.update(report.frame, &gaits);
         if let (Some(estimate), Some(actual)) = (report.output.telemetry.terrain, previous_truth) {
             online.push(OnlinePhase {
                 actual,
                 estimate: estimate.terrain,
                 decision: estimate.decision,
+            });
+            timeline.push(SlotRecord {
+                time_s: now.as_secs_f64(),
+                frame_time_ns: report.frame.robot_time_ns,
+                distance_m: walked,
+                odometry_m,
+                actual,
+                estimate: estimate.terrain,
+                confidence: estimate.confidence,
+                decision: estimate.decision,
+                gait: report.frame.agent.gait,
             });
             if estimate.switched {
                 decisions.push(DecisionSwitch {
@@ -165,7 +293,7 @@ pub fn run_walk(
                 });
             }
         }
-        previous_truth = Some(truth_terrain(report.truth.segment_kind));
+        previous_truth = Some(truth_terrain(report.truth.feet.stance_terrain()));
         // Pushes last 50 ms, longer than a cycle, so at most one starts per cycle.
         if let Some(push) = report.truth.last_push
             && pushes
@@ -174,7 +302,7 @@ pub fn run_walk(
         {
             pushes.push(PushRecord::of(&push));
         }
-        if now >= WALK_AFTER {
+        if now >= walk_after {
             let start = *start_distance.get_or_insert(report.truth.distance);
             last_distance = report.truth.distance - start;
         }
@@ -191,8 +319,14 @@ pub fn run_walk(
         }
         demonstration = corrector.correction(report.frame);
     }
+    let truth = lockstep.simulation_mut().ground_truth().torso;
+    let start = start_pose.unwrap_or(truth);
+    let estimated = wrap(lockstep.heading_estimate() - start_estimate);
     let log = recorder.map(LockstepRecorder::finish).transpose()?;
     debounce_truth(&mut online, TRUTH_MINIMUM_RUN);
+    for (record, phase) in timeline.iter_mut().zip(&online) {
+        record.actual = phase.actual;
+    }
     Ok(WalkSummary {
         duration_s: lockstep.now().as_secs_f64(),
         distance_m: last_distance,
@@ -205,5 +339,52 @@ pub fn run_walk(
         decisions,
         seed,
         pushes,
+        timeline,
+        displacement_m: [
+            truth.position[0] - start.position[0],
+            truth.position[1] - start.position[1],
+        ],
+        heading_change_rad: wrap(truth.yaw - start.yaw),
+        estimated_heading_change_rad: estimated,
+        heading_assist,
     })
+}
+
+/// The same angle in (−π, π].
+fn wrap(angle: f64) -> f64 {
+    let wrapped = angle.rem_euclid(std::f64::consts::TAU);
+    if wrapped > std::f64::consts::PI {
+        wrapped - std::f64::consts::TAU
+    } else {
+        wrapped
+    }
+}
+
+/// The robot's own count of distance walked: each completed gait period advances one stride
+/// (`2 × step_half_length` of the gait that ran it), the current one its fraction so far.
+#[derive(Debug, Default)]
+struct Odometry {
+    completed_m: f64,
+    last: Option<(u64, f64)>,
+}
+
+impl Odometry {
+    /// Update with a frame and return the distance walked so far, m.
+    fn update(&mut self, frame: &protocol::SensorFrame, gaits: &control::station::GaitChoices) -> f64 {
+        let Some(phase) = frame.phase else {
+            return self.completed_m;
+        };
+        let stride = gaits
+            .get(frame.agent.gait)
+            .map_or(0.0, |gait| 2.0 * gait.step_half_length);
+        let position = (f64::from(phase.index) + f64::from(phase.fraction).clamp(0.0, 1.0))
+            / f64::from(phase.phase_count.max(1));
+        if let Some((cycle, last_stride)) = self.last
+            && phase.cycle > cycle
+        {
+            self.completed_m += last_stride * (phase.cycle - cycle) as f64;
+        }
+        self.last = Some((phase.cycle, stride));
+        self.completed_m + stride * position
+    }
 }

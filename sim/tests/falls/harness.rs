@@ -144,6 +144,7 @@ pub fn run(
     let config = SimConfig {
         seed,
         disturbances,
+        arms: sim::ArmModel::Actuated,
         ..SimConfig::default()
     };
     let mut simulation = Simulation::new(config).ok()?;

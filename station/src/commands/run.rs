@@ -1,14 +1,14 @@
 //! `station run`: a headless session, lockstep by default.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, SystemTime};
 
 use clap::Args;
 
-use super::CommandResult;
 use super::disturbances::{DisturbanceArgs, DisturbanceRecord};
-use crate::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use super::{CommandResult, UsageError};
+use crate::lockstep::walk::{NoCorrection, WalkPlan, WalkSummary, run_walk};
 use crate::lockstep::{LockstepConfig, LockstepRecorder};
 use crate::setup::{Calibration, WalkChoice};
 
@@ -19,7 +19,7 @@ pub struct RunArgs {
     #[arg(long, default_value = "gait")]
     pub walk: String,
     /// Terrain course, e.g. `uphill:4` or `flat:1.0,uphill:4:1.5,flat:1.0`.
-    #[arg(long, visible_alias = "course", default_value = "flat")]
+    #[arg(long, visible_alias = "course", default_value = "flat", value_parser = super::course)]
     pub terrain: String,
     /// Gait timing: `ordinary` (the 0.8 s walk of the gait database) or `paper` (the TDSM paper's 12.8 s
     /// period, the timing the shipped terrain model is trained at, so recognition switches gaits).
@@ -45,8 +45,8 @@ pub struct RunArgs {
     /// Phases after a disturbed one that are held too, instead of the default.
     #[arg(long)]
     pub decider_disturbance_hold: Option<u32>,
-    /// Simulated seconds to walk.
-    #[arg(long, default_value_t = 60.0)]
+    /// Simulated seconds to walk (wall-clock seconds with `--realtime`): a positive number.
+    #[arg(long, default_value_t = 60.0, value_parser = super::positive_seconds, allow_negative_numbers = true)]
     pub duration: f64,
     /// Seed of the simulator noise and disturbances.
     #[arg(long, default_value_t = 1)]
@@ -63,6 +63,13 @@ pub struct RunArgs {
     /// Print one JSON object at the end.
     #[arg(long)]
     pub json: bool,
+    /// Draw the terrain timeline (truth under the stance foot, per-slot estimate and confidence,
+    /// decision, active gait, fall) over distance walked to this PNG (lockstep only).
+    #[arg(long, value_name = "PNG")]
+    pub plot: Option<PathBuf>,
+    /// Dwell after a switch in seconds of walking, instead of the model's (overrides --decider-dwell).
+    #[arg(long)]
+    pub decider_dwell_seconds: Option<f64>,
     /// The simulator's pushes and actuation errors; the defaults are the frozen benchmark's profile.
     #[command(flatten)]
     pub disturbances: DisturbanceArgs,
@@ -78,21 +85,22 @@ fn realtime(args: &RunArgs) -> CommandResult {
         (args.walk != "gait", "--walk playback:FILE"),
         (args.calibration.tdsm_model.is_some(), "--tdsm-model/--model"),
         (args.calibration.gait_database.is_some(), "--gait-database"),
+        (args.plot.is_some(), "--plot"),
         (
             args.decider_threshold.is_some()
                 || args.decider_cap.is_some()
                 || args.decider_dwell.is_some()
                 || args.decider_disturbance_rate.is_some()
-                || args.decider_disturbance_hold.is_some(),
+                || args.decider_disturbance_hold.is_some()
+                || args.decider_dwell_seconds.is_some(),
             "--decider-*",
         ),
     ];
     if let Some((_, option)) = lockstep_only.iter().find(|(given, _)| *given) {
-        return Err(format!(
-            "{option} is a lockstep option; --realtime walks the gaits of the user's calibration \
-             directory or the embedded ones on the loopback simulator"
-        )
-        .into());
+        return Err(UsageError::boxed(format!(
+            "{option} is a lockstep option and does nothing with --realtime, which walks the gaits of \
+             the user's calibration directory or the embedded ones on the loopback simulator"
+        )));
     }
     let report = crate::runtime::headless::run_realtime(&crate::runtime::headless::RealtimeRun {
         course: sim::Course::parse(&args.terrain)?,
@@ -127,14 +135,18 @@ fn realtime(args: &RunArgs) -> CommandResult {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Draws `--plot`'s timeline PNG: given by `main`, because the plotting lives in the lab, which nothing
+/// but the command line may import (`ci/dependency_guard.py`).
+pub type TimelinePlotter =
+    fn(&Path, &str, &WalkSummary) -> Result<(), Box<dyn std::error::Error + Send + Sync>>;
+
 /// Run `station run`.
-pub fn run(args: RunArgs) -> CommandResult {
+pub fn run(args: RunArgs, plot_timeline: TimelinePlotter) -> CommandResult {
     if !(args.duration.is_finite() && args.duration > 0.0) {
-        return Err(format!(
-            "--duration {} must be a positive number of seconds",
+        return Err(UsageError::boxed(format!(
+            "--duration {}: expected a positive number of seconds",
             args.duration
-        )
-        .into());
+        )));
     }
     if args.realtime {
         return realtime(&args);
@@ -154,6 +166,12 @@ pub fn run(args: RunArgs) -> CommandResult {
         decider.evidence_threshold = args.decider_threshold.unwrap_or(decider.evidence_threshold);
         decider.evidence_cap = args.decider_cap.unwrap_or(decider.evidence_cap);
         decider.dwell_phases = args.decider_dwell.unwrap_or(decider.dwell_phases);
+        if args.decider_dwell.is_some() {
+            decider.dwell_seconds = None;
+        }
+        if let Some(seconds) = args.decider_dwell_seconds {
+            decider.dwell_seconds = Some(seconds);
+        }
         if let Some(limit) = args.decider_disturbance_rate {
             decider.disturbance_rate_limit = (limit != 0.0).then_some(limit);
         }
@@ -180,12 +198,21 @@ pub fn run(args: RunArgs) -> CommandResult {
         };
         Some(LockstepRecorder::create(&path, &session, &config.station)?)
     };
+    let terrain_unavailable = config.station.terrain_unavailable.clone();
     let summary = run_walk(
         config,
         &WalkPlan::for_duration(Duration::from_secs_f64(args.duration)),
         recorder,
         &mut NoCorrection,
     )?;
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "station run --timing {} --course {} --seed {} ({:.0} s)",
+            args.timing, args.terrain, args.seed, summary.duration_s
+        );
+        plot_timeline(path, &title, &summary)?;
+        eprintln!("wrote {}", path.display());
+    }
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
@@ -202,24 +229,59 @@ pub fn run(args: RunArgs) -> CommandResult {
                 .as_ref()
                 .map_or("not recorded".into(), |p| p.display().to_string()),
         );
+        if let Some(reason) = &terrain_unavailable {
+            println!("terrain: recognition off: {reason}");
+        }
         if let Some(online) = &summary.online {
+            let delays = terrain_delays(&summary.timeline);
             println!(
-                "terrain: {} phases, {:.2} % classified right, decision right {:.2} %, {} switches ({} false), delays {:?}, {} missed",
+                "terrain: {} slots, {:.2} % classified right (truth under the stance foot), decision right {:.2} %, {} switches ({} false), delays {}, {} missed",
                 online.phases,
                 100.0 * online.estimate_rate(),
                 100.0 * online.decisions_correct as f64 / online.phases.max(1) as f64,
                 online.switches,
                 online.false_switches,
-                online.detection_delays,
+                delays,
                 online.missed
             );
         }
         for switch in &summary.decisions {
             println!(
-                "  {:.1} s (period {}, phase {}): decided {:?} on {:?} at {:.2} m",
+                "  {:.1} s (period {}, slot {}): decided {} on {} at {:.2} m",
                 switch.time_s, switch.cycle, switch.phase, switch.decision, switch.actual, switch.distance_m
             );
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The run's detection delays in slots, seconds and metres walked, for a person.
+fn terrain_delays(timeline: &[crate::lockstep::walk::SlotRecord]) -> String {
+    let slots: Vec<control::terrain::TimedSlot> = timeline
+        .iter()
+        .map(|record| control::terrain::TimedSlot {
+            phase: control::terrain::OnlinePhase {
+                actual: record.actual,
+                estimate: record.estimate,
+                decision: record.decision,
+            },
+            time_s: record.time_s,
+            distance_m: record.distance_m,
+            odometry_m: record.odometry_m,
+        })
+        .collect();
+    let delays = control::terrain::detection_delays(&slots);
+    if delays.is_empty() {
+        return "none".into();
+    }
+    delays
+        .iter()
+        .map(|delay| {
+            format!(
+                "{} slots ({:.2} s, {:.3} m)",
+                delay.slots, delay.seconds, delay.metres
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -202,8 +202,17 @@ bindings! {
     toggle_recording = KeyPress::char('r'),
     /// Open the gamepad calibration wizard.
     calibration_wizard = KeyPress::char('c'),
-    /// Simulator only: change the terrain under the robot.
+    /// Relax: remove stiffness from a seated or lying robot; asks first, and forces it, when the robot
+    /// stands (it collapses).
+    relax = KeyPress::char('X'),
+    /// Take control from another station, or release it (asks first; either way disarms the robot).
+    control = KeyPress::char('T'),
+    /// Simulator only: change the terrain (flat, uphill, downhill in turn); the robot starts again at the
+    /// start of the new course, keeping its battery and motor temperatures.
     change_terrain = KeyPress::char('t'),
+    /// Simulator only: stand the robot up again at the start of the same course (after a fall), keeping
+    /// its battery and motor temperatures.
+    reset_robot = KeyPress::char('R'),
     /// Simulator only: push the robot.
     push = KeyPress::char('p'),
     /// Label the ground under the robot for terrain training: flat, uphill, downhill, none in turn.
@@ -228,14 +237,30 @@ bindings! {
     previous_event = KeyPress::char(','),
     /// Review: next timeline event.
     next_event = KeyPress::char('.'),
+    /// Show the joint table in place of the pad and pose panels, or hide it again.
+    joint_table = KeyPress::char('j'),
+    /// Scroll the events panel back to older events (live and review).
+    events_back = KeyPress::plain(Key::PageUp),
+    /// Scroll the events panel forward to newer events; at the newest it follows new events again.
+    events_forward = KeyPress::plain(Key::PageDown),
     /// Review: halve the speed.
     slower = KeyPress::char('['),
     /// Review: double the speed.
     faster = KeyPress::char(']'),
+    /// Review: to the start of the log.
+    log_start = KeyPress::plain(Key::Home),
+    /// Review: to the end of the log.
+    log_end = KeyPress::plain(Key::End),
+    /// Review: back one sensor frame (pauses).
+    frame_backward = KeyPress::char('<'),
+    /// Review: forward one sensor frame (pauses).
+    frame_forward = KeyPress::char('>'),
 }
 
-const LIVE: [&str; 15] = [
+const LIVE: [&str; 21] = [
     "emergency_stop",
+    "relax",
+    "control",
     "arm",
     "disarm",
     "walk",
@@ -245,13 +270,21 @@ const LIVE: [&str; 15] = [
     "toggle_recording",
     "calibration_wizard",
     "change_terrain",
+    "reset_robot",
     "push",
     "label_terrain",
     "help",
     "quit",
     "next_signal",
+    "events_back",
+    "events_forward",
+    "joint_table",
 ];
-const REVIEW: [&str; 10] = [
+const REVIEW: [&str; 17] = [
+    "log_start",
+    "log_end",
+    "frame_backward",
+    "frame_forward",
     "play_pause",
     "seek_backward",
     "seek_forward",
@@ -262,6 +295,9 @@ const REVIEW: [&str; 10] = [
     "help",
     "quit",
     "next_signal",
+    "events_back",
+    "events_forward",
+    "joint_table",
 ];
 const DIALOG: [&str; 3] = ["confirm", "cancel", "emergency_stop"];
 const WIZARD_KEYS: [Key; 4] = [Key::Enter, Key::Escape, Key::Left, Key::Right];
@@ -317,7 +353,7 @@ mod tests {
         assert_eq!(keys.validate(), Ok(()));
         assert_eq!(keys.emergency_stop, KeyPress::char(' '));
         assert_eq!(keys.automatic_gait, KeyPress::char('G'));
-        assert_eq!(keys.fields().len(), 24);
+        assert_eq!(keys.fields().len(), 34);
     }
 
     #[test]

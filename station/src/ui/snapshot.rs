@@ -23,12 +23,15 @@ pub enum LinkState {
     Lost,
     /// Connected, but version or schema differ: telemetry only, no control.
     TelemetryOnly,
+    /// Connected, but another station controls the robot (or nobody does): read-only until this one
+    /// takes control. [`LinkStatus::holder`] names the station in control.
+    ReadOnly,
     /// No link: the robot is simulated in this process (the loopback simulator).
     InProcess,
 }
 
 /// Link statistics.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct LinkStatus {
     /// Connected, lost, ...
     pub state: LinkState,
@@ -41,6 +44,40 @@ pub struct LinkStatus {
     pub round_trip_p99: Option<Duration>,
     /// Fraction of sensor frames lost recently, 0..1 (from sequence gaps).
     pub loss_fraction: f32,
+    /// While [`LinkState::ReadOnly`]: the station in control, shortened for people (`None`: nobody).
+    pub holder: Option<ShortFingerprint>,
+    /// While not connected: why the last attempt failed, for the operator, and how many attempts have
+    /// failed in a row.
+    pub problem: Option<(String, u64)>,
+}
+
+/// A fingerprint as the screen shows it (the first 8 and last 4 hex digits), stored inline so the
+/// snapshot stays `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ShortFingerprint {
+    head: [u8; 8],
+    tail: [u8; 4],
+}
+
+impl ShortFingerprint {
+    /// Shorten a hex fingerprint; `None` if it is not ASCII hex of at least 12 digits.
+    pub fn of(fingerprint: &str) -> Option<Self> {
+        let bytes = fingerprint.as_bytes();
+        if bytes.len() < 12 || !bytes.iter().all(u8::is_ascii_hexdigit) {
+            return None;
+        }
+        let mut short = ShortFingerprint::default();
+        short.head.copy_from_slice(&bytes[..8]);
+        short.tail.copy_from_slice(&bytes[bytes.len() - 4..]);
+        Some(short)
+    }
+}
+
+impl std::fmt::Display for ShortFingerprint {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let text = |bytes: &[u8]| bytes.iter().map(|&byte| char::from(byte)).collect::<String>();
+        write!(formatter, "{}…{}", text(&self.head), text(&self.tail))
+    }
 }
 
 /// What is at the other end of the link.
@@ -84,6 +121,9 @@ pub struct PoseStatus {
     pub legs: LegJoints<f32>,
     /// Torso roll and pitch, rad.
     pub torso: TorsoAngles,
+    /// Whether a frame has filled the pose: before the first one there is nothing to draw, and a
+    /// standing figure drawn from no data would lie.
+    pub measured: bool,
 }
 
 /// Everything the screen shows.
@@ -111,6 +151,10 @@ pub struct UiSnapshot {
     pub pose: PoseStatus,
     /// Recent events.
     pub events: EventLog,
+    /// Distance and speed (the simulator's ground truth; `None` on a real robot, which has no measure).
+    pub motion: Option<super::motion::MotionStatus>,
+    /// The last frame's per-joint readings (`None` before the first frame).
+    pub joints: Option<super::joints::JointReadings>,
     /// Present only in review mode.
     pub review: Option<ReviewStatus>,
 }
@@ -130,7 +174,9 @@ impl UiSnapshot {
             .all(|value| value.is_finite())
         {
             self.pose.legs = frame.position.legs;
+            self.pose.measured = true;
         }
+        self.joints = Some(super::joints::JointReadings::of(frame));
         self.pose.torso = frame.imu.angles;
         if frame.battery.charge.is_finite() {
             self.robot.battery_charge = Some(frame.battery.charge.clamp(0.0, 1.0));

@@ -15,11 +15,16 @@ use super::wizard::{CalibrationWizard, WizardOutcome};
 /// How far one seek key moves in review.
 pub const SEEK_STEP: Duration = Duration::from_secs(5);
 
+/// How many events one scroll key moves the events panel.
+pub const EVENTS_SCROLL_STEP: usize = 5;
+
 /// Apply one input and return what the operator asked for (often nothing).
 pub fn update(state: &mut UiState, input: UiInput) -> Vec<OperatorAction> {
     match input {
         UiInput::Observe(observation) => {
             state.observation = observation;
+            // Scrolled back, the panel keeps showing the same events as new ones arrive, up to the oldest.
+            state.events_scroll = state.events_scroll.min(observation.event_count.saturating_sub(1));
             if let Overlay::Wizard(wizard) = &mut state.overlay {
                 wizard.observe(&observation.pad_raw);
             }
@@ -34,7 +39,14 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
     let review = state.observation.review;
     if !review && press == keys.emergency_stop {
         state.emergency_latched = true;
-        if matches!(state.overlay, Overlay::ConfirmArm | Overlay::ConfirmQuit) {
+        if matches!(
+            state.overlay,
+            Overlay::ConfirmArm
+                | Overlay::ConfirmQuit
+                | Overlay::ConfirmForceRelax
+                | Overlay::ConfirmTakeControl
+                | Overlay::ConfirmReleaseControl
+        ) {
             state.overlay = Overlay::None;
         }
         state.notice = Some(format!(
@@ -61,6 +73,15 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         }
         Overlay::ConfirmArm => {
             return confirm(state, press, OperatorAction::Arm);
+        }
+        Overlay::ConfirmTakeControl => {
+            return confirm(state, press, OperatorAction::TakeControl);
+        }
+        Overlay::ConfirmForceRelax => {
+            return confirm(state, press, OperatorAction::ForceRelax);
+        }
+        Overlay::ConfirmReleaseControl => {
+            return confirm(state, press, OperatorAction::ReleaseControl);
         }
         Overlay::ConfirmQuit => {
             let actions = confirm(state, press, OperatorAction::Quit);
@@ -89,6 +110,19 @@ fn key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
     }
     if press == keys.next_signal {
         state.signal = state.signal.next();
+        return Vec::new();
+    }
+    if press == keys.joint_table {
+        state.joint_table = !state.joint_table;
+        return Vec::new();
+    }
+    if press == keys.events_back {
+        let oldest = state.observation.event_count.saturating_sub(1);
+        state.events_scroll = (state.events_scroll + EVENTS_SCROLL_STEP).min(oldest);
+        return Vec::new();
+    }
+    if press == keys.events_forward {
+        state.events_scroll = state.events_scroll.saturating_sub(EVENTS_SCROLL_STEP);
         return Vec::new();
     }
     if press == keys.quit {
@@ -127,6 +161,37 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         state.notice = Some(message);
         Vec::new()
     };
+    if press == keys.control {
+        if !state.observation.remote {
+            return refuse(
+                state,
+                "This station always controls the simulator in its own process.".to_owned(),
+            );
+        }
+        state.overlay = if state.observation.read_only {
+            Overlay::ConfirmTakeControl
+        } else {
+            Overlay::ConfirmReleaseControl
+        };
+        return Vec::new();
+    }
+    let commands_robot = [
+        keys.arm,
+        keys.disarm,
+        keys.walk,
+        keys.stand,
+        keys.force_gait,
+        keys.relax,
+    ];
+    if state.observation.read_only && commands_robot.contains(&press) {
+        return refuse(
+            state,
+            format!(
+                "Read-only: another station controls the robot. {} takes control (disarms it).",
+                keys.control
+            ),
+        );
+    }
     if press == keys.disarm {
         state.emergency_latched = false;
         state.notice = None;
@@ -142,6 +207,26 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
             ),
         );
     }
+    let fallen = state.observation.fallen;
+    if fallen && press == keys.arm && !state.observation.upright {
+        let how = if simulator {
+            format!(" ({} stands the simulated robot up)", keys.reset_robot)
+        } else {
+            String::new()
+        };
+        return refuse(
+            state,
+            format!("The robot is lying after a fall: stand it upright first{how}, then arm."),
+        );
+    }
+    if fallen && press == keys.walk {
+        let then = if state.observation.arm == ArmState::Armed {
+            "wait until it stands, then walk"
+        } else {
+            "arm it once it is upright; it stands before it walks"
+        };
+        return refuse(state, format!("The robot fell: {then}."));
+    }
     if press == keys.arm {
         if state.observation.pad_centred {
             state.notice = None;
@@ -152,6 +237,13 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
     }
     if press == keys.walk {
         return vec![OperatorAction::Walk];
+    }
+    if press == keys.relax {
+        if state.observation.safe_to_relax {
+            return vec![OperatorAction::Relax];
+        }
+        state.overlay = Overlay::ConfirmForceRelax;
+        return Vec::new();
     }
     if press == keys.stand {
         return vec![OperatorAction::Stand];
@@ -187,12 +279,15 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         state.observation.terrain_label = next;
         return vec![OperatorAction::LabelTerrain(next)];
     }
-    if press == keys.change_terrain || press == keys.push {
+    if press == keys.change_terrain || press == keys.push || press == keys.reset_robot {
         if !simulator {
             return refuse(state, format!("{press} works only in the simulator."));
         }
         if press == keys.push {
             return vec![OperatorAction::Push];
+        }
+        if press == keys.reset_robot {
+            return vec![OperatorAction::ResetRobot];
         }
         let next = state
             .observation
@@ -216,6 +311,16 @@ fn review_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         OperatorAction::Seek(Seek::PreviousEvent)
     } else if press == keys.next_event {
         OperatorAction::Seek(Seek::NextEvent)
+    } else if press == keys.log_start {
+        OperatorAction::Seek(Seek::Start)
+    } else if press == keys.log_end {
+        OperatorAction::Seek(Seek::End)
+    } else if press == keys.frame_backward {
+        OperatorAction::Seek(Seek::FrameBackward)
+    } else if press == keys.frame_forward {
+        OperatorAction::Seek(Seek::FrameForward)
+    } else if let Some(tenths) = crate::ui::review::digit_jump(press) {
+        OperatorAction::Seek(Seek::Tenths(tenths))
     } else if press == keys.slower || press == keys.faster {
         state.speed_index = if press == keys.faster {
             (state.speed_index + 1).min(REVIEW_SPEEDS.len() - 1)
@@ -230,6 +335,7 @@ fn review_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
             keys.stand,
             keys.calibration_wizard,
             keys.push,
+            keys.reset_robot,
         ];
         if live_only.contains(&press) {
             state.notice = Some(format!("{press} is for live sessions; this is a recorded log."));

@@ -27,7 +27,11 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
                 ("Esc".into(), "cancel"),
             ];
         }
-        Overlay::ConfirmArm | Overlay::ConfirmQuit => {
+        Overlay::ConfirmArm
+        | Overlay::ConfirmQuit
+        | Overlay::ConfirmForceRelax
+        | Overlay::ConfirmTakeControl
+        | Overlay::ConfirmReleaseControl => {
             let mut hints = vec![(key(keys.confirm), "yes"), (key(keys.cancel), "no")];
             if !review {
                 hints.insert(0, stop);
@@ -55,6 +59,9 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
                 "prev/next event",
             ),
             (format!("{} {}", keys.slower, keys.faster), "speed"),
+            (format!("{} {}", keys.frame_backward, keys.frame_forward), "frame"),
+            (format!("{}/{}", keys.log_start, keys.log_end), "start/end"),
+            ("0-9".into(), "jump"),
             (key(keys.help), "help"),
             (key(keys.quit), "quit"),
             (key(keys.next_signal), "IMU signal"),
@@ -62,7 +69,10 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
     }
     let arm = snapshot.agent.arm;
     let mut hints = vec![stop];
-    if state.emergency_latched() || arm == ArmState::EmergencyStopped {
+    if snapshot.link.state == crate::ui::snapshot::LinkState::ReadOnly {
+        // Nothing but the stop and taking control does anything on a read-only station.
+        hints.push((key(keys.control), "take control"));
+    } else if state.emergency_latched() || arm == ArmState::EmergencyStopped {
         hints.push((key(keys.disarm), "disarm (clears stop)"));
     } else if arm == ArmState::Armed {
         hints.extend([
@@ -72,6 +82,12 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
             (key(keys.force_gait), "gait"),
             (key(keys.automatic_gait), "auto"),
         ]);
+    } else if snapshot.agent.fall_detected
+        && !crate::ui::state::is_upright(snapshot)
+        && snapshot.robot.kind == RobotKind::Simulator
+    {
+        // Lying after a fall: arming is refused until the robot is upright.
+        hints.push((key(keys.reset_robot), "stand it up"));
     } else {
         hints.push((key(keys.arm), "arm"));
     }
@@ -79,11 +95,19 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
     hints.extend([(key(keys.help), "help"), (key(keys.quit), "quit")]);
     hints.push((key(keys.toggle_recording), "record"));
     if snapshot.robot.kind == RobotKind::Simulator {
-        hints.extend([(key(keys.change_terrain), "terrain"), (key(keys.push), "push")]);
+        hints.extend([
+            (key(keys.change_terrain), "terrain"),
+            (key(keys.reset_robot), "reset robot"),
+            (key(keys.push), "push"),
+        ]);
     }
     hints.extend([
         (key(keys.calibration_wizard), "pad calibration"),
         (key(keys.next_signal), "IMU signal"),
+        (
+            format!("{}/{}", keys.events_back, keys.events_forward),
+            "scroll events",
+        ),
     ]);
     hints
 }

@@ -37,7 +37,7 @@ fn dialog(frame: &mut Frame, area: Rect, title: &str, border: Color, lines: Vec<
     );
 }
 
-fn key_line(key: KeyPress, text: &'static str) -> Line<'static> {
+fn key_line(key: KeyPress, text: impl std::fmt::Display) -> Line<'static> {
     Line::from(vec![
         Span::styled(format!(" {key:^9} "), KEY_STYLE),
         Span::raw(format!(" {text}")),
@@ -54,7 +54,18 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
             (keys.next_event, "next timeline event"),
             (keys.slower, "half speed"),
             (keys.faster, "double speed"),
+            (keys.log_start, "start of the log"),
+            (keys.log_end, "end of the log"),
+            (keys.frame_backward, "back one sensor frame"),
+            (keys.frame_forward, "forward one sensor frame"),
+            (KeyPress::char('0'), "0-9: jump to 0 %, 10 %, ... 90 % of the log"),
             (keys.next_signal, "chart the next IMU signal"),
+            (keys.joint_table, "joint table in place of pad and pose"),
+            (keys.events_back, "events: scroll back to older ones"),
+            (
+                keys.events_forward,
+                "events: scroll forward, then follow new ones",
+            ),
             (keys.help, "close this help"),
             (keys.quit, "quit (Ctrl-C too)"),
         ]
@@ -72,13 +83,26 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
             (keys.automatic_gait, "automatic gait from the terrain estimate"),
             (keys.toggle_recording, "start or stop recording"),
             (keys.calibration_wizard, "gamepad calibration wizard"),
-            (keys.change_terrain, "simulator: change the terrain"),
+            (
+                keys.change_terrain,
+                "simulator: next terrain (the robot restarts at its start)",
+            ),
+            (
+                keys.reset_robot,
+                "simulator: stand the robot up at the course start",
+            ),
             (keys.push, "simulator: push the robot"),
             (
                 keys.label_terrain,
                 "label the ground (for training): flat, up, down, none",
             ),
             (keys.next_signal, "chart the next IMU signal"),
+            (keys.joint_table, "joint table in place of pad and pose"),
+            (keys.events_back, "events: scroll back to older ones"),
+            (
+                keys.events_forward,
+                "events: scroll forward, then follow new ones",
+            ),
             (keys.help, "close this help"),
             (keys.quit, "quit (asks unless disarmed; Ctrl-C too)"),
         ]
@@ -87,10 +111,12 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
         .into_iter()
         .map(|(key, text)| key_line(key, text))
         .collect();
-    lines.push(Line::from(Span::styled(
-        " Keys are set in the [keys] table of station.toml (see docs/ui.md).",
-        DIM_STYLE,
-    )));
+    let note = if review {
+        " Keys are set in the [keys] table of station.toml (see docs/ui.md)."
+    } else {
+        " Both simulator resets keep battery and temperatures. Keys: station.toml."
+    };
+    lines.push(Line::from(Span::styled(note, DIM_STYLE)));
     lines
 }
 
@@ -182,6 +208,49 @@ pub fn render(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnaps
                 Line::from(format!("Arm anyway?  {} yes   {} no", keys.confirm, keys.cancel)),
             ];
             dialog(frame, centred(area, 64, 7), "Arm?", Color::Yellow, lines);
+        }
+        Overlay::ConfirmForceRelax => {
+            let lines = vec![
+                Line::from("The robot is not seated: without stiffness it collapses and may be damaged."),
+                Line::from("Hold the robot before you confirm; a seated robot relaxes safely."),
+                Line::from(format!(
+                    "Relax anyway?  {} yes   {} no",
+                    keys.confirm, keys.cancel
+                )),
+            ];
+            dialog(frame, centred(area, 78, 7), "Force relax?", Color::Red, lines);
+        }
+        Overlay::ConfirmTakeControl => {
+            let holder = snapshot
+                .link
+                .holder
+                .map_or_else(|| "No station".to_owned(), |holder| format!("Station {holder}"));
+            let lines = vec![
+                Line::from(format!("{holder} controls the robot now.")),
+                Line::from("Taking control disarms the robot, and that station's operator is told."),
+                Line::from(format!(
+                    "Take control?  {} yes   {} no",
+                    keys.confirm, keys.cancel
+                )),
+            ];
+            dialog(frame, centred(area, 72, 7), "Take control?", Color::Yellow, lines);
+        }
+        Overlay::ConfirmReleaseControl => {
+            let lines = vec![
+                Line::from("Releasing control disarms the robot; this station becomes read-only"),
+                Line::from("and another paired station may take control."),
+                Line::from(format!(
+                    "Release control?  {} yes   {} no",
+                    keys.confirm, keys.cancel
+                )),
+            ];
+            dialog(
+                frame,
+                centred(area, 72, 7),
+                "Release control?",
+                Color::Yellow,
+                lines,
+            );
         }
         Overlay::ConfirmQuit => {
             let lines = vec![

@@ -41,6 +41,7 @@ pub fn link_badge(state: LinkState) -> (&'static str, Style) {
         LinkState::InProcess => (" LOCAL SIM ", Style::new().fg(Color::Black).bg(Color::Green)),
         LinkState::Connecting => (" CONNECTING ", Style::new().fg(Color::Black).bg(Color::Yellow)),
         LinkState::Lost => (" LINK LOST ", EMERGENCY_STYLE),
+        LinkState::ReadOnly => (" READ-ONLY ", Style::new().fg(Color::Black).bg(Color::Cyan)),
         LinkState::TelemetryOnly => (
             " TELEMETRY ONLY ",
             Style::new().fg(Color::Black).bg(Color::Magenta),
@@ -74,6 +75,8 @@ pub fn timeline_colour(kind: TimelineKind) -> Color {
         TimelineKind::GaitSwitch => Color::Cyan,
         TimelineKind::TerrainChange => Color::Green,
         TimelineKind::Demonstration => Color::Yellow,
+        TimelineKind::Push => Color::LightMagenta,
+        TimelineKind::TrueTerrain => Color::LightBlue,
     }
 }
 

@@ -7,6 +7,7 @@ use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
+use super::fit::fit_lines;
 use super::style::{DIM_STYLE, terrain_colour};
 use crate::ui::snapshot::UiSnapshot;
 use crate::ui::telemetry::TerrainClass;
@@ -33,7 +34,14 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
             class_span(estimate.class, estimate.class.label().to_uppercase()),
             Span::raw(format!(" {:.0}%", estimate.confidence.clamp(0.0, 1.0) * 100.0)),
         ]),
-        _ => Line::from(vec![Span::styled("estimate ", DIM_STYLE), Span::raw("none yet")]),
+        _ => match &terrain.unavailable {
+            // Recognition is off: say why, so `G auto` is not offered for nothing.
+            Some(reason) => Line::from(vec![
+                Span::styled("estimate ", DIM_STYLE),
+                Span::raw(format!("off: {reason}")),
+            ]),
+            None => Line::from(vec![Span::styled("estimate ", DIM_STYLE), Span::raw("none yet")]),
+        },
     };
     // The estimate against a reference: its mark, and the mark with a word where there is room.
     let verdict = |class: TerrainClass, room: bool| match (terrain.estimate, room) {
@@ -106,5 +114,5 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
         lines.truncate(3);
         lines.push(Line::from(Span::styled("no decisions yet", DIM_STYLE)));
     }
-    frame.render_widget(Paragraph::new(lines), inner);
+    frame.render_widget(Paragraph::new(fit_lines(lines, inner.width)), inner);
 }
