@@ -206,9 +206,12 @@ fn falls_and_ground_truth_from_the_simulator_reach_the_timeline() {
     match summary.fall_time_s {
         Some(fall) => {
             assert_eq!(falls.len(), 1, "{falls:?}");
+            // The robot core detects a fall early (tilt and its rate, robot::executor::fall), about
+            // 100-250 ms before the simulator's truth counts the robot as fallen.
+            let lead = fall - falls[0].as_secs_f64();
             assert!(
-                (falls[0].as_secs_f64() - fall).abs() < 0.05,
-                "{falls:?} vs {fall}"
+                (-0.05..0.5).contains(&lead),
+                "the timeline's fall {falls:?} should come at most 0.5 s before the simulator's {fall} s"
             );
             player.seek_to(falls[0]).unwrap();
             let events = &player.snapshot().events;
