@@ -16,6 +16,8 @@ ensure_system_packages() {
   command -v objdump >/dev/null 2>&1 || missing+=(binutils)
   command -v systemd-analyze >/dev/null 2>&1 || missing+=(systemd)
   command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
+  # station deploy and station logs fetch run the system ssh/scp; their tests start Debian's sshd.
+  { command -v /usr/sbin/sshd >/dev/null 2>&1 && command -v scp >/dev/null 2>&1; } || missing+=(openssh-server openssh-client)
   if [ ${#missing[@]} -gt 0 ]; then
     echo "x: installing ${missing[*]}" >&2
     need_root apt-get update -qq

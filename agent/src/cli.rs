@@ -56,6 +56,13 @@ pub struct AgentCli {
     /// the station's connection within a second, or at once on SIGHUP).
     #[arg(long, value_name = "FINGERPRINT")]
     pub revoke: Vec<String>,
+    /// Send a signed discovery beacon to this address once a second (repeatable), e.g. the robots'
+    /// broadcast address `255.255.255.255:47801`; `station discover` lists what it hears.
+    #[arg(long, value_name = "ADDR")]
+    pub beacon: Vec<SocketAddr>,
+    /// The robot's name in its beacon (default: the host name).
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
     /// Print the agent's fingerprint and exit.
     #[arg(long)]
     pub print_fingerprint: bool,

@@ -5,6 +5,7 @@
 //! controlled stand or sit. It is *not* where decisions about terrain or corrections are made: those come
 //! from the station, and the agent only executes them within its limits.
 
+pub mod beacon;
 pub mod body;
 pub mod cli;
 pub mod log;

@@ -109,6 +109,7 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
         scheduling,
         memory: memory.to_string(),
     };
+    let _beacon = start_beacon(&cli, &identity, agent.local_addr().port());
     let mut publisher = StatusPublisher::new(status::path_to_write(cli.status_file.as_deref()));
     let trust_watch = TrustFileWatch::new(&directory, Role::Station, trust);
     stop_when_signalled(&agent, trust_watch, &mut || {
@@ -117,6 +118,28 @@ fn run(cli: AgentCli) -> Result<ExitCode, String> {
     publisher.finish(&snapshot(&agent, &setup));
     agent.stop();
     Ok(ExitCode::SUCCESS)
+}
+
+/// The discovery beacon, if `--beacon` asked for one; a sender that cannot start is logged, not fatal.
+fn start_beacon(cli: &AgentCli, identity: &Identity, link_port: u16) -> Option<agent::beacon::BeaconSender> {
+    if cli.beacon.is_empty() {
+        return None;
+    }
+    let name = cli.name.clone().unwrap_or_else(agent::beacon::host_name);
+    match agent::beacon::BeaconSender::start(identity.clone(), cli.beacon.clone(), name.clone(), link_port) {
+        Ok(sender) => {
+            let destinations: Vec<String> = cli.beacon.iter().map(ToString::to_string).collect();
+            eprintln!(
+                "agent: beacon as {name} to {} every second",
+                destinations.join(", ")
+            );
+            Some(sender)
+        }
+        Err(error) => {
+            eprintln!("agent: no beacon ({error}); the agent runs on");
+            None
+        }
+    }
 }
 
 fn snapshot(agent: &RunningAgent, setup: &StatusSetup) -> Status {

@@ -82,6 +82,11 @@ impl BlockingStationLink {
         runtime.block_on(link.command(command))
     }
 
+    /// See [`StationLink::agent_software`].
+    pub fn agent_software(&self) -> Option<String> {
+        self.link().ok().and_then(StationLink::agent_software)
+    }
+
     /// See [`StationLink::robot`].
     pub fn robot(&self) -> Option<protocol::RobotIdentity> {
         self.link().ok().and_then(|link| link.robot())

@@ -145,6 +145,7 @@ struct Shared {
     attempts: AtomicU64,
     stopping: AtomicBool,
     robot: Mutex<Option<RobotIdentity>>,
+    agent_software: Mutex<Option<String>>,
 }
 
 impl Shared {
@@ -219,6 +220,7 @@ impl StationLink {
             attempts: AtomicU64::new(0),
             stopping: AtomicBool::new(false),
             robot: Mutex::new(None),
+            agent_software: Mutex::new(None),
         });
         let command_timeout = settings.command_timeout;
         let task = runtime.spawn(run(endpoint.clone(), settings, Arc::clone(&shared)));
@@ -257,6 +259,15 @@ impl StationLink {
     /// Which robot the agent drives, as it said after the last handshake (`None` before it has).
     pub fn robot(&self) -> Option<RobotIdentity> {
         self.shared.robot.lock().ok().and_then(|robot| robot.clone())
+    }
+
+    /// The agent's software as its last `Hello` said (`agent 0.1.0`), `None` before any.
+    pub fn agent_software(&self) -> Option<String> {
+        self.shared
+            .agent_software
+            .lock()
+            .ok()
+            .and_then(|software| software.clone())
     }
 
     /// A statistics snapshot. Never blocks for long (a few short locks).
@@ -564,6 +575,9 @@ async fn handshake(
     })
     .await
     .map_err(|_| LinkError::Handshake("no Hello from the agent within 2 s".into()))??;
+    if let Ok(mut software) = shared.agent_software.lock() {
+        *software = Some(agent_hello.software.clone());
+    }
     if let Some(reason) = compare(hello, &agent_hello) {
         return Ok(ControlState::TelemetryOnly(reason));
     }

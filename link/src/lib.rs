@@ -12,6 +12,7 @@
 //! - Agent: [`AgentListener::bind`] accepts pinned stations; the agent crate runs the session.
 
 pub mod backoff;
+pub mod beacon;
 pub mod blocking;
 pub mod channel;
 pub mod client;
@@ -28,6 +29,7 @@ pub mod trust;
 pub mod verifier;
 
 pub use backoff::Backoff;
+pub use beacon::{Beacon, BeaconError, VerifiedBeacon};
 pub use blocking::BlockingStationLink;
 pub use client::{ClientSettings, ControlState, HeartbeatSource, LinkStatistics, StationLink};
 pub use counters::{DropCounters, DropCounts};

@@ -66,6 +66,12 @@ pub enum Command {
     Pair(commands::pair::PairArgs),
     /// Gamepad tools.
     Pad(commands::pad::PadArgs),
+    /// Build the NAO agent and install it on robots of the inventory (docs/fleet.md).
+    Deploy(commands::deploy::DeployArgs),
+    /// List the robots whose agents announce themselves on the network, paired or not.
+    Discover(commands::discover::DiscoverArgs),
+    /// The fleet board: every robot of the inventory in one table, and one key that stops them all.
+    Fleet(commands::fleet::FleetArgs),
 }
 
 /// The operator UI's options that only the loopback simulator uses (`--robot` and `--replay` refuse them).

@@ -6,6 +6,8 @@
 
 pub mod cli;
 pub mod commands;
+pub mod deploy;
+pub mod fleet;
 pub mod link_client;
 pub mod pad;
 pub mod replay;

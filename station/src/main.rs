@@ -43,6 +43,9 @@ fn main() -> ExitCode {
         Some(Command::Logs(args)) => commands::logs::run(args),
         Some(Command::Pair(args)) => commands::pair::run(args),
         Some(Command::Pad(args)) => commands::pad::run(args),
+        Some(Command::Deploy(args)) => commands::deploy::run(args),
+        Some(Command::Discover(args)) => commands::discover::run(args),
+        Some(Command::Fleet(args)) => commands::fleet::run(args),
         None => station::runtime::operator_session(&cli),
     };
     match result {

@@ -126,6 +126,8 @@ pub enum LogsAction {
         #[arg(long)]
         force: bool,
     },
+    /// Copy the agents' own logs from robots of the inventory (over ssh; docs/fleet.md).
+    Fetch(super::logs_fetch::FetchArgs),
     /// Feed the recorded inputs through the current core.
     Replay {
         /// The log.
@@ -178,6 +180,7 @@ fn overwrite(force: bool) -> logs::Overwrite {
 
 fn run_action(action: LogsAction) -> CommandResult {
     match action {
+        LogsAction::Fetch(args) => super::logs_fetch::run(args),
         LogsAction::Info { file, json } => {
             let report = logs::info(&file)?;
             let text = if json {

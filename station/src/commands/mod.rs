@@ -1,7 +1,11 @@
 //! The station's own subcommands, one file each (the lab's tools are in the `lab` crate). Every handler returns an exit code or an error
 //! whose message names the file, field or value involved; `main` prints it on one line.
 
+pub mod deploy;
+pub mod discover;
+pub mod fleet;
 pub mod logs;
+pub mod logs_fetch;
 pub mod pad;
 pub mod pair;
 pub mod run;
