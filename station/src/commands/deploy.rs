@@ -111,6 +111,7 @@ pub fn run(args: DeployArgs) -> CommandResult {
         ssh: SshOptions {
             config: args.ssh_config.clone(),
             connect_timeout_s: 10,
+            control_dir: Some(scratch.clone()),
         },
         check_timeout: Duration::from_secs_f64(args.check_timeout),
         scratch: scratch.clone(),
@@ -156,19 +157,13 @@ pub fn run(args: DeployArgs) -> CommandResult {
             });
         }
         drop(sender);
-        let mut step_started = vec![started; names.len()];
+        let step_started = vec![started; names.len()];
         let mut results: Vec<Option<Result<deploy::Deployed, deploy::DeployFailure>>> =
             vec![None; names.len()];
         while let Ok((index, event)) = receiver.recv() {
             let elapsed: Vec<Duration> = step_started.iter().map(Instant::elapsed).collect();
             match event {
-                Event::Progress(progress) => {
-                    if let Some(at) = step_started.get_mut(index) {
-                        *at = Instant::now();
-                    }
-                    let elapsed: Vec<Duration> = step_started.iter().map(Instant::elapsed).collect();
-                    board.update(index, &progress, &elapsed);
-                }
+                Event::Progress(progress) => board.update(index, &progress, &elapsed),
                 Event::Finished(result, took) => {
                     let text = progress::result_text(&result, &context.release.version, took);
                     board.finish(index, text, &elapsed);

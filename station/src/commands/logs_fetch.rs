@@ -64,6 +64,7 @@ pub fn run(args: FetchArgs) -> CommandResult {
     let options = SshOptions {
         config: args.ssh_config.clone(),
         connect_timeout_s: 10,
+        control_dir: None,
     };
     let stamp = stamp();
     let mut failed = 0;

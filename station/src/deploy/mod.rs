@@ -269,8 +269,27 @@ struct Installed {
     had_unit: bool,
 }
 
-/// Deploy `context.release` to `robot`, reporting each step to `progress`.
+/// Deploy `context.release` to `robot`, reporting each step to `progress`. Every command of the deploy
+/// goes over one shared SSH connection, opened at `connect` and closed at the end.
 pub fn deploy_robot(
+    robot: &RobotEntry,
+    context: &DeployContext,
+    progress: &dyn Fn(Progress),
+) -> Result<Deployed, DeployFailure> {
+    progress(Progress::Step(Step::Connect));
+    if let Err(error) = context.ssh.open_master(robot) {
+        return Err(DeployFailure {
+            step: Step::Connect,
+            error: error.to_string(),
+            rollback: Rollback::NothingChanged,
+        });
+    }
+    let result = deploy_over(robot, context, progress);
+    context.ssh.close_master(robot);
+    result
+}
+
+fn deploy_over(
     robot: &RobotEntry,
     context: &DeployContext,
     progress: &dyn Fn(Progress),
@@ -281,7 +300,6 @@ pub fn deploy_robot(
         rollback: Rollback::NothingChanged,
     };
     let id = &context.release.id;
-    progress(Progress::Step(Step::Connect));
     let answer = ssh::run(context.ssh.ssh(robot, &scripts::connect(robot, id)))
         .map_err(|error| fail(Step::Connect, error.to_string()))?;
     let (previous, had_unit) =

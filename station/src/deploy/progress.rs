@@ -43,13 +43,13 @@ impl Board {
         }
     }
 
-    /// The text of robot `index`'s line.
+    /// The text of robot `index`'s line; `elapsed` is the time since the deploy started.
     pub fn text(&self, index: usize, elapsed: Duration) -> String {
         let name = self.names.get(index).map(String::as_str).unwrap_or("?");
         let state = match self.lines.get(index) {
             Some(Line::Waiting) | None => "waiting".to_owned(),
             Some(Line::Running(step)) => format!(
-                "[{}/{}] {:<8} {:5.1} s",
+                "[{}/{}] {:<8} at {:5.1} s",
                 step.number(),
                 Step::ALL.len(),
                 step.name(),

@@ -20,6 +20,9 @@ pub struct SshOptions {
     pub config: Option<PathBuf>,
     /// Seconds ssh waits for the TCP connection (`ConnectTimeout`).
     pub connect_timeout_s: u32,
+    /// A directory for connection sharing (`ControlPath=DIR/%C`): one SSH connection per robot carries
+    /// every command of a deploy ([`SshOptions::open_master`]), instead of a handshake per command.
+    pub control_dir: Option<PathBuf>,
 }
 
 /// A remote command or copy that failed.
@@ -53,8 +56,77 @@ impl SshOptions {
         if let Some(port) = robot.ssh_port {
             command.arg(port_flag).arg(port.to_string());
         }
+        if let Some(directory) = &self.control_dir {
+            command
+                .arg("-o")
+                .arg(format!("ControlPath={}/%C", directory.display()));
+        }
         let timeout = self.connect_timeout_s.max(1);
         command.args(["-o", "BatchMode=yes", "-o", &format!("ConnectTimeout={timeout}")]);
+    }
+
+    /// Open the shared connection to `robot` (`ssh -M -N -f`, in the background until
+    /// [`SshOptions::close_master`]); without a `control_dir` nothing. Its stderr goes to a file beside
+    /// the socket rather than a pipe: the backgrounded master would hold a pipe open.
+    pub fn open_master(&self, robot: &RobotEntry) -> Result<(), RemoteError> {
+        let Some(directory) = &self.control_dir else {
+            return Ok(());
+        };
+        let log_path = directory.join(format!("{}.ssh-master.log", robot.name));
+        let log = std::fs::File::create(&log_path).map_err(|error| RemoteError::Spawn {
+            program: "ssh".to_owned(),
+            error: format!("{}: {error}", log_path.display()),
+        })?;
+        let mut command = Command::new("ssh");
+        self.common(&mut command, "-p", robot);
+        command
+            .args([
+                "-o",
+                "ControlMaster=yes",
+                "-o",
+                "ControlPersist=120",
+                "-M",
+                "-N",
+                "-f",
+            ])
+            .arg(&robot.ssh_destination)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(log);
+        let status = command.status().map_err(|error| RemoteError::Spawn {
+            program: "ssh".to_owned(),
+            error: error.to_string(),
+        })?;
+        if status.success() {
+            return Ok(());
+        }
+        let stderr = std::fs::read_to_string(&log_path).unwrap_or_default();
+        Err(RemoteError::Failed {
+            program: "ssh".to_owned(),
+            status: status.code().unwrap_or(-1),
+            stderr: stderr
+                .trim()
+                .lines()
+                .last()
+                .unwrap_or("(nothing on stderr)")
+                .to_owned(),
+        })
+    }
+
+    /// Close the shared connection to `robot`, if one is open.
+    pub fn close_master(&self, robot: &RobotEntry) {
+        if self.control_dir.is_none() {
+            return;
+        }
+        let mut command = Command::new("ssh");
+        self.common(&mut command, "-p", robot);
+        command
+            .args(["-O", "exit"])
+            .arg(&robot.ssh_destination)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null());
+        let _ = command.status();
     }
 
     /// `ssh ROBOT -- SCRIPT`: the script runs in the robot user's login shell (POSIX sh syntax).
@@ -164,6 +236,7 @@ mod tests {
         let options = SshOptions {
             config: Some(PathBuf::from("/t/ssh config")),
             connect_timeout_s: 5,
+            control_dir: None,
         };
         let robot = &inventory.robots[0];
         let ssh = describe(&options.ssh(robot, "echo 'hi'"));
