@@ -23,7 +23,7 @@ fn row(name: &str, link: LinkCell) -> RobotRow {
         hottest: Some(("LKneePitch".into(), 41.0)),
         arm: Some(ArmState::Disarmed),
         program: Some(ProgramKind::Stand),
-        recording: Some(format!("2026-12-21T02-40-00-{name}-live.mcap")),
+        recording: Some(format!("2026-12-21T02-40-00_{name}_live.mcap")),
         software: Some("agent 0.1.0".into()),
         last_event: Some("agent: watchdog nominal again".into()),
         ..RobotRow::default()
