@@ -322,3 +322,78 @@ fn relax_is_direct_for_a_seated_robot_and_asks_first_for_a_standing_one() {
         vec![OperatorAction::Relax]
     );
 }
+
+#[test]
+fn drive_keys_drive_live_and_seek_in_review() {
+    use station::ui::drive::{DriveKey, SpeedLimitStep};
+    let mut state = state_with(live(ArmState::Armed));
+    for (key, direction) in [
+        (Key::Up, DriveKey::Forward),
+        (Key::Down, DriveKey::Backward),
+        (Key::Left, DriveKey::TurnLeft),
+        (Key::Right, DriveKey::TurnRight),
+    ] {
+        assert_eq!(press_key(&mut state, key), vec![OperatorAction::Drive(direction)]);
+    }
+    assert_eq!(
+        press(&mut state, ','),
+        vec![OperatorAction::Drive(DriveKey::SidestepLeft)]
+    );
+    assert_eq!(
+        press(&mut state, '.'),
+        vec![OperatorAction::Drive(DriveKey::SidestepRight)]
+    );
+    assert_eq!(
+        press(&mut state, '+'),
+        vec![OperatorAction::SpeedLimit(SpeedLimitStep::Up)]
+    );
+    assert_eq!(
+        press(&mut state, '-'),
+        vec![OperatorAction::SpeedLimit(SpeedLimitStep::Down)]
+    );
+    // The same arrows seek in review; nothing drives there.
+    let mut review = state_with(Observation {
+        review: true,
+        ..live(ArmState::Disarmed)
+    });
+    assert_eq!(
+        press_key(&mut review, Key::Left),
+        vec![OperatorAction::Seek(Seek::Backward(Duration::from_secs(5)))]
+    );
+}
+
+#[test]
+fn drive_keys_are_refused_under_a_latched_stop_read_only_and_in_dialogs() {
+    let mut state = state_with(live(ArmState::Armed));
+    assert_eq!(press(&mut state, ' '), vec![OperatorAction::EmergencyStop]);
+    assert!(press_key(&mut state, Key::Up).is_empty());
+    assert!(
+        state
+            .notice()
+            .is_some_and(|notice| notice.contains("nothing drives until you press d")),
+        "{:?}",
+        state.notice()
+    );
+    let mut read_only = state_with(Observation {
+        read_only: true,
+        remote: true,
+        ..live(ArmState::Disarmed)
+    });
+    assert!(press_key(&mut read_only, Key::Left).is_empty());
+    assert!(
+        read_only
+            .notice()
+            .is_some_and(|notice| notice.contains("Read-only"))
+    );
+    // With the help open the arrows do nothing; in the wizard they adjust, they do not drive.
+    let mut help = state_with(live(ArmState::Armed));
+    press(&mut help, '?');
+    assert!(press_key(&mut help, Key::Up).is_empty());
+    let mut wizard = state_with(live(ArmState::Armed));
+    assert_eq!(press(&mut wizard, 'c'), vec![OperatorAction::CalibrationStarted]);
+    assert!(
+        !press_key(&mut wizard, Key::Right)
+            .iter()
+            .any(|action| matches!(action, OperatorAction::Drive(_)))
+    );
+}

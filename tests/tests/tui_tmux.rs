@@ -1,6 +1,6 @@
 //! The real operator UI in a real terminal: start the `station` binary in tmux at 120×40 against the
-//! loopback simulator, wait for the link, press arm, walk, emergency stop, help and quit (with its
-//! confirmation), read the screen with `capture-pane` after each step, and check the exit status is 0.
+//! loopback simulator, wait for the link, press arm, walk, hold ← to turn (the header shows the command and
+//! the gyroscope's turn), emergency stop, help and quit (with its confirmation), read the screen with `capture-pane` after each step, and check the exit status is 0.
 //!
 //! One tmux server on a private socket, one session, every wait bounded.
 
@@ -15,6 +15,16 @@ fn scratch_directory() -> PathBuf {
     std::fs::create_dir_all(directory.join("config")).expect("scratch config directory");
     std::fs::create_dir_all(directory.join("data")).expect("scratch data directory");
     directory
+}
+
+/// The turn rate the header's `gyro ⟲+12°/s` reads, degrees per second.
+fn gyro_turn(screen: &str) -> Option<i32> {
+    let after = screen.split("gyro ⟲").nth(1)?;
+    let number: String = after
+        .chars()
+        .take_while(|c| *c == '+' || *c == '-' || c.is_ascii_digit())
+        .collect();
+    number.parse().ok()
 }
 
 #[test]
@@ -60,6 +70,18 @@ fn operator_arms_walks_stops_and_quits_in_a_real_terminal() {
         screen.contains("phase ") && screen.contains(" · period ") && !screen.contains("not walking")
     });
     assert!(walking, "walking did not show (phase gauge):\n{screen}");
+
+    // Hold ← (one press per look at the screen, about every 60 ms, as a terminal's auto-repeat would):
+    // the header shows the command, half the agent's 0.5 rad/s turn limit, and the robot's gyroscope
+    // soon reads it turning left.
+    let (turning, _, screen) = tmux.wait_for(Duration::from_secs(10), |screen| {
+        let _ = tmux.keys(&["Left"]);
+        screen.contains("⟲+14°/s") && gyro_turn(screen).is_some_and(|rate| rate >= 5)
+    });
+    assert!(
+        turning,
+        "holding ← did not show the command and turn the robot:\n{screen}"
+    );
 
     tmux.keys(&["Space"]).expect("send keys");
     let (stopped, _, screen) = tmux.wait_for(Duration::from_secs(5), |screen| {

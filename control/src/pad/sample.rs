@@ -17,6 +17,10 @@ pub struct PadSample {
     pub raw: HandleTilts,
     /// The deadman button is held.
     pub deadman_held: bool,
+    /// The drive button is held: the sticks drive the walk instead of correcting it (the station's
+    /// `runtime::drive`). Never together with the deadman in effect: the deadman wins.
+    #[serde(default)]
+    pub drive_held: bool,
     /// The emergency stop button has been pressed (latched until the operator resets it).
     pub emergency_stop: bool,
     /// A pad is connected.

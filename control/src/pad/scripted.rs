@@ -36,6 +36,7 @@ impl PadSource for ScriptedPad {
             handles: self.handles,
             raw: self.handles,
             deadman_held: true,
+            drive_held: false,
             emergency_stop: false,
             connected: true,
             calibrated: true,

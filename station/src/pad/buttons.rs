@@ -91,6 +91,14 @@ pub struct PadButtons {
     /// Latching emergency stop. Default: East (B/Circle), far from the deadman so one hand cannot press
     /// both by accident.
     pub emergency_stop: PadButton,
+    /// Held, the sticks drive the walk (left: forward and sideways, right: turn) instead of correcting
+    /// it. Default: the right shoulder button (R1/RB), the deadman's mirror.
+    #[serde(default = "default_drive_button")]
+    pub drive: PadButton,
+}
+
+fn default_drive_button() -> PadButton {
+    PadButton::RightTrigger
 }
 
 impl Default for PadButtons {
@@ -98,6 +106,7 @@ impl Default for PadButtons {
         PadButtons {
             deadman: PadButton::LeftTrigger,
             emergency_stop: PadButton::East,
+            drive: default_drive_button(),
         }
     }
 }

@@ -69,6 +69,7 @@ pub struct PadState {
     handles: HandleTilts,
     raw: HandleTilts,
     deadman_held: bool,
+    drive_held: bool,
     emergency_stop: bool,
     updated: Duration,
     problems: PadProblems,
@@ -84,6 +85,7 @@ impl PadState {
             handles: HandleTilts::default(),
             raw: HandleTilts::default(),
             deadman_held: false,
+            drive_held: false,
             emergency_stop: false,
             updated: Duration::ZERO,
             problems: PadProblems::default(),
@@ -152,6 +154,7 @@ impl PadState {
             self.handles = HandleTilts::default();
             self.raw = HandleTilts::default();
             self.deadman_held = false;
+            self.drive_held = false;
         }
     }
 
@@ -162,6 +165,9 @@ impl PadState {
         }
         if button == self.buttons.deadman && active == Some(pad) {
             self.deadman_held = pressed;
+        }
+        if button == self.buttons.drive && active == Some(pad) {
+            self.drive_held = pressed;
         }
     }
 
@@ -232,6 +238,7 @@ impl PadState {
             },
             raw: self.raw,
             deadman_held: connected && self.deadman_held,
+            drive_held: connected && self.drive_held,
             emergency_stop: self.emergency_stop,
             connected,
             calibrated,

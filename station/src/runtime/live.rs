@@ -12,6 +12,7 @@ use std::time::Duration;
 use control::station::{OperatorEvent, Station, StepOutput};
 use protocol::{Command, Reply, SensorFrame};
 
+use super::drive::Driver;
 use super::live_pad::LivePad;
 use super::snapshot_update::{apply_link, apply_step, describe_agent_event, entry_detail, push_event};
 use session::record::RecordedCycle;
@@ -88,6 +89,8 @@ pub struct LiveSinks {
     alerts: Option<crate::ui::alerts::Alerts>,
     /// Distance and speed from the simulator's truth.
     odometer: crate::ui::motion::Odometer,
+    /// The simulator's last random push told in the events, so each is told once.
+    told_push: Option<(u32, Duration)>,
     /// Why recording failed, if it ever did this session (a full disk, a file that could not be
     /// finished, a recording that could not start): the session then exits with an error.
     recorder_failure: Option<String>,
@@ -163,6 +166,7 @@ impl LiveLoop {
                         recorded_link_state: None,
                         alerts: None,
                         odometer: Default::default(),
+                        told_push: None,
                         recorder_failure,
                     },
                     actions: received,
@@ -194,11 +198,13 @@ impl LiveLoop {
             }
         });
         let mut events = Vec::new();
+        let mut driver = Driver::default();
         while !stop.load(Ordering::Relaxed) {
             let now = session.begin();
             events.clear();
             let pad_step = pad.step(now);
             if pad_step.emergency_stop {
+                driver.emergency_stop();
                 // Before any operator key of this step, as Space is.
                 events.push(OperatorEvent::EmergencyStop);
                 sinks.snapshot.update(|snapshot| {
@@ -207,15 +213,33 @@ impl LiveLoop {
                 });
             }
             for action in actions.try_iter() {
-                match operator_event(&action) {
-                    Some(event) => {
-                        if event == OperatorEvent::Disarm {
-                            pad.reset_emergency_stop();
+                match (operator_event(&action), action) {
+                    (_, OperatorAction::Drive(key)) => driver.press(key, now),
+                    (_, OperatorAction::SpeedLimit(step)) => {
+                        let percent = driver.change_limit(step);
+                        sinks.snapshot.update(|snapshot| {
+                            let text = format!("drive speed limit {percent} % of the robot's limits");
+                            push_event(snapshot, now, Severity::Info, text);
+                        });
+                    }
+                    (Some(event), _) => {
+                        match event {
+                            OperatorEvent::Disarm => {
+                                pad.reset_emergency_stop();
+                                driver.disarm();
+                            }
+                            OperatorEvent::EmergencyStop => driver.emergency_stop(),
+                            OperatorEvent::Walk => driver.walk_started(),
+                            _ => {}
                         }
                         events.push(event);
                     }
-                    None => sinks.runtime_action(&action, now, &mut pad, &mut session),
+                    (None, _) => sinks.runtime_action(&action, now, &mut pad, &mut session),
                 }
+            }
+            // After the step's keys, so a stop or a disarm in this step already gates it.
+            if let Some(request) = driver.step(now, &pad_step.sample) {
+                events.push(OperatorEvent::Steer(request));
             }
             let statistics = session.robot().link_statistics();
             let identity = session.robot().identity();
@@ -225,6 +249,11 @@ impl LiveLoop {
             let cycle = session.step(&events, pad_step.demonstration);
             // Read once: the simulator's truth is shown and recorded from the same value.
             let truth = cycle.truth;
+            if let Some(frame) = cycle.frame {
+                driver.observe_yaw_rate(now, frame.imu.gyroscope.z);
+            }
+            let drive = driver.status(cycle.output.telemetry.walking);
+            sinks.snapshot.update(|snapshot| snapshot.drive = drive);
             sinks.take_news(cycle.news, now);
             sinks.publish(
                 cycle.frame,
@@ -470,6 +499,15 @@ impl LiveSinks {
             recording.alert = self.recorder_failure.clone();
         }
         let motion = truth.map(|truth| self.odometer.update(now, truth.distance));
+        // Random pushes are on by default: the operator sees each one as it happens.
+        let new_push = truth.and_then(|truth| {
+            let push = truth.last_push?;
+            let key = (push.number, push.start);
+            (self.told_push != Some(key)).then(|| {
+                self.told_push = Some(key);
+                super::snapshot_update::describe_push(&push, truth.torso.yaw)
+            })
+        });
         let before = self.alerts.take();
         let mut after = None;
         self.snapshot.update(|snapshot| {
@@ -506,6 +544,9 @@ impl LiveSinks {
             snapshot.recording = recording;
             snapshot.pad = pad_status;
             snapshot.motion = motion;
+            if let Some(text) = new_push {
+                push_event(snapshot, now, Severity::Warning, text);
+            }
             if let Some(identity) = identity {
                 snapshot.robot.body_id = identity.config.body_id;
             }

@@ -5,6 +5,7 @@
 //! this process, driven by the same session driver as a real robot's link.
 
 pub mod connect;
+pub mod drive;
 pub mod headless;
 pub mod live;
 pub mod live_pad;

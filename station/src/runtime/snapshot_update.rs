@@ -232,3 +232,51 @@ pub fn class_of(terrain: control::tdsm::Terrain) -> TerrainClass {
         control::tdsm::Terrain::Downhill => TerrainClass::Downhill,
     }
 }
+
+/// A random push from the simulator, as the events panel names it: `push #3: 1.25 N·s towards the
+/// robot's left` (the direction relative to where the torso faces, to the nearest eighth of a turn).
+pub fn describe_push(push: &sim::Push, torso_yaw: f64) -> String {
+    const TOWARDS: [&str; 8] = [
+        "front",
+        "front left",
+        "left",
+        "back left",
+        "back",
+        "back right",
+        "right",
+        "front right",
+    ];
+    let relative = (push.direction - torso_yaw).rem_euclid(std::f64::consts::TAU);
+    let sector = ((relative / std::f64::consts::FRAC_PI_4).round() as usize) % TOWARDS.len();
+    format!(
+        "push #{}: {:.2} N·s towards the robot's {} (random, the simulator's disturbance)",
+        push.number, push.impulse, TOWARDS[sector]
+    )
+}
+
+#[cfg(test)]
+mod push_tests {
+    use super::*;
+
+    fn push(direction: f64) -> sim::Push {
+        sim::Push {
+            start: Duration::from_secs(3),
+            direction,
+            impulse: 1.25,
+            number: 2,
+        }
+    }
+
+    #[test]
+    fn a_push_is_told_relative_to_the_torso_heading() {
+        use std::f64::consts::FRAC_PI_2;
+        assert_eq!(
+            describe_push(&push(FRAC_PI_2), 0.0),
+            "push #2: 1.25 N·s towards the robot's left (random, the simulator's disturbance)"
+        );
+        // The robot has turned left by 90°: a push along +y now comes from behind.
+        assert!(describe_push(&push(FRAC_PI_2), FRAC_PI_2).contains("robot's front"));
+        assert!(describe_push(&push(-FRAC_PI_2), 0.0).contains("robot's right"));
+        assert!(describe_push(&push(std::f64::consts::PI), 0.1).contains("robot's back ("));
+    }
+}

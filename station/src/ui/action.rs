@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use protocol::GaitTag;
 
+use super::drive::{DriveKey, SpeedLimitStep};
 use super::pad_status::PadAxes;
 use super::telemetry::TerrainClass;
 
@@ -106,6 +107,10 @@ pub enum OperatorAction {
     PlayPause,
     /// Review: play at this speed (1.0 = real time).
     Speed(f64),
+    /// A drive key was pressed or auto-repeated: walk that way while it is held (live only).
+    Drive(DriveKey),
+    /// Raise or lower the drive speed limit.
+    SpeedLimit(SpeedLimitStep),
 }
 
 impl std::fmt::Display for OperatorAction {
@@ -154,6 +159,9 @@ impl std::fmt::Display for OperatorAction {
             }
             OperatorAction::PlayPause => formatter.write_str("play or pause"),
             OperatorAction::Speed(speed) => write!(formatter, "play at {speed}× speed"),
+            OperatorAction::Drive(key) => write!(formatter, "drive: {}", key.label()),
+            OperatorAction::SpeedLimit(SpeedLimitStep::Up) => formatter.write_str("raise the speed limit"),
+            OperatorAction::SpeedLimit(SpeedLimitStep::Down) => formatter.write_str("lower the speed limit"),
         }
     }
 }

@@ -255,6 +255,22 @@ bindings! {
     frame_backward = KeyPress::char('<'),
     /// Review: forward one sensor frame (pauses).
     frame_forward = KeyPress::char('>'),
+    /// Drive (held): walk forward.
+    drive_forward = KeyPress::plain(Key::Up),
+    /// Drive (held): walk backward.
+    drive_backward = KeyPress::plain(Key::Down),
+    /// Drive (held): turn left.
+    turn_left = KeyPress::plain(Key::Left),
+    /// Drive (held): turn right.
+    turn_right = KeyPress::plain(Key::Right),
+    /// Drive (held): step to the robot's left.
+    sidestep_left = KeyPress::char(','),
+    /// Drive (held): step to the robot's right.
+    sidestep_right = KeyPress::char('.'),
+    /// Raise the drive speed limit one step.
+    speed_limit_up = KeyPress::char('+'),
+    /// Lower the drive speed limit one step.
+    speed_limit_down = KeyPress::char('-'),
 }
 
 const LIVE: [&str; 21] = [
@@ -279,6 +295,18 @@ const LIVE: [&str; 21] = [
     "events_back",
     "events_forward",
     "joint_table",
+];
+/// Live keys that may use ←/→: they only drive while no dialog or wizard is open, and those take the
+/// arrows first.
+const DRIVE: [&str; 8] = [
+    "drive_forward",
+    "drive_backward",
+    "turn_left",
+    "turn_right",
+    "sidestep_left",
+    "sidestep_right",
+    "speed_limit_up",
+    "speed_limit_down",
 ];
 const REVIEW: [&str; 17] = [
     "log_start",
@@ -324,7 +352,8 @@ impl KeyBindings {
                 });
             }
         }
-        for context in [&LIVE[..], &REVIEW[..], &DIALOG[..]] {
+        let live_and_drive: Vec<&str> = LIVE.iter().chain(DRIVE.iter()).copied().collect();
+        for context in [&live_and_drive[..], &REVIEW[..], &DIALOG[..]] {
             for (position, first) in context.iter().enumerate() {
                 for second in &context[position + 1..] {
                     if let (Some((first, a)), Some((second, b))) = (lookup(first), lookup(second))
@@ -353,7 +382,8 @@ mod tests {
         assert_eq!(keys.validate(), Ok(()));
         assert_eq!(keys.emergency_stop, KeyPress::char(' '));
         assert_eq!(keys.automatic_gait, KeyPress::char('G'));
-        assert_eq!(keys.fields().len(), 34);
+        assert_eq!(keys.turn_left, KeyPress::plain(Key::Left));
+        assert_eq!(keys.fields().len(), 42);
     }
 
     #[test]
@@ -381,6 +411,26 @@ mod tests {
             error.to_string().contains("keys.arm and keys.walk are both `a`"),
             "{error}"
         );
+    }
+
+    #[test]
+    fn drive_keys_share_the_live_context() {
+        let keys = KeyBindings {
+            sidestep_left: KeyPress::char('w'),
+            ..KeyBindings::default()
+        };
+        let error = keys.validate().unwrap_err();
+        assert!(
+            error.to_string().contains("keys.walk and keys.sidestep_left"),
+            "{error}"
+        );
+        // The arrows may drive: dialogs and the wizard take them first.
+        let keys = KeyBindings {
+            drive_forward: KeyPress::plain(Key::Right),
+            turn_right: KeyPress::plain(Key::Up),
+            ..KeyBindings::default()
+        };
+        assert_eq!(keys.validate(), Ok(()));
     }
 
     #[test]

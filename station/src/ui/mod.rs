@@ -12,6 +12,7 @@
 pub mod action;
 pub mod alerts;
 pub mod config;
+pub mod drive;
 pub mod driver;
 pub mod events;
 pub mod fixtures;

@@ -155,8 +155,13 @@ pub struct UiSnapshot {
     pub motion: Option<super::motion::MotionStatus>,
     /// The last frame's per-joint readings (`None` before the first frame).
     pub joints: Option<super::joints::JointReadings>,
+    /// The last frame's foot pressure, kg per sensor (`None` before the first frame, or when a value was
+    /// not finite).
+    pub feet: Option<protocol::Fsr>,
     /// Present only in review mode.
     pub review: Option<ReviewStatus>,
+    /// The operator's walk request: commanded, sent, measured, and the speed limit.
+    pub drive: super::drive::DriveStatus,
 }
 
 impl UiSnapshot {
@@ -177,6 +182,12 @@ impl UiSnapshot {
             self.pose.measured = true;
         }
         self.joints = Some(super::joints::JointReadings::of(frame));
+        self.feet = frame
+            .fsr
+            .to_array()
+            .iter()
+            .all(|value| value.is_finite())
+            .then_some(frame.fsr);
         self.pose.torso = frame.imu.angles;
         if frame.battery.charge.is_finite() {
             self.robot.battery_charge = Some(frame.battery.charge.clamp(0.0, 1.0));

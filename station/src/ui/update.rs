@@ -6,6 +6,7 @@ use std::time::Duration;
 use protocol::{ArmState, GaitTag};
 
 use super::action::{OperatorAction, Seek};
+use super::drive::{DriveKey, SpeedLimitStep};
 use super::keys::{Key, KeyPress};
 use super::snapshot::RobotKind;
 use super::state::{Overlay, REVIEW_SPEEDS, UiInput, UiState};
@@ -207,6 +208,9 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
             ),
         );
     }
+    if let Some(actions) = drive_key(state, press, latched) {
+        return actions;
+    }
     let fallen = state.observation.fallen;
     if fallen && press == keys.arm && !state.observation.upright {
         let how = if simulator {
@@ -297,6 +301,46 @@ fn live_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {
         return vec![OperatorAction::ChangeTerrain(next)];
     }
     Vec::new()
+}
+
+/// The drive and speed-limit keys (`None`: `press` is none of them). Each press, and each of the
+/// terminal's auto-repeats, is one action: the runtime decides how long it counts as held.
+fn drive_key(state: &mut UiState, press: KeyPress, latched: bool) -> Option<Vec<OperatorAction>> {
+    let keys = state.bindings;
+    let direction = [
+        (keys.drive_forward, DriveKey::Forward),
+        (keys.drive_backward, DriveKey::Backward),
+        (keys.turn_left, DriveKey::TurnLeft),
+        (keys.turn_right, DriveKey::TurnRight),
+        (keys.sidestep_left, DriveKey::SidestepLeft),
+        (keys.sidestep_right, DriveKey::SidestepRight),
+    ]
+    .into_iter()
+    .find_map(|(key, direction)| (key == press).then_some(direction));
+    if let Some(direction) = direction {
+        if state.observation.read_only {
+            state.notice = Some(format!(
+                "Read-only: another station controls the robot. {} takes control (disarms it).",
+                keys.control
+            ));
+            return Some(Vec::new());
+        }
+        if latched {
+            state.notice = Some(format!(
+                "Emergency stop is latched: nothing drives until you press {} to disarm.",
+                keys.disarm
+            ));
+            return Some(Vec::new());
+        }
+        return Some(vec![OperatorAction::Drive(direction)]);
+    }
+    if press == keys.speed_limit_up {
+        return Some(vec![OperatorAction::SpeedLimit(SpeedLimitStep::Up)]);
+    }
+    if press == keys.speed_limit_down {
+        return Some(vec![OperatorAction::SpeedLimit(SpeedLimitStep::Down)]);
+    }
+    None
 }
 
 fn review_key(state: &mut UiState, press: KeyPress) -> Vec<OperatorAction> {

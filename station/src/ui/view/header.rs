@@ -37,6 +37,16 @@ fn level_span(level: AlertLevel, text: String) -> Span<'static> {
     Span::styled(format!("{} {text}", level.symbol()), level.style())
 }
 
+/// The readout's style: yellow while the operator drives, dim otherwise.
+fn drive_style(drive: &crate::ui::drive::DriveStatus) -> Style {
+    use crate::ui::drive::DriveSource;
+    match drive.source {
+        DriveSource::Keys | DriveSource::Pad if drive.sending => Style::new().fg(Color::Yellow),
+        DriveSource::Stopped => Style::new().fg(Color::Red),
+        _ => DIM_STYLE,
+    }
+}
+
 /// Two lines: the states that must always show in full (arm, link, watchdog, recorder), then the robot
 /// (kind, battery, hottest joint, distance and speed). Figures that do not fit are dropped whole, the
 /// least important first (`fit::fit_segments`); the states are never dropped.
@@ -171,6 +181,7 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
         ),
         None => "distance –".to_owned(),
     };
+    let drive = &snapshot.drive;
     let mut second = vec![
         Segment::new(
             0,
@@ -181,8 +192,20 @@ pub fn render_header(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &
         ),
         Segment::new(0, vec![level_span(battery_level, format!("battery {battery}"))]),
         Segment::new(0, vec![level_span(heat_level_alert, hottest)]),
+        // The commanded velocity, before the distance so that at 80 columns the distance goes first while
+        // the operator drives; then the limit and the gyroscope's turn rate while they fit.
+        Segment::new(
+            if drive.driving() { 1 } else { 2 },
+            vec![Span::styled(drive.command_text(), drive_style(drive))],
+        ),
         Segment::new(1, vec![Span::raw(motion)]),
     ];
+    if let Some(measured) = drive.measured_text() {
+        // What the robot does beside what it was asked; kept over the limit while the operator drives.
+        let drop_order = if drive.driving() { 2 } else { 3 };
+        second.push(Segment::new(drop_order, vec![Span::styled(measured, DIM_STYLE)]));
+    }
+    second.push(Segment::new(3, vec![Span::styled(drive.limit_text(), DIM_STYLE)]));
     if !robot.body_id.is_empty() {
         second.insert(
             1,

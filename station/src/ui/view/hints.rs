@@ -77,6 +77,13 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
     } else if arm == ArmState::Armed {
         hints.extend([
             (key(keys.walk), "walk"),
+            (
+                format!(
+                    "{}{}{}{}",
+                    keys.drive_forward, keys.drive_backward, keys.turn_left, keys.turn_right
+                ),
+                "drive",
+            ),
             (key(keys.stand), "stand"),
             (key(keys.disarm), "disarm"),
             (key(keys.force_gait), "gait"),
@@ -102,6 +109,14 @@ pub fn hints(state: &UiState, snapshot: &UiSnapshot) -> Vec<(String, &'static st
         ]);
     }
     hints.extend([
+        (
+            format!("{}{}", keys.sidestep_left, keys.sidestep_right),
+            "step sideways",
+        ),
+        (
+            format!("{}/{}", keys.speed_limit_up, keys.speed_limit_down),
+            "speed limit",
+        ),
         (key(keys.calibration_wizard), "pad calibration"),
         (key(keys.next_signal), "IMU signal"),
         (

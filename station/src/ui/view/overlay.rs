@@ -77,10 +77,6 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
             ),
             (keys.arm, "arm (asks first if the pad is not centred)"),
             (keys.disarm, "disarm; clears a latched emergency stop"),
-            (keys.walk, "walk"),
-            (keys.stand, "stop and stand"),
-            (keys.force_gait, "force a gait: flat, uphill, downhill"),
-            (keys.automatic_gait, "automatic gait from the terrain estimate"),
             (keys.toggle_recording, "start or stop recording"),
             (keys.calibration_wizard, "gamepad calibration wizard"),
             (
@@ -98,11 +94,6 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
             ),
             (keys.next_signal, "chart the next IMU signal"),
             (keys.joint_table, "joint table in place of pad and pose"),
-            (keys.events_back, "events: scroll back to older ones"),
-            (
-                keys.events_forward,
-                "events: scroll forward, then follow new ones",
-            ),
             (keys.help, "close this help"),
             (keys.quit, "quit (asks unless disarmed; Ctrl-C too)"),
         ]
@@ -111,6 +102,57 @@ fn help_lines(keys: &KeyBindings, review: bool) -> Vec<Line<'static>> {
         .into_iter()
         .map(|(key, text)| key_line(key, text))
         .collect();
+    if !review {
+        // Pairs on one line each, so the help still fits 80×24.
+        let pair = |first: KeyPress, second: KeyPress, text: &str| {
+            Line::from(vec![
+                Span::styled(format!(" {:^9} ", format!("{first} {second}")), KEY_STYLE),
+                Span::raw(format!(" {text}")),
+            ])
+        };
+        lines.splice(
+            3..3,
+            [
+                pair(keys.walk, keys.stand, "walk / stop and stand"),
+                pair(
+                    keys.force_gait,
+                    keys.automatic_gait,
+                    "force a gait (flat, up, down) / automatic again",
+                ),
+            ],
+        );
+        let insert_at = lines.len().saturating_sub(2);
+        lines.splice(
+            insert_at..insert_at,
+            [
+                pair(
+                    keys.events_back,
+                    keys.events_forward,
+                    "events: scroll back / forward (then follow new ones)",
+                ),
+                pair(
+                    keys.drive_forward,
+                    keys.drive_backward,
+                    "hold to walk forward / backward (pad: R1 + left stick)",
+                ),
+                pair(
+                    keys.turn_left,
+                    keys.turn_right,
+                    "hold to turn left / right (pad: R1 + right stick)",
+                ),
+                pair(
+                    keys.sidestep_left,
+                    keys.sidestep_right,
+                    "hold to step left / right; released, the walk steps in place",
+                ),
+                pair(
+                    keys.speed_limit_up,
+                    keys.speed_limit_down,
+                    "raise / lower the drive speed limit (25 % to 100 %)",
+                ),
+            ],
+        );
+    }
     let note = if review {
         " Keys are set in the [keys] table of station.toml (see docs/ui.md)."
     } else {
