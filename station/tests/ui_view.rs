@@ -220,6 +220,51 @@ fn help_and_quit_confirmation() {
 }
 
 #[test]
+fn the_help_fits_80x24_with_the_drive_keys() {
+    let snapshot = walking_snapshot();
+    let mut state = observed(&snapshot);
+    update(&mut state, UiInput::Key(KeyPress::char('?')));
+    let terminal = draw(&state, &snapshot, 80, 24);
+    let screen = screen_text(terminal.backend().buffer());
+    for line in [
+        "EMERGENCY STOP: latches",
+        "hold to walk forward / backward",
+        "hold to turn left / right",
+        "hold to step left / right",
+        "raise / lower the drive speed limit",
+        "quit (asks unless disarmed",
+    ] {
+        assert!(screen.contains(line), "{line} missing:\n{screen}");
+    }
+}
+
+#[test]
+fn the_header_shows_the_command_beside_the_measured_turn() {
+    use station::ui::drive::{DriveSource, DriveStatus};
+    let mut snapshot = walking_snapshot();
+    snapshot.drive = DriveStatus {
+        commanded: Some(protocol::WalkVelocity {
+            forward: 0.0,
+            left: 0.0,
+            turn: 0.25,
+        }),
+        sending: true,
+        source: DriveSource::Keys,
+        limit_percent: 50,
+        measured_turn_rad_s: Some(0.21),
+    };
+    let terminal = draw(&observed(&snapshot), &snapshot, 120, 40);
+    let buffer = terminal.backend().buffer();
+    let command = find(buffer, "↑+0.00 ←+0.00 m/s ⟲+14°/s").expect("the command at 120 columns");
+    assert_eq!(buffer[command].fg, Color::Yellow, "driving is yellow");
+    assert!(find(buffer, "gyro ⟲+12°/s").is_some(), "{}", screen_text(buffer));
+    // At 80 columns the command stays while the operator drives; the distance goes.
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let screen = screen_text(terminal.backend().buffer());
+    assert!(screen.contains("⟲+14°/s"), "{screen}");
+}
+
+#[test]
 fn an_empty_snapshot_draws_without_data() {
     let snapshot = UiSnapshot::default();
     let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
@@ -482,6 +527,14 @@ fn the_joint_table_shows_every_reading_hottest_first_with_its_level() {
     frame.status.legs.left.ankle_pitch = 2;
     frame.stiffness.legs.left.ankle_pitch = 0.6;
     frame.current.legs.left.ankle_pitch = 1.25;
+    // Single support on the left foot, weight on its heel; the right foot barely touches.
+    frame.fsr.left = protocol::FootPressure {
+        front_left: 0.4,
+        front_right: 0.4,
+        rear_left: 1.6,
+        rear_right: 1.6,
+    };
+    frame.fsr.right.rear_left = 0.1;
     assert!(snapshot.apply_frame(&frame).is_ok());
     let mut state = observed(&snapshot);
     update(&mut state, UiInput::Key(KeyPress::char('j')));
@@ -498,6 +551,10 @@ fn the_joint_table_shows_every_reading_hottest_first_with_its_level() {
     );
     assert_eq!(buffer[found].fg, Color::Red, "a very hot joint is red");
     assert!(screen.contains("JOINT VERY HOT (LAnklePitch"), "{screen}");
+    assert!(
+        screen.contains("L 4.00 kg front 20 %  ·  R 0.10 kg in the air"),
+        "{screen}"
+    );
     insta::assert_snapshot!(terminal.backend());
 }
 

@@ -86,6 +86,80 @@ impl ImuSignal {
     }
 }
 
+/// Signals the IMU panel charts together, side by side on one fixed, labelled scale, in the Pose panel's
+/// units: angles in degrees, rates in degrees per second (the rings keep the robot's SI values).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImuGroup {
+    /// AngX and AngY, degrees.
+    Angles,
+    /// GyrX and GyrY, degrees per second.
+    Rates,
+    /// AccX and AccY, m/s².
+    HorizontalAcceleration,
+    /// AccZ, m/s² (about −9.8 upright).
+    VerticalAcceleration,
+}
+
+impl ImuGroup {
+    /// The group a signal is charted in.
+    pub fn of(signal: ImuSignal) -> ImuGroup {
+        match signal {
+            ImuSignal::AngleX | ImuSignal::AngleY => ImuGroup::Angles,
+            ImuSignal::GyroscopeX | ImuSignal::GyroscopeY => ImuGroup::Rates,
+            ImuSignal::AccelerometerX | ImuSignal::AccelerometerY => ImuGroup::HorizontalAcceleration,
+            ImuSignal::AccelerometerZ => ImuGroup::VerticalAcceleration,
+        }
+    }
+
+    /// Its signals, in the classifier's order.
+    pub fn signals(self) -> &'static [ImuSignal] {
+        match self {
+            ImuGroup::Angles => &[ImuSignal::AngleX, ImuSignal::AngleY],
+            ImuGroup::Rates => &[ImuSignal::GyroscopeX, ImuSignal::GyroscopeY],
+            ImuGroup::HorizontalAcceleration => &[ImuSignal::AccelerometerX, ImuSignal::AccelerometerY],
+            ImuGroup::VerticalAcceleration => &[ImuSignal::AccelerometerZ],
+        }
+    }
+
+    /// What the group is, in words.
+    pub fn label(self) -> &'static str {
+        match self {
+            ImuGroup::Angles => "torso angles",
+            ImuGroup::Rates => "angular rates",
+            ImuGroup::HorizontalAcceleration => "acceleration x/y",
+            ImuGroup::VerticalAcceleration => "acceleration z",
+        }
+    }
+
+    /// The unit the panel shows.
+    pub fn unit(self) -> &'static str {
+        match self {
+            ImuGroup::Angles => "°",
+            ImuGroup::Rates => "°/s",
+            ImuGroup::HorizontalAcceleration | ImuGroup::VerticalAcceleration => "m/s²",
+        }
+    }
+
+    /// The fixed vertical scale, in [`ImuGroup::unit`]: wide enough for a walk's sway and a push, so
+    /// noise never fills the chart; values beyond it are drawn at its edge and marked off scale.
+    pub fn range(self) -> [f64; 2] {
+        match self {
+            ImuGroup::Angles => [-20.0, 20.0],
+            ImuGroup::Rates => [-120.0, 120.0],
+            ImuGroup::HorizontalAcceleration => [-5.0, 5.0],
+            ImuGroup::VerticalAcceleration => [-15.0, -5.0],
+        }
+    }
+
+    /// A stored SI value in the panel's unit.
+    pub fn display(self, value: f32) -> f64 {
+        match self {
+            ImuGroup::Angles | ImuGroup::Rates => f64::from(value).to_degrees(),
+            ImuGroup::HorizontalAcceleration | ImuGroup::VerticalAcceleration => f64::from(value),
+        }
+    }
+}
+
 /// A reading was not finite, so none of its signals were recorded.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error("IMU reading rejected: {signal} is {value}, not a finite number")]
@@ -165,6 +239,23 @@ mod tests {
         assert!(matches!(error, Err(NonFiniteImu { signal: "AngY", .. })));
         assert!(history.signal(ImuSignal::AngleX).is_empty());
         assert!(error.map_err(|e| e.to_string()).unwrap_err().contains("AngY"));
+    }
+
+    #[test]
+    fn groups_cover_every_signal_once_and_show_angles_in_degrees() {
+        let mut covered: Vec<ImuSignal> = Vec::new();
+        for signal in ImuSignal::ALL {
+            let group = ImuGroup::of(signal);
+            assert!(group.signals().contains(&signal), "{signal:?}");
+            if group.signals()[0] == signal {
+                covered.extend(group.signals());
+            }
+        }
+        assert_eq!(covered, ImuSignal::ALL.to_vec());
+        assert!((ImuGroup::Angles.display(0.1) - 5.729_577_951).abs() < 1e-6);
+        assert_eq!(ImuGroup::VerticalAcceleration.display(-9.8) as f32, -9.8);
+        let [low, high] = ImuGroup::VerticalAcceleration.range();
+        assert!(low < -9.8 && -9.8 < high);
     }
 
     #[test]

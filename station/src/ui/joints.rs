@@ -2,7 +2,7 @@
 //! temperature and the firmware's heat status), for the joint table and the temperature alert. Kept in
 //! LoLA order as plain arrays, so the snapshot stays cheap to copy.
 
-use protocol::{HeatLevel, JOINT_COUNT, JointId, SensorFrame};
+use protocol::{FootPressure, Fsr, HeatLevel, JOINT_COUNT, JointId, SensorFrame};
 
 /// One frame's readings of every joint, in LoLA order ([`JointId::ALL`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,9 +70,65 @@ impl JointReadings {
     }
 }
 
+/// One foot's load as the joint view shows it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootLoad {
+    /// The four sensors' sum, kg.
+    pub total_kg: f32,
+    /// The front sensors' share of it, 0..1 (`None` when the foot carries nothing).
+    pub front_share: Option<f32>,
+}
+
+/// Below this total a foot is in the air: no share is computed from sensor noise.
+pub const FOOT_CONTACT_KG: f32 = 0.2;
+
+impl FootLoad {
+    /// One foot's load from its four sensors (negative noise counts as zero).
+    pub fn of(foot: &FootPressure) -> FootLoad {
+        let front = foot.front_left.max(0.0) + foot.front_right.max(0.0);
+        let total = front + foot.rear_left.max(0.0) + foot.rear_right.max(0.0);
+        FootLoad {
+            total_kg: total,
+            front_share: (total >= FOOT_CONTACT_KG).then(|| front / total),
+        }
+    }
+}
+
+/// The left foot's share of the weight on both, 0..1 (`None` when neither carries any).
+pub fn left_share(fsr: &Fsr) -> Option<f32> {
+    let (left, right) = (FootLoad::of(&fsr.left), FootLoad::of(&fsr.right));
+    let total = left.total_kg + right.total_kg;
+    (total >= FOOT_CONTACT_KG).then(|| left.total_kg / total)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn foot_loads_share_the_weight_and_ignore_a_foot_in_the_air() {
+        let standing = FootPressure {
+            front_left: 0.5,
+            front_right: 0.5,
+            rear_left: 1.0,
+            rear_right: 1.0,
+        };
+        let load = FootLoad::of(&standing);
+        assert_eq!(load.total_kg, 3.0);
+        assert_eq!(load.front_share, Some(1.0 / 3.0));
+        let lifted = FootPressure {
+            front_left: -0.01,
+            rear_right: 0.05,
+            ..FootPressure::default()
+        };
+        assert_eq!(FootLoad::of(&lifted).front_share, None);
+        let fsr = Fsr {
+            left: standing,
+            right: lifted,
+        };
+        assert!((left_share(&fsr).expect("share") - 3.0 / 3.05).abs() < 1e-6);
+        assert_eq!(left_share(&Fsr::default()), None);
+    }
 
     #[test]
     fn rows_follow_lola_order_and_the_status_gives_the_level() {

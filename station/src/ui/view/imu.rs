@@ -1,80 +1,127 @@
-//! The IMU panel: a chart of the selected classifier signal over the last few seconds, with its latest
-//! value; the operator steps through the seven signals with the next-signal key.
+//! The IMU panel: the selected classifier signal and the others of its group (roll and pitch, the two
+//! rates, the horizontal accelerations, the vertical one) side by side over the last few seconds, on the
+//! group's fixed, labelled scale in the Pose panel's units (degrees), with each one's latest value; the
+//! operator steps through the seven signals with the next-signal key.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::{Color, Style};
+use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph};
 
 use super::fit::{ellipsize, fit_line};
 use super::style::DIM_STYLE;
-use crate::ui::imu::{IMU_HISTORY_CAPACITY, ImuSignal};
+use crate::ui::imu::{IMU_HISTORY_CAPACITY, ImuGroup, ImuSignal};
 use crate::ui::snapshot::UiSnapshot;
 use crate::ui::state::UiState;
 
-/// The vertical range to chart: the data's extent with a margin, never empty.
-fn bounds(values: impl Iterator<Item = f32>) -> [f64; 2] {
-    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), value| {
-        (low.min(f64::from(value)), high.max(f64::from(value)))
-    });
-    if !low.is_finite() || !high.is_finite() {
-        return [-1.0, 1.0];
+/// One charted signal: which, its colour, its points (sample index, value in the group's unit).
+type Series = (ImuSignal, Color, Vec<(f64, f64)>);
+
+/// Each signal of a group in its own colour, in the group's order.
+const SERIES_COLOURS: [Color; 2] = [Color::Cyan, Color::Magenta];
+
+/// A scale label without float noise: `+20°`, `0`, `-120°/s`.
+fn scale_label(value: f64, unit: &str) -> String {
+    if value == 0.0 {
+        "0".to_owned()
+    } else {
+        format!("{value:+.0}{unit}")
     }
-    // A small floor keeps a constant signal from collapsing the axis without flattening a small one.
-    let margin = ((high - low) * 0.1).max(1e-3);
-    [low - margin, high + margin]
 }
 
 /// Draw the panel.
 pub fn render(frame: &mut Frame, area: Rect, state: &UiState, snapshot: &UiSnapshot) {
-    let signal = state.signal();
-    let history = snapshot.imu.signal(signal);
+    let selected = state.signal();
+    let group = ImuGroup::of(selected);
+    let [low, high] = group.range();
     let title = format!(
-        " IMU {} [{}/{}] ({}) ",
-        signal.label(),
-        signal.index() + 1,
+        " IMU {} [{}/{}] ({}) {} ",
+        selected.label(),
+        selected.index() + 1,
         ImuSignal::ALL.len(),
-        state.bindings().next_signal
+        state.bindings().next_signal,
+        group.label(),
     );
     let block = Block::bordered().title(ellipsize(&title, usize::from(area.width.saturating_sub(2))));
     let inner = block.inner(area);
     frame.render_widget(block, area);
     let [chart_area, value_area] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
 
-    let Some(latest) = history.latest() else {
+    if snapshot.imu.signal(selected).latest().is_none() {
         frame.render_widget(Paragraph::new(Span::styled("no IMU data yet", DIM_STYLE)), inner);
         return;
-    };
-    let offset = IMU_HISTORY_CAPACITY - history.len();
-    let points: Vec<(f64, f64)> = history
+    }
+    let series: Vec<Series> = group
+        .signals()
         .iter()
-        .enumerate()
-        .map(|(index, value)| ((offset + index) as f64, f64::from(value)))
+        .zip(SERIES_COLOURS.iter().cycle())
+        .map(|(signal, colour)| {
+            let history = snapshot.imu.signal(*signal);
+            let offset = IMU_HISTORY_CAPACITY - history.len();
+            let points = history
+                .iter()
+                .enumerate()
+                // Off-scale values are drawn at the edge (and the legend says so), never outside the box.
+                .map(|(index, value)| ((offset + index) as f64, group.display(value).clamp(low, high)))
+                .collect();
+            (*signal, *colour, points)
+        })
         .collect();
-    let [low, high] = bounds(history.iter());
-    let chart = Chart::new(vec![
-        Dataset::default()
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(Style::new().fg(Color::Cyan))
-            .data(&points),
-    ])
-    .x_axis(Axis::default().bounds([0.0, (IMU_HISTORY_CAPACITY - 1) as f64]))
-    .y_axis(
-        Axis::default()
-            .bounds([low, high])
-            .labels(vec![format!("{low:+.2}"), format!("{high:+.2}")])
-            .style(DIM_STYLE),
-    );
+    // The selected signal last, so it is drawn on top of the others.
+    let mut order: Vec<usize> = (0..series.len()).collect();
+    order.sort_by_key(|index| series[*index].0 == selected);
+    let datasets = order
+        .iter()
+        .map(|index| {
+            let (_, colour, points) = &series[*index];
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::new().fg(*colour))
+                .data(points)
+        })
+        .collect();
+    let unit = group.unit();
+    let chart = Chart::new(datasets)
+        .x_axis(Axis::default().bounds([0.0, (IMU_HISTORY_CAPACITY - 1) as f64]))
+        .y_axis(
+            Axis::default()
+                .bounds([low, high])
+                .labels(vec![
+                    scale_label(low, unit),
+                    scale_label((low + high) / 2.0, unit),
+                    scale_label(high, unit),
+                ])
+                .style(DIM_STYLE),
+        );
     frame.render_widget(chart, chart_area);
-    let value = Line::from(vec![
-        Span::styled("now ", DIM_STYLE),
-        Span::raw(format!("{latest:+.3} {}", signal.unit())),
-    ]);
+    let mut legend = Vec::new();
+    for (signal, colour, _) in &series {
+        let Some(latest) = snapshot.imu.signal(*signal).latest() else {
+            continue;
+        };
+        // Anything that rounds to ±0.0 reads +0.0.
+        let value = Some(group.display(latest))
+            .filter(|value| value.abs() >= 0.05)
+            .unwrap_or(0.0);
+        let off_scale = if value < low || value > high {
+            " off scale"
+        } else {
+            ""
+        };
+        let mut style = Style::new().fg(*colour);
+        if *signal == selected {
+            style = style.add_modifier(Modifier::BOLD);
+        }
+        legend.push(Span::styled(
+            format!("{} {:+.1}{unit}{off_scale} ", signal.label(), value),
+            style,
+        ));
+    }
     frame.render_widget(
-        Paragraph::new(fit_line(value, usize::from(value_area.width))),
+        Paragraph::new(fit_line(Line::from(legend), usize::from(value_area.width))),
         value_area,
     );
 }
@@ -84,16 +131,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn bounds_are_never_empty() {
-        assert_eq!(bounds(std::iter::empty()), [-1.0, 1.0]);
-        let [low, high] = bounds([0.5f32, 0.5].into_iter());
-        assert!(low < 0.5 && high > 0.5);
-        let [low, high] = bounds([-1.0f32, 1.0].into_iter());
-        assert!((low + 1.2).abs() < 1e-9 && (high - 1.2).abs() < 1e-9);
-        let [low, high] = bounds([-0.12f32, -0.08].into_iter());
-        assert!(
-            low > -0.13 && high < -0.07,
-            "a small signal fills the chart: {low}..{high}"
-        );
+    fn scale_labels_have_units_and_no_float_noise() {
+        assert_eq!(scale_label(20.0, "°"), "+20°");
+        assert_eq!(scale_label(-120.0, "°/s"), "-120°/s");
+        assert_eq!(scale_label(0.0, "°"), "0");
+        assert_eq!(scale_label(-10.0, "m/s²"), "-10m/s²");
     }
 }
