@@ -17,6 +17,8 @@ use crate::CommandResult;
 use crate::shard::{self, ShardArgs};
 use control::station::OperatorEvent;
 use session::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+
+use crate::progress::Progress;
 use session::lockstep::{LockstepConfig, LockstepRecorder};
 use session::setup::{Calibration, CalibrationArgs, GaitTiming, WalkChoice, gait_tag};
 
@@ -42,6 +44,9 @@ pub struct CollectArgs {
     /// Output directory for the MCAP logs.
     #[arg(long)]
     pub out: PathBuf,
+    /// Overwrite data sets that exist in `--out` already (refused otherwise, before any walk).
+    #[arg(long)]
+    pub force: bool,
     /// Gait timing: `paper` (the `-paper` entries, 12.8 s) or `ordinary` (the 0.8 s walk).
     #[arg(long, value_enum, default_value_t = GaitTiming::Paper)]
     pub timing: GaitTiming,
@@ -188,12 +193,13 @@ pub fn run(args: CollectArgs) -> CommandResult {
     let shard = args.shard.shard;
     let calibration = Calibration::load(&args.calibration)?;
     std::fs::create_dir_all(&args.out).map_err(|error| format!("{}: {error}", args.out.display()))?;
+    // Every data set this process records, in order, checked before the first walk: an hour-long
+    // collection must not end by overwriting yesterday's.
+    let mut planned = Vec::new();
     let mut index = 0u64;
-    let mut items = Vec::new();
     for terrain in &sweep.terrains {
         for gait in &sweep.gaits {
             for set in 0..sweep.sets {
-                let seed = sweep.seed + index;
                 let number = index;
                 index += 1;
                 if !shard.takes(number) {
@@ -205,31 +211,40 @@ pub fn run(args: CollectArgs) -> CommandResult {
                     gait_name(*gait)
                 );
                 let path = args.out.join(name);
-                let summary = collect_one(
-                    terrain,
-                    *gait,
-                    &calibration,
-                    args.timing,
-                    seed,
-                    sweep.periods,
-                    &path,
-                )?;
-                let item = CollectItem {
-                    path,
-                    gait: gait_name(*gait).to_owned(),
-                    seed,
-                    fell: summary.fell,
-                    duration_s: summary.duration_s,
-                    distance_m: summary.distance_m,
-                };
-                println!("{}", item.line());
-                if let Some(directory) = &args.shard.results {
-                    shard::write_result(directory, "collect", &sweep, total, number, &item)?;
-                }
-                items.push(item);
+                crate::output::check_new_output(&path, "--out", args.force)?;
+                planned.push((terrain, *gait, number, path));
             }
         }
     }
+    let progress = Progress::new(planned.len() as u64, "collect");
+    let mut items = Vec::new();
+    for (terrain, gait, number, path) in planned {
+        let seed = sweep.seed + number;
+        let summary = collect_one(
+            terrain,
+            gait,
+            &calibration,
+            args.timing,
+            seed,
+            sweep.periods,
+            &path,
+        )?;
+        let item = CollectItem {
+            path,
+            gait: gait_name(gait).to_owned(),
+            seed,
+            fell: summary.fell,
+            duration_s: summary.duration_s,
+            distance_m: summary.distance_m,
+        };
+        progress.println(item.line());
+        progress.tick(format!("{} seed {seed}", item.gait));
+        if let Some(directory) = &args.shard.results {
+            shard::write_result(directory, "collect", &sweep, total, number, &item)?;
+        }
+        items.push(item);
+    }
+    progress.finish();
     if shard.is_whole() {
         println!("{}", summary_line(&sweep, &items));
     } else {

@@ -15,8 +15,10 @@
 
 pub mod collect;
 pub mod demonstrate;
+pub mod output;
 pub mod plot;
 pub mod policy;
+pub mod progress;
 pub mod shard;
 pub mod tdsm;
 pub mod trial;
@@ -58,10 +60,16 @@ pub struct MergeArgs {
     /// Draw a trial's box plot to this PNG, as `trial --plot` does.
     #[arg(long, value_name = "PNG")]
     pub plot: Option<std::path::PathBuf>,
+    /// Overwrite the `--plot` file if it exists (refused otherwise).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Merge the shards in `args.directories`, whichever tool wrote them.
 fn merge(args: &MergeArgs) -> CommandResult {
+    if let Some(path) = &args.plot {
+        output::check_new_output(path, "--plot", args.force)?;
+    }
     let tools = shard::tools_in(&args.directories)?;
     match tools.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
         ["trial"] => trial::merge(&args.directories, args.json, args.plot.as_deref()),

@@ -88,6 +88,9 @@ pub enum PolicyAction {
         /// Draw the Fig. 7 PNG of a learned policy to this file; nothing is drawn without it.
         #[arg(long, value_name = "PNG")]
         plot: Option<std::path::PathBuf>,
+        /// Overwrite the `--plot` file if it exists (refused otherwise).
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -127,7 +130,12 @@ pub fn run(args: PolicyArgs) -> CommandResult {
             };
             learn_command(&logs, &out, config, operator_model)
         }
-        PolicyAction::Show { policy, plot } => show_command(&policy, plot.as_deref()),
+        PolicyAction::Show { policy, plot, force } => {
+            if let Some(path) = &plot {
+                crate::output::check_new_output(path, "--plot", force)?;
+            }
+            show_command(&policy, plot.as_deref())
+        }
     }
 }
 
@@ -162,7 +170,12 @@ fn learn_command(
                 eprintln!("{}: no demonstration samples, skipped", path.display())
             }
             Ok(log) => {
-                used_files.push(path.display().to_string());
+                // The file name only: a shipped policy must not carry the paths of the machine it was
+                // trained on (calibration/tests/portable.rs checks).
+                used_files.push(path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |name| name.to_string_lossy().into_owned(),
+                ));
                 log_paths.push(path);
                 logs.push(log);
             }
@@ -201,7 +214,11 @@ fn learn_command(
     );
     print_fits(&learned.fits);
     let policy_file = LearnedPolicyFile {
-        source: format!("{}: {}", directory.display(), used_files.join(", ")),
+        source: format!(
+            "{} demonstration logs: {}",
+            used_files.len(),
+            used_files.join(", ")
+        ),
         config,
         learned,
     };
@@ -283,6 +300,7 @@ pub fn plot_fits(path: &Path, fits: &HipTerms<JointFit>) -> Result<(), PlotError
                         y: mean,
                         low: mean - deviation,
                         high: mean + deviation,
+                        samples: Some(u64::from(bin.count)),
                     }
                 })
                 .collect();

@@ -163,6 +163,9 @@ pub struct EvalArgs {
     /// without it.
     #[arg(long, value_name = "PNG")]
     pub png: Option<PathBuf>,
+    /// Overwrite the `--png` file if it exists (refused otherwise, before the evaluation).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Run `station tdsm`.
@@ -338,6 +341,9 @@ fn train_command(
 }
 
 fn eval_command(arguments: &EvalArgs) -> CommandResult {
+    if let Some(png) = &arguments.png {
+        crate::output::check_new_output(png, "--png", arguments.force)?;
+    }
     let (model_path, logs, json, split, label) = (
         arguments.model.as_deref(),
         arguments.logs.as_slice(),
@@ -447,28 +453,41 @@ fn write_per_phase_png(
     tdsm: &Evaluation,
     conventional: Option<&Evaluation>,
 ) -> Result<(), crate::plot::PlotError> {
-    use crate::plot::{ChartLabels, Point, Series};
-    let series_of = |label: String, evaluation: &Evaluation| Series {
-        label,
-        points: evaluation
-            .per_phase
-            .iter()
-            .map(|phase| Point {
-                x: f64::from(phase.phase) + 1.0,
-                y: 100.0 * phase.rate,
-            })
-            .collect(),
+    use crate::plot::{CategorySeries, ChartLabels};
+    // Phases are discrete: one bar per phase and method, numbered from 1 as the text tables are, on the
+    // whole 0–100 % scale (a rate axis from 90 % makes a small difference look large).
+    let phases = tdsm
+        .per_phase
+        .iter()
+        .chain(
+            conventional
+                .iter()
+                .flat_map(|evaluation| evaluation.per_phase.iter()),
+        )
+        .map(|phase| usize::from(phase.phase) + 1)
+        .max()
+        .unwrap_or(0);
+    let series_of = |label: String, evaluation: &Evaluation| {
+        let mut values = vec![None; phases];
+        for phase in &evaluation.per_phase {
+            if let Some(slot) = values.get_mut(usize::from(phase.phase)) {
+                *slot = Some(100.0 * phase.rate);
+            }
+        }
+        CategorySeries { label, values }
     };
     let mut series = vec![series_of(format!("TDSM (N = {delays})"), tdsm)];
     if let Some(conventional) = conventional {
         series.push(series_of("conventional (N = 1)".into(), conventional));
     }
+    let samples = tdsm.samples;
     let labels = ChartLabels {
-        title: "Recognition rate per gait phase".into(),
-        x_axis: "phase".into(),
+        title: format!("Recognition rate per gait phase ({samples} test windows)"),
+        x_axis: "phase (from 1)".into(),
         y_axis: "recognition rate (%)".into(),
     };
-    crate::plot::line_chart(path, &labels, &series)
+    let categories: Vec<String> = (1..=phases).map(|phase| phase.to_string()).collect();
+    crate::plot::category_bars(path, &labels, &categories, &series, 0.0..100.0)
 }
 
 fn evaluation_json(evaluation: &Evaluation) -> serde_json::Value {

@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::CommandResult;
 use crate::plot::{BoxGroup, ChartLabels, PlotError, box_plot};
+use crate::progress::Progress;
 use crate::shard::{self, ShardArgs};
 pub use falls::{
     FALL_CAUSE_WINDOW, FallCauses, TrialRun, first_double_push, pushes_before, time_after_pushes,
@@ -60,6 +61,9 @@ pub struct TrialArgs {
     /// Write a box plot of the distances (one box per method) to this PNG; nothing is drawn without it.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Overwrite the `--plot` file if it exists (refused otherwise, before any run).
+    #[arg(long)]
+    pub force: bool,
     /// Record every run to an MCAP log in this directory (`trial_<method>_seed<N>.mcap`), for review and
     /// replay; nothing is recorded without it.
     #[arg(long)]
@@ -235,6 +239,8 @@ fn run_items(
         Some(path) => WalkChoice::Playback(path.clone()),
         None => WalkChoice::ShippedPlayback,
     };
+    let runs: Vec<u32> = runs.collect();
+    let progress = Progress::new(runs.len() as u64, &format!("trial {method}"));
     let mut items = Vec::new();
     for run in runs {
         let seed = sweep.seed + u64::from(run);
@@ -248,6 +254,11 @@ fn run_items(
             None => None,
         };
         let summary = run_walk(config, &plan, recorder, &mut NoCorrection)?;
+        progress.tick(if summary.fell {
+            format!("seed {seed} fell after {:.0} s", summary.duration_s)
+        } else {
+            format!("seed {seed} walked {:.1} m", summary.distance_m)
+        });
         items.push(TrialItem {
             method: method.to_owned(),
             run,
@@ -257,6 +268,7 @@ fn run_items(
             detail: TrialRun::of(&summary),
         });
     }
+    progress.finish();
     Ok(items)
 }
 
@@ -326,15 +338,30 @@ pub fn plot_reports(path: &Path, reports: &[TrialReport]) -> Result<(), PlotErro
         })
         .collect();
     let seeds = reports.first().map_or([0, 0], |report| report.seeds);
+    let runs = reports.first().map_or(0, |report| report.runs.len());
+    // "Before falling" only when something fell: otherwise every run reached the time limit.
+    let fell = reports.iter().any(|report| report.falls > 0);
+    let (title, y_axis) = if fell {
+        (
+            format!(
+                "Distance before falling, {runs} runs per method, seeds {}-{}",
+                seeds[0], seeds[1]
+            ),
+            "distance walked before falling or the time limit (m)",
+        )
+    } else {
+        (
+            format!(
+                "Distance walked, {runs} runs per method, seeds {}-{}: no run fell",
+                seeds[0], seeds[1]
+            ),
+            "distance walked in the time limit (m)",
+        )
+    };
     let labels = ChartLabels {
-        title: format!(
-            "Distance before falling, {} runs per method, seeds {}-{}",
-            reports.first().map_or(0, |report| report.runs.len()),
-            seeds[0],
-            seeds[1]
-        ),
+        title,
         x_axis: "correction method".to_owned(),
-        y_axis: "distance walked before falling or time limit (m)".to_owned(),
+        y_axis: y_axis.to_owned(),
     };
     box_plot(path, &labels, &groups)
 }
@@ -391,6 +418,9 @@ fn probability(p: f64) -> String {
 /// Run `station trial`.
 pub fn run(args: TrialArgs) -> CommandResult {
     args.shard.check()?;
+    if let Some(path) = &args.plot {
+        crate::output::check_new_output(path, "--plot", args.force)?;
+    }
     let sweep = TrialSweep::of(&args)?;
     if sweep.methods.is_empty() {
         return Err("--compare names no method".into());
@@ -491,20 +521,35 @@ fn print_text(report: &TrialReport) {
         report.median_m,
         report.max_m
     );
-    let causes = &report.fall_causes;
-    println!(
-        "  pushes in the {:.1} s before each fall: one before {}, two or more before {} ({} at the run's \
-         first double push), none before {}; {:.0} % of all instants have a push that close before them",
-        FALL_CAUSE_WINDOW.as_secs_f64(),
-        causes.after_one_push,
-        causes.after_several_pushes,
-        causes.at_first_double_push,
-        causes.without_push,
-        100.0 * causes.chance_of_a_push_in_the_window
-    );
+    println!("  {}", describe_fall_causes(report));
     for comparison in &report.paired {
         println!("  {}", describe_comparison(comparison));
     }
+}
+
+/// The falls and the pushes before them, in a sentence: `of the 3 falls, 2 came within 1.5 s after one
+/// push, …`, or that nothing fell.
+fn describe_fall_causes(report: &TrialReport) -> String {
+    let causes = &report.fall_causes;
+    let window = FALL_CAUSE_WINDOW.as_secs_f64();
+    let chance = 100.0 * causes.chance_of_a_push_in_the_window;
+    if report.falls == 0 {
+        return format!(
+            "no run fell, so no fall is blamed on a push ({chance:.0} % of the walking time had a push in \
+             the {window:.1} s before it)"
+        );
+    }
+    let falls = if report.falls == 1 {
+        "the one fall".to_owned()
+    } else {
+        format!("the {} falls", report.falls)
+    };
+    format!(
+        "of {falls}, {} came within {window:.1} s after one push, {} after two or more ({} at a run's \
+         first double push) and {} with no push that close ({chance:.0} % of the walking time lies that \
+         soon after a push: the share expected by chance)",
+        causes.after_one_push, causes.after_several_pushes, causes.at_first_double_push, causes.without_push,
+    )
 }
 
 #[cfg(test)]

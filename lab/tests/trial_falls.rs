@@ -22,6 +22,7 @@ fn seed_103(limit: f64) -> TrialArgs {
         walk_cycle: Some(workspace_file("calibration/data/walk_cycles/flat.json")),
         json: true,
         plot: None,
+        force: false,
         record_dir: None,
         disturbances: Default::default(),
         calibration: Default::default(),

@@ -16,7 +16,10 @@ mod font;
 #[cfg(test)]
 mod figures;
 
-pub use charts::{bar_chart, box_plot, line_chart, line_panels, scatter_with_bars};
+pub use charts::{
+    FEW_SAMPLES, SHOW_EVERY_POINT, bar_chart, box_plot, category_bars, line_chart, line_panels,
+    scatter_with_bars,
+};
 pub use font::FONT_NAME;
 pub(crate) use font::{FAMILY, ensure_font};
 
@@ -91,6 +94,17 @@ pub struct ErrorPoint {
     pub low: f64,
     /// Top of the bar.
     pub high: f64,
+    /// How many samples the point summarises, when it summarises any: few are drawn hollow.
+    pub samples: Option<u64>,
+}
+
+/// A named set of values, one per category of a [`category_bars`] chart (`None`: no value there).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CategorySeries {
+    /// Legend entry.
+    pub label: String,
+    /// One value per category, in the categories' order.
+    pub values: Vec<Option<f64>>,
 }
 
 /// A named set of points with error bars.

@@ -16,6 +16,9 @@ use session::lockstep::walk::{SlotRecord, WalkSummary};
 
 use crate::plot::{FAMILY, PlotError, ensure_font};
 
+/// Room right of both panels for the legend, px.
+const LEGEND_WIDTH: u32 = 340;
+
 const TRUTH: RGBColor = RGBColor(0, 0, 0);
 const DECISION: RGBColor = RGBColor(31, 119, 180);
 const GAIT: RGBColor = RGBColor(44, 160, 44);
@@ -80,6 +83,7 @@ pub fn write_timeline_png(path: &Path, title: &str, summary: &WalkSummary) -> Re
 
     let mut chart = ChartBuilder::on(&upper)
         .margin(10)
+        .margin_right(LEGEND_WIDTH)
         .x_label_area_size(30)
         .y_label_area_size(80)
         .build_cartesian_2d(x_range.clone(), -1.5..1.5)
@@ -162,17 +166,20 @@ pub fn write_timeline_png(path: &Path, title: &str, summary: &WalkSummary) -> Re
             ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], WRONG.stroke_width(3)));
     }
+    // The legend goes in the strip right of the lanes, never over them.
+    let plot_width = chart.plotting_area().dim_in_pixel().0;
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(SeriesLabelPosition::Coordinate(plot_width as i32 + 12, 0))
         .label_font((FAMILY, 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
+        .background_style(WHITE)
+        .border_style(WHITE)
         .draw()
         .map_err(|e| error(e.to_string()))?;
 
     let mut confidence = ChartBuilder::on(&lower)
         .margin(10)
+        .margin_right(LEGEND_WIDTH)
         .x_label_area_size(36)
         .y_label_area_size(80)
         .build_cartesian_2d(x_range, 0.0..1.05)

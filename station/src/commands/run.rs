@@ -67,6 +67,9 @@ pub struct RunArgs {
     /// decision, active gait, fall) over distance walked to this PNG (lockstep only).
     #[arg(long, value_name = "PNG")]
     pub plot: Option<PathBuf>,
+    /// Overwrite the `--plot` file if it exists (refused otherwise, before the run).
+    #[arg(long)]
+    pub force: bool,
     /// Dwell after a switch in seconds of walking, instead of the model's (overrides --decider-dwell).
     #[arg(long)]
     pub decider_dwell_seconds: Option<f64>,
@@ -150,6 +153,9 @@ pub fn run(args: RunArgs, plot_timeline: TimelinePlotter) -> CommandResult {
     }
     if args.realtime {
         return realtime(&args);
+    }
+    if let Some(path) = &args.plot {
+        lab::output::check_new_output(path, "--plot", args.force)?;
     }
     let walk = WalkChoice::parse(&args.walk)?;
     let course = sim::Course::parse(&args.terrain)?;
