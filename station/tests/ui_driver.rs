@@ -1,11 +1,11 @@
-//! The terminal loop's decisions without a terminal: redraws are capped at 30 per second, happen only when
-//! something changed, and the loop always sleeps between looks (no busy waiting).
+//! The terminal loop's decisions without a terminal: redraws are capped at 30 per second after a key and 10
+//! per second for new data, happen only when something changed, and the loop always sleeps between looks (no busy waiting).
 
 use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use station::ui::driver::{FRAME_INTERVAL, SharedSnapshot, UiDriver};
+use station::ui::driver::{DATA_INTERVAL, FRAME_INTERVAL, SharedSnapshot, UiDriver};
 use station::ui::fixtures::walking_snapshot;
 use station::ui::{KeyBindings, KeyPress, OperatorAction};
 
@@ -50,11 +50,23 @@ fn redraws_only_on_change_and_at_most_every_frame_interval() {
         "idle: sleep a whole frame"
     );
 
+    // New data alone redraws at 10 Hz: not before DATA_INTERVAL after the last frame.
     source.update(|snapshot| snapshot.session_time += Duration::from_secs(1));
     driver.refresh(&source);
+    let last_frame = later + FRAME_INTERVAL;
     assert!(
-        driver.draw_if_due(&mut terminal, idle).unwrap(),
-        "new snapshot: redraw"
+        !driver
+            .draw_if_due(&mut terminal, last_frame + FRAME_INTERVAL * 2)
+            .unwrap(),
+        "new data within 100 ms of the last frame: wait"
+    );
+    let wait = driver.wait_time(last_frame + FRAME_INTERVAL * 2);
+    assert_eq!(wait, DATA_INTERVAL - FRAME_INTERVAL * 2);
+    assert!(
+        driver
+            .draw_if_due(&mut terminal, last_frame + DATA_INTERVAL)
+            .unwrap(),
+        "new snapshot: redraw at 10 Hz"
     );
 }
 

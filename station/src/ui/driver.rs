@@ -1,6 +1,6 @@
 //! [`UiDriver`]: the terminal loop's decisions without the terminal. It takes new snapshots from a
-//! [`SnapshotSource`], feeds keys through [`update`], and draws at most once per [`FRAME_INTERVAL`] and only
-//! when something changed. It is generic over the ratatui backend and takes the time as an argument, so the
+//! [`SnapshotSource`], feeds keys through [`update`], and draws only when something changed: at most once
+//! per [`FRAME_INTERVAL`] after a key or a resize, once per [`DATA_INTERVAL`] for new data alone. It is generic over the ratatui backend and takes the time as an argument, so the
 //! frame cap is tested with `TestBackend` and made-up instants.
 
 use std::sync::{Arc, Mutex, PoisonError};
@@ -17,8 +17,14 @@ use super::state::{Observation, UiInput, UiState};
 use super::update::update;
 use super::view::view;
 
-/// The shortest time between two redraws: 30 frames per second at most.
+/// The shortest time between two redraws after a key or a resize: 30 frames per second at most, so the
+/// operator sees a key's effect (the red stop banner) at once.
 pub const FRAME_INTERVAL: Duration = Duration::from_millis(34);
+
+/// The shortest time between two redraws for new data alone: 10 a second. The runtime publishes at the
+/// 83 Hz body cycle; a person reads no more than this, and drawing more costs CPU on a small robot laptop
+/// (docs/ui.md, "Measured").
+pub const DATA_INTERVAL: Duration = Duration::from_millis(100);
 
 /// Where the UI gets the runtime's latest snapshot. The UI never waits for a new one: it draws whatever is
 /// latest, and checks the generation to know whether anything changed.
@@ -94,6 +100,9 @@ pub struct UiDriver {
     snapshot: UiSnapshot,
     seen_generation: Option<u64>,
     dirty: bool,
+    /// The pending redraw answers a key or a resize, so it may come after [`FRAME_INTERVAL`] rather than
+    /// [`DATA_INTERVAL`].
+    urgent: bool,
     last_draw: Option<Instant>,
 }
 
@@ -105,6 +114,7 @@ impl UiDriver {
             snapshot: UiSnapshot::default(),
             seen_generation: None,
             dirty: true,
+            urgent: true,
             last_draw: None,
         }
     }
@@ -138,12 +148,22 @@ impl UiDriver {
     /// Handle a key at once (actions are never held back by the frame cap).
     pub fn key(&mut self, press: KeyPress) -> Vec<OperatorAction> {
         self.dirty = true;
+        self.urgent = true;
         update(&mut self.state, UiInput::Key(press))
     }
 
     /// Redraw on the next chance (the terminal was resized).
     pub fn invalidate(&mut self) {
         self.dirty = true;
+        self.urgent = true;
+    }
+
+    fn interval(&self) -> Duration {
+        if self.urgent {
+            FRAME_INTERVAL
+        } else {
+            DATA_INTERVAL
+        }
     }
 
     /// Draw if something changed and the frame interval has passed. Returns whether it drew.
@@ -154,12 +174,13 @@ impl UiDriver {
     ) -> Result<bool, B::Error> {
         let due = self
             .last_draw
-            .is_none_or(|last| now.saturating_duration_since(last) >= FRAME_INTERVAL);
+            .is_none_or(|last| now.saturating_duration_since(last) >= self.interval());
         if !self.dirty || !due {
             return Ok(false);
         }
         terminal.draw(|frame| view(&self.state, &self.snapshot, frame))?;
         self.dirty = false;
+        self.urgent = false;
         self.last_draw = Some(now);
         Ok(true)
     }
@@ -169,7 +190,8 @@ impl UiDriver {
     pub fn wait_time(&self, now: Instant) -> Duration {
         let minimum = Duration::from_millis(1);
         match self.last_draw {
-            Some(last) if self.dirty => FRAME_INTERVAL
+            Some(last) if self.dirty => self
+                .interval()
                 .saturating_sub(now.saturating_duration_since(last))
                 .max(minimum),
             _ => FRAME_INTERVAL,
