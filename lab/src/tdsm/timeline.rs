@@ -166,16 +166,48 @@ pub fn write_timeline_png(path: &Path, title: &str, summary: &WalkSummary) -> Re
             ))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], WRONG.stroke_width(3)));
     }
-    // The legend goes in the strip right of the lanes, never over them.
-    let plot_width = chart.plotting_area().dim_in_pixel().0;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::Coordinate(plot_width as i32 + 12, 0))
-        .label_font((FAMILY, 13))
-        .background_style(WHITE)
-        .border_style(WHITE)
-        .draw()
-        .map_err(|e| error(e.to_string()))?;
+    // The legend goes in the strip right of the lanes, never over them (drawn on the panel itself:
+    // plotters' own legend box is clipped to the plotting area).
+    let (panel_width, _) = upper.dim_in_pixel();
+    let left = panel_width.saturating_sub(LEGEND_WIDTH) as i32 + 12;
+    let mut entries: Vec<(String, RGBColor, bool)> = vec![
+        ("truth (stance foot)".to_owned(), TRUTH, true),
+        (
+            "slot estimate (red: wrong; shade: confidence)".to_owned(),
+            ESTIMATE,
+            false,
+        ),
+        ("decision".to_owned(), DECISION, true),
+        ("active gait".to_owned(), GAIT, true),
+    ];
+    if summary.fell {
+        entries.push((
+            format!(
+                "fall at {:.1} s",
+                summary.fall_time_s.unwrap_or(summary.duration_s)
+            ),
+            WRONG,
+            true,
+        ));
+    }
+    for (row, (label, colour, line)) in entries.into_iter().enumerate() {
+        let y = 30 + 22 * row as i32;
+        if line {
+            upper
+                .draw(&PathElement::new(
+                    vec![(left, y), (left + 20, y)],
+                    colour.stroke_width(3),
+                ))
+                .map_err(|e| error(e.to_string()))?;
+        } else {
+            upper
+                .draw(&Circle::new((left + 10, y), 4, colour.filled()))
+                .map_err(|e| error(e.to_string()))?;
+        }
+        upper
+            .draw(&Text::new(label, (left + 28, y - 7), (FAMILY, 13)))
+            .map_err(|e| error(e.to_string()))?;
+    }
 
     let mut confidence = ChartBuilder::on(&lower)
         .margin(10)
