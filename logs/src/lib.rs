@@ -47,5 +47,7 @@ pub use recorder::{
     EVENTS_TOPIC, FinishHandle, FinishReport, MessageTime, Recorded, Recorder, RecorderAlert,
     RecorderOptions, RecorderStats, Retention, Rotation, is_being_recorded,
 };
-pub use session::{LoadedFile, SessionInfo, default_log_dir, default_log_path, session_file_name};
+pub use session::{
+    LoadedFile, SessionInfo, default_log_dir, default_log_path, session_file_name, unused_path,
+};
 pub use topic::Topic;

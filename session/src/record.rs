@@ -303,6 +303,29 @@ impl SessionRecorder {
         }
     }
 
+    /// Record a frame of a robot that is only monitored (the fleet board's other robots): the frame, the
+    /// robot in 3-D and the robot's events, but no station core inputs or outputs, since no core steps on
+    /// it. Such a file is for review and Foxglove, not for replay.
+    pub fn record_monitored(&mut self, frame: &SensorFrame, agent_events: &[AgentEvent]) {
+        let now = self.recorder.now_unix_ns();
+        let plain = MessageTime::at(now);
+        let topics = self.topics.clone();
+        let publish = match &mut self.stamping {
+            Stamping::Virtual(_) => now,
+            Stamping::Wall(mapper) => mapper.map(frame.robot_time_ns, now),
+        };
+        let stamped = MessageTime {
+            log_time_unix_ns: now,
+            publish_time_unix_ns: publish,
+            sequence: (frame.sequence & u64::from(u32::MAX)) as u32,
+        };
+        self.put(&topics.sensors, frame, stamped);
+        self.record_body(&topics, frame, None, stamped);
+        for event in agent_events {
+            self.put(&topics.agent_events, event, plain);
+        }
+    }
+
     /// The robot in 3-D (every few frames): transforms, joint states and the simulator's true pose.
     fn record_body(
         &mut self,

@@ -1,7 +1,8 @@
 //! The fleet-wide emergency stop on loopback: four real `agent` processes (stand-in bodies), each armed
 //! through the fleet board's links ([`station::fleet::monitor::Fleet`]); one stop reaches all four, each
 //! acknowledges and latches within the board's confirmation time, and the latch holds: `Arm` is refused,
-//! and a second station connected to each robot sees it stopped.
+//! and a second station connected to each robot sees it stopped. Each robot records to its own file,
+//! named after it; Python's `mcap` reads each and finds the robot's frames, the latch among them.
 
 mod link_support;
 
@@ -43,6 +44,8 @@ fn one_stop_latches_every_robot_and_each_acknowledges() {
         &TrustStore::with(fingerprints.clone()),
     )
     .expect("fleet links");
+    let record_dir = link_support::scratch_directory("fleet-stop-recordings");
+    fleet.start_recordings(Some(&record_dir));
     let mut board = fleet.board();
     let up = link_support::wait_until(Duration::from_secs(10), || {
         fleet.tick(None);
@@ -124,4 +127,56 @@ fn one_stop_latches_every_robot_and_each_acknowledges() {
             robot.entry.name
         );
     }
+
+    // Each robot's own file, named after it, read by the independent reader.
+    std::thread::sleep(Duration::from_millis(200));
+    let files: Vec<_> = fleet
+        .finish_recordings()
+        .into_iter()
+        .map(|outcome| outcome.expect("each recording finishes"))
+        .collect();
+    assert_eq!(files.len(), ROBOTS, "{files:?}");
+    for (index, file) in files.iter().enumerate() {
+        let name = file
+            .file_name()
+            .and_then(|name| name.to_str())
+            .unwrap_or_default();
+        assert!(
+            name.contains(&format!("nao-{index}")),
+            "named after the robot: {name}"
+        );
+        let (valid, report) = tests::python_mcap_check(&[file.as_path()]);
+        assert!(valid, "{report}");
+        let counted = std::process::Command::new("python3")
+            .arg("-c")
+            .arg(COUNT_FRAMES)
+            .arg(file)
+            .output()
+            .expect("python3");
+        let text = String::from_utf8_lossy(&counted.stdout);
+        let mut numbers = text
+            .split_whitespace()
+            .filter_map(|word| word.parse::<u64>().ok());
+        let (frames, latched) = (numbers.next().unwrap_or(0), numbers.next().unwrap_or(0));
+        eprintln!("{name}: {frames} frames, {latched} latched");
+        assert!(
+            frames >= 20,
+            "{name}: {text}{}",
+            String::from_utf8_lossy(&counted.stderr)
+        );
+        assert!(latched >= 1, "{name} records the latch: {text}");
+    }
 }
+
+/// Python's `mcap`: how many sensor frames a file holds, and how many show the emergency-stop latch.
+const COUNT_FRAMES: &str = r#"
+import json, sys
+from mcap.reader import make_reader
+frames = latched = 0
+with open(sys.argv[1], "rb") as f:
+    for schema, channel, message in make_reader(f).iter_messages(topics=["/robot/sensors"]):
+        frames += 1
+        if str(json.loads(message.data)["agent"]["arm"]).replace("_", "").lower() == "emergencystopped":
+            latched += 1
+print(frames, latched)
+"#;

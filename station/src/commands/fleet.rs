@@ -31,6 +31,9 @@ pub struct FleetArgs {
     /// The station's configuration directory (its key and pinned agents).
     #[arg(long, value_name = "DIR")]
     pub config_dir: Option<PathBuf>,
+    /// Where each robot's recording goes (default: the station's log directory).
+    #[arg(long, value_name = "DIR")]
+    pub record_dir: Option<PathBuf>,
 }
 
 const NO_OPERATED: usize = usize::MAX;
@@ -62,7 +65,10 @@ pub fn run(args: FleetArgs) -> CommandResult {
     let robots = Inventory::load(&path)?.select(&args.robots)?;
     let station = Identity::load_or_generate(&config_dir, Role::Station)?;
     let trust = TrustStore::load(&config_dir, Role::Agent)?;
-    let fleet = Arc::new(Mutex::new(Fleet::connect(&robots, &station, &trust)?));
+    let mut fleet = Fleet::connect(&robots, &station, &trust)?;
+    // Every robot records to its own file, named after it (crate::fleet::recording).
+    fleet.start_recordings(args.record_dir.as_deref());
+    let fleet = Arc::new(Mutex::new(fleet));
     let operated = Arc::new(AtomicUsize::new(NO_OPERATED));
     let stop_requested = Arc::new(AtomicBool::new(false));
     let quit = Arc::new(AtomicBool::new(false));
@@ -93,6 +99,16 @@ pub fn run(args: FleetArgs) -> CommandResult {
     let result = board_loop(&fleet, &operated, &stop_requested);
     quit.store(true, Ordering::Relaxed);
     let _ = heartbeat.join();
+    let finished = fleet
+        .lock()
+        .map(|mut fleet| fleet.finish_recordings())
+        .unwrap_or_default();
+    for outcome in finished {
+        match outcome {
+            Ok(path) => eprintln!("station fleet: recorded {}", path.display()),
+            Err(error) => eprintln!("station fleet: a recording was not finished: {error}"),
+        }
+    }
     result?;
     Ok(ExitCode::SUCCESS)
 }
@@ -152,7 +168,7 @@ fn board_loop(
                 let outcome = operate::operate(link, &name, move || stop.store(true, Ordering::Relaxed));
                 operated.store(NO_OPERATED, Ordering::Relaxed);
                 if let Ok(mut fleet) = fleet.lock() {
-                    fleet.set_recording(index, None);
+                    fleet.restore_recording(index);
                 }
                 terminal = ratatui::init();
                 state.notice = Some(match outcome {

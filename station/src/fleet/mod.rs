@@ -9,6 +9,7 @@ pub mod fetch;
 pub mod inventory;
 pub mod monitor;
 pub mod operate;
+pub mod recording;
 pub mod ssh;
 
 pub use inventory::{Inventory, InventoryError, RobotEntry};

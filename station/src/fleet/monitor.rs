@@ -10,6 +10,7 @@
 //! never waits for a slow or dead robot, and each robot's row turns `LATCHED` only when its agent has
 //! acknowledged the command *and* a frame from it shows the latch (`ArmState::EmergencyStopped`).
 
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -19,6 +20,7 @@ use tokio::sync::broadcast;
 
 use super::RobotEntry;
 use super::board::{BoardState, LinkCell, RobotRow, StopCell};
+use super::recording::MonitorRecording;
 use crate::runtime::snapshot_update::describe_agent_event;
 
 /// How long a robot's stop may take before its row says it is not confirmed.
@@ -33,6 +35,7 @@ pub struct FleetRobot {
     events: Option<broadcast::Receiver<AgentEvent>>,
     last_event: Option<String>,
     recording: Option<String>,
+    monitor_recording: Option<MonitorRecording>,
 }
 
 impl std::fmt::Debug for FleetRobot {
@@ -71,6 +74,7 @@ impl Fleet {
                 events,
                 last_event: None,
                 recording: None,
+                monitor_recording: None,
             });
         }
         let count = fleet.len();
@@ -86,6 +90,39 @@ impl Fleet {
     /// The robots.
     pub fn robots(&self) -> &[FleetRobot] {
         &self.robots
+    }
+
+    /// Start recording every robot to its own file, named after it, in `directory` (or the default log
+    /// directory). A robot whose recording cannot start says why in its row; the others record anyway.
+    pub fn start_recordings(&mut self, directory: Option<&Path>) {
+        for robot in &mut self.robots {
+            match MonitorRecording::start(&robot.entry.name, Arc::clone(&robot.link), directory) {
+                Ok(recording) => {
+                    robot.recording = Some(file_name(recording.file()));
+                    robot.monitor_recording = Some(recording);
+                }
+                Err(error) => robot.recording = Some(format!("not recording: {error}")),
+            }
+        }
+    }
+
+    /// Finish every robot's recording: each file's path, or why it could not be finished.
+    pub fn finish_recordings(&mut self) -> Vec<Result<PathBuf, String>> {
+        self.robots
+            .iter_mut()
+            .filter_map(|robot| robot.monitor_recording.take())
+            .map(MonitorRecording::finish)
+            .collect()
+    }
+
+    /// Show robot `index`'s own recording in its row again (after the usual view had it).
+    pub fn restore_recording(&mut self, index: usize) {
+        if let Some(robot) = self.robots.get_mut(index) {
+            robot.recording = robot
+                .monitor_recording
+                .as_ref()
+                .map(|recording| file_name(recording.file()));
+        }
     }
 
     /// Note the file robot `index` records to (shown in its row).
@@ -104,6 +141,10 @@ impl Fleet {
             station_time_ns,
         };
         for (index, robot) in self.robots.iter().enumerate() {
+            if let Some(recording) = &robot.monitor_recording {
+                // The usual view records the operated robot, with the core's inputs and outputs.
+                recording.set_paused(Some(index) == operated);
+            }
             if Some(index) != operated {
                 // A robot not connected refuses the datagram; the row already says so.
                 let _ = robot.link.send_datagram(&heartbeat);
@@ -251,4 +292,11 @@ fn fill_row(row: &mut RobotRow, robot: &FleetRobot) {
         row.program = Some(frame.agent.program);
         row.fallen = frame.agent.fall_detected;
     }
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |name| name.to_string_lossy().into_owned(),
+    )
 }
