@@ -70,6 +70,32 @@ pub struct DemonstrateArgs {
     /// the demonstrator is an undelayed law on the pad path, a way to try a law before demonstrating it.
     #[arg(long, default_value_t = DemonstratorConfig::default().hand_time_constant.as_millis() as u64)]
     pub hand_ms: u64,
+    /// Demonstrate with the teacher who sees the robot (`lab::teacher`: the simulator's true centre of
+    /// mass, with a human's delay and noise, correcting with foot placement and hips) in repeated rounds,
+    /// learning a policy after each (`lab::rounds`). Policies, `rounds.json` and `rounds.png` go to `--out`.
+    #[arg(long, conflicts_with = "scripted")]
+    pub teacher: bool,
+    /// With `--teacher`: rounds of demonstration and learning (round 0 on the open-loop walk).
+    #[arg(long, default_value_t = 1, requires = "teacher")]
+    pub rounds: u32,
+    /// With `--teacher`: first development trial seed each round's policy is evaluated on.
+    #[arg(long, default_value_t = 101, requires = "teacher")]
+    pub evaluation_seed: u64,
+    /// With `--teacher`: evaluation runs per round.
+    #[arg(long, default_value_t = 10, requires = "teacher")]
+    pub evaluation_runs: u32,
+    /// With `--teacher`: time limit of each evaluation run, simulated seconds.
+    #[arg(long, default_value_t = 120.0, requires = "teacher")]
+    pub evaluation_limit: f64,
+    /// With `--teacher`: pair each label with the robot's reading this long before it (0: in sync).
+    #[arg(long, default_value_t = 0, requires = "teacher")]
+    pub pairing_lag_ms: u64,
+    /// With `--teacher`: fraction of the capture-point displacement the teacher steps, forward.
+    #[arg(long, default_value_t = 1.0, requires = "teacher")]
+    pub forward_gain: f64,
+    /// With `--teacher`: the same, sideways.
+    #[arg(long, default_value_t = 1.0, requires = "teacher")]
+    pub sideways_gain: f64,
     /// The pushes and actuation errors; the defaults are the frozen benchmark's profile.
     #[command(flatten)]
     pub disturbances: DisturbanceArgs,
@@ -80,6 +106,9 @@ pub struct DemonstrateArgs {
 
 /// Run `station demonstrate`.
 pub fn run(args: DemonstrateArgs) -> CommandResult {
+    if args.teacher {
+        return run_teacher(&args);
+    }
     if !args.scripted {
         return Err(
             "headless demonstrations need --scripted; demonstrate with a pad from the operator UI".into(),
@@ -130,6 +159,56 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
             if summary.fell { ", ended in a fall" } else { "" }
         );
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--teacher`: rounds of teaching and learning.
+fn run_teacher(args: &DemonstrateArgs) -> CommandResult {
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(format!(
+            "--duration {} must be a positive number of seconds",
+            args.duration
+        )
+        .into());
+    }
+    if !(args.evaluation_limit.is_finite() && args.evaluation_limit > 0.0) {
+        return Err(format!(
+            "--evaluation-limit {} must be a positive number of seconds",
+            args.evaluation_limit
+        )
+        .into());
+    }
+    for (flag, value) in [
+        ("--forward-gain", args.forward_gain),
+        ("--sideways-gain", args.sideways_gain),
+    ] {
+        if !(value.is_finite() && (0.0..=5.0).contains(&value)) {
+            return Err(format!("{flag} {value} must be between 0 and 5").into());
+        }
+    }
+    if args.walk != "playback" {
+        return Err("--teacher plays back the shipped walk cycle; leave --walk at its default".into());
+    }
+    let calibration = Calibration::load(&args.calibration)?;
+    let plan = crate::rounds::RoundsPlan {
+        rounds: args.rounds,
+        sessions: args.sessions,
+        duration: Duration::from_secs_f64(args.duration),
+        seed: args.seed,
+        evaluation_seeds: (args.evaluation_seed, args.evaluation_runs.max(1)),
+        evaluation_limit: Duration::from_secs_f64(args.evaluation_limit),
+        pairing_lag: Duration::from_millis(args.pairing_lag_ms),
+        teacher: crate::teacher::TeacherConfig {
+            reaction_delay: Duration::from_millis(args.reaction_delay_ms),
+            forward_gain: args.forward_gain,
+            sideways_gain: args.sideways_gain,
+            hand_time_constant: Duration::from_millis(args.hand_ms),
+            ..crate::teacher::TeacherConfig::default()
+        },
+        disturbances: args.disturbances.config()?,
+        out: args.out.clone(),
+    };
+    crate::rounds::run_rounds(&plan, &calibration)?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -17,8 +17,10 @@ pub mod collect;
 pub mod demonstrate;
 pub mod plot;
 pub mod policy;
+pub mod rounds;
 pub mod shard;
 pub mod tdsm;
+pub mod teacher;
 pub mod trial;
 
 use std::process::ExitCode;

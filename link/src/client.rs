@@ -362,7 +362,9 @@ impl StationLink {
     pub fn send_datagram(&self, datagram: &StationDatagram) -> Result<(), LinkError> {
         if matches!(
             datagram,
-            StationDatagram::Correction { .. } | StationDatagram::WalkVelocity { .. }
+            StationDatagram::Correction { .. }
+                | StationDatagram::WalkVelocity { .. }
+                | StationDatagram::FootPlacement { .. }
         ) {
             self.ensure_control()?;
         }

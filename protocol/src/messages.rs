@@ -295,6 +295,17 @@ pub enum StationDatagram {
         /// After this long without a newer one, the request decays to zero (the robot steps in place).
         valid_for_ms: u32,
     },
+    /// A live foot-placement correction (a human's or the teacher's demonstration) with an expiry: where
+    /// the next swing foot should land, see [`crate::placement`]. Added for issue 24; sent only while
+    /// someone demonstrates a foot placement.
+    FootPlacement {
+        /// Increases per placement; older ones are dropped.
+        sequence: u64,
+        /// The landing-point displacement, m.
+        placement: crate::placement::FootPlacement,
+        /// After this long without a newer one, the placement decays to zero.
+        valid_for_ms: u32,
+    },
 }
 
 /// Agent → station datagrams.

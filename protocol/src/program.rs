@@ -231,6 +231,16 @@ pub enum CorrectionPolicy {
         /// Apply every m-th body cycle.
         interval: u32,
     },
+    /// Hand-tuned linear hip couplings plus a linear foot-placement law (see [`crate::placement`]).
+    /// Added for issue 24; older agents refuse it as an unknown variant.
+    Stepping {
+        /// One term per hip joint.
+        terms: HipTerms<LinearTerm>,
+        /// The landing-point displacement of the next swing foot, m.
+        feet: crate::placement::FootTerms,
+        /// Apply every m-th body cycle.
+        interval: u32,
+    },
 }
 
 crate::log_tagged_enum!(WalkProgram, CorrectionPolicy);

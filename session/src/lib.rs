@@ -240,6 +240,11 @@ impl<R: RobotPort, C: Clock> Session<R, C> {
         &self.station
     }
 
+    /// The station's core, for state set outside a tick (the demonstrated foot placement).
+    pub fn station_mut(&mut self) -> &mut Station {
+        &mut self.station
+    }
+
     /// The robot.
     pub fn robot(&self) -> &R {
         &self.robot

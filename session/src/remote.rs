@@ -128,7 +128,9 @@ impl RobotPort for RemoteRobot {
             // under control, as the link would refuse them anyway.
             let send = match datagram {
                 StationDatagram::Heartbeat { .. } => true,
-                StationDatagram::Correction { .. } | StationDatagram::WalkVelocity { .. } => allowed,
+                StationDatagram::Correction { .. }
+                | StationDatagram::WalkVelocity { .. }
+                | StationDatagram::FootPlacement { .. } => allowed,
             };
             if send {
                 let _ = self.link.send_datagram(datagram);

@@ -119,6 +119,18 @@ fn wire_decode_seeds() -> Seeds {
         "station_walk_velocity".into(),
         with_selector(2, body(&walk_request)),
     ));
+    let placement = StationDatagram::FootPlacement {
+        sequence: 10,
+        placement: protocol::FootPlacement {
+            forward: 0.02,
+            left: -0.01,
+        },
+        valid_for_ms: 100,
+    };
+    seeds.push((
+        "station_foot_placement".into(),
+        with_selector(2, body(&placement)),
+    ));
     let frame = AgentDatagram::Sensors(SensorFrame::default());
     let echo = AgentDatagram::HeartbeatEcho {
         sequence: 7,

@@ -1,6 +1,6 @@
 //! The hand-tuned linear policy file: the playback paper's baseline.
 
-use protocol::{CorrectionPolicy, HipTerms, LinearTerm};
+use protocol::{CorrectionPolicy, FootTerms, HipTerms, LinearTerm};
 use serde::{Deserialize, Serialize};
 
 use crate::file::{FileError, Versioned};
@@ -13,14 +13,24 @@ pub struct HandTunedPolicy {
     pub terms: HipTerms<LinearTerm>,
     /// Correction interval m (Algorithm 1).
     pub interval: u32,
+    /// A linear foot-placement law beside the hip terms (issue 24); absent in hip-only files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feet: Option<FootTerms>,
 }
 
 impl HandTunedPolicy {
     /// The executable policy.
     pub fn to_policy(&self) -> CorrectionPolicy {
-        CorrectionPolicy::Linear {
-            terms: self.terms.clone(),
-            interval: self.interval,
+        match self.feet {
+            None => CorrectionPolicy::Linear {
+                terms: self.terms.clone(),
+                interval: self.interval,
+            },
+            Some(feet) => CorrectionPolicy::Stepping {
+                terms: self.terms.clone(),
+                feet,
+                interval: self.interval,
+            },
         }
     }
 

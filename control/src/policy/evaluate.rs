@@ -1,6 +1,6 @@
 //! Evaluating a policy on one smoothed IMU reading: the body of the paper's Algorithm 1.
 
-use protocol::{BinnedTerm, CorrectionPolicy, HipCorrection, Imu, LinearTerm, PolicyInput};
+use protocol::{BinnedTerm, CorrectionPolicy, FootPlacement, HipCorrection, Imu, LinearTerm, PolicyInput};
 
 /// The hip correction `policy` asks for on body cycle `cycle`, given the smoothed IMU reading.
 ///
@@ -11,7 +11,7 @@ use protocol::{BinnedTerm, CorrectionPolicy, HipCorrection, Imu, LinearTerm, Pol
 pub fn evaluate(policy: &CorrectionPolicy, imu: &Imu, cycle: u64) -> HipCorrection {
     match policy {
         CorrectionPolicy::OpenLoop => HipCorrection::default(),
-        CorrectionPolicy::Linear { terms, interval } => {
+        CorrectionPolicy::Linear { terms, interval } | CorrectionPolicy::Stepping { terms, interval, .. } => {
             if !is_correction_cycle(*interval, cycle) {
                 return HipCorrection::default();
             }
@@ -33,6 +33,23 @@ pub fn evaluate(policy: &CorrectionPolicy, imu: &Imu, cycle: u64) -> HipCorrecti
                 right_pitch: binned(&terms.right_pitch, imu),
             }
         }
+    }
+}
+
+/// The landing-point displacement `policy` asks for on body cycle `cycle`, before the agent's bounds
+/// (`control::walk::placement`). Zero for policies without foot placement, on cycles Algorithm 1 skips,
+/// and for any non-finite input or result. Allocation-free.
+pub fn evaluate_feet(policy: &CorrectionPolicy, imu: &Imu, cycle: u64) -> FootPlacement {
+    match policy {
+        CorrectionPolicy::Stepping { feet, interval, .. } if is_correction_cycle(*interval, cycle) => {
+            let sum =
+                |terms: &[LinearTerm; 2]| finite_or_zero(linear(&terms[0], imu) + linear(&terms[1], imu));
+            FootPlacement {
+                forward: sum(&feet.forward),
+                left: sum(&feet.left),
+            }
+        }
+        _ => FootPlacement::ZERO,
     }
 }
 
@@ -160,6 +177,38 @@ mod tests {
             evaluate(&CorrectionPolicy::OpenLoop, &tilted(0.3, 0.3), 0),
             HipCorrection::default()
         );
+    }
+
+    #[test]
+    fn stepping_adds_two_terms_per_foot_axis_and_keeps_its_hip_terms() {
+        let CorrectionPolicy::Linear { terms, interval } = linear_policy(1) else {
+            unreachable!()
+        };
+        let term = |input, gain, offset| LinearTerm { input, gain, offset };
+        let policy = CorrectionPolicy::Stepping {
+            terms,
+            feet: protocol::FootTerms {
+                forward: [
+                    term(PolicyInput::TorsoPitch, 0.3, 0.0),
+                    term(PolicyInput::GyroscopeY, 0.05, 0.001),
+                ],
+                left: [
+                    term(PolicyInput::TorsoRoll, -0.2, 0.0),
+                    term(PolicyInput::GyroscopeX, 0.0, 0.0),
+                ],
+            },
+            interval,
+        };
+        let mut imu = tilted(0.1, -0.2);
+        imu.gyroscope = protocol::Vector3::new(0.0, -1.0, 0.0);
+        let feet = evaluate_feet(&policy, &imu, 0);
+        // 0.3 · −0.2 + 0.05 · −1.0 + 0.001 = −0.109 m forward; −0.2 · 0.1 = −0.02 m left.
+        assert!((feet.forward + 0.109).abs() < 1e-6, "{}", feet.forward);
+        assert!((feet.left + 0.02).abs() < 1e-6, "{}", feet.left);
+        assert_eq!(evaluate(&policy, &imu, 0), evaluate(&linear_policy(1), &imu, 0));
+        assert_eq!(evaluate_feet(&linear_policy(1), &imu, 0), FootPlacement::ZERO);
+        imu.gyroscope.y = f32::NAN;
+        assert!((evaluate_feet(&policy, &imu, 0).forward + 0.06).abs() < 1e-6);
     }
 
     #[test]

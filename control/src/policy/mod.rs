@@ -21,7 +21,7 @@ mod table;
 mod validate;
 
 pub use clamp::CorrectionClamp;
-pub use evaluate::{evaluate, input_value, lookup};
+pub use evaluate::{evaluate, evaluate_feet, input_value, lookup};
 pub use learn::{
     BinStatistics, DemonstrationSample, JointFit, LearnError, LearnedPolicy, LearningConfig, SampleSelection,
     learn,

@@ -65,6 +65,20 @@ pub fn validate(policy: &CorrectionPolicy) -> Result<(), PolicyError> {
             check_interval(*interval)?;
             for_each_term(terms, validate_binned)
         }
+        CorrectionPolicy::Stepping {
+            terms,
+            feet,
+            interval,
+        } => {
+            check_interval(*interval)?;
+            for_each_term(terms, validate_linear)?;
+            for (axis, pair) in [("forward", &feet.forward), ("left", &feet.left)] {
+                for (index, term) in pair.iter().enumerate() {
+                    validate_linear(&format!("feet.{axis}[{index}]"), term)?;
+                }
+            }
+            Ok(())
+        }
     }
 }
 

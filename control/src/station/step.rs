@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use protocol::{
-    ArmState, Command, CorrectionPolicy, GaitParameters, GaitTag, HipCorrection, SensorFrame,
+    ArmState, Command, CorrectionPolicy, FootPlacement, GaitParameters, GaitTag, HipCorrection, SensorFrame,
     StationDatagram, WalkCycle, WalkProgram, WalkVelocity, WatchdogState,
 };
 
@@ -117,6 +117,10 @@ pub struct Station {
     next_correction: Duration,
     steer: Option<WalkVelocity>,
     steer_sequence: u64,
+    /// The demonstrated foot placement, sent beside the hip correction (issue 24); see
+    /// [`Station::set_demonstrated_placement`].
+    placement: Option<FootPlacement>,
+    placement_sequence: u64,
     recognition: Recognition,
     terrain_label: Option<Terrain>,
 }
@@ -142,6 +146,8 @@ impl Station {
             next_correction: Duration::ZERO,
             steer: None,
             steer_sequence: 0,
+            placement: None,
+            placement_sequence: 0,
             terrain_label: None,
         }
     }
@@ -169,6 +175,13 @@ impl Station {
     /// Who picks the gait.
     pub fn mode(&self) -> GaitMode {
         self.mode
+    }
+
+    /// The demonstrator's foot placement from now on (`None`: nobody demonstrates one). It is sent as
+    /// `StationDatagram::FootPlacement` with each hip correction, at the same period and validity, so it
+    /// reaches the agent in sync with the hips; a placement that is not finite is sent as zero.
+    pub fn set_demonstrated_placement(&mut self, placement: Option<FootPlacement>) {
+        self.placement = placement;
     }
 
     /// One step. `out` is cleared first; its buffers are reused.
@@ -334,6 +347,19 @@ impl Station {
                 correction,
                 valid_for_ms: u32::try_from(self.config.correction_validity.as_millis()).unwrap_or(u32::MAX),
             });
+            if let Some(placement) = self.placement {
+                self.placement_sequence += 1;
+                out.datagrams.push(StationDatagram::FootPlacement {
+                    sequence: self.placement_sequence,
+                    placement: if placement.is_finite() {
+                        placement
+                    } else {
+                        FootPlacement::ZERO
+                    },
+                    valid_for_ms: u32::try_from(self.config.correction_validity.as_millis())
+                        .unwrap_or(u32::MAX),
+                });
+            }
             self.next_correction = tick.time + self.config.correction_period;
         }
     }

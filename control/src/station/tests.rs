@@ -88,6 +88,9 @@ fn heartbeats_at_ten_hertz_and_keep_alive_corrections_while_walking() {
                     corrections += 1;
                 }
                 StationDatagram::WalkVelocity { .. } => panic!("nobody steered, yet a walk request was sent"),
+                StationDatagram::FootPlacement { .. } => {
+                    panic!("nobody placed a foot, yet a foot placement was sent")
+                }
             }
         }
     }

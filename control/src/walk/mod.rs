@@ -9,6 +9,7 @@
 pub mod blend;
 pub mod engine;
 pub mod extraction;
+pub mod placement;
 pub mod playback;
 pub mod steering;
 #[cfg(test)]
@@ -16,4 +17,5 @@ mod tests;
 
 pub use engine::{WalkEngine, WalkError, WalkOutput};
 pub use extraction::{CommandSample, Extraction, ExtractionError, ExtractionSettings, extract_walk_cycle};
+pub use placement::{FootPlacer, PlacementConfig};
 pub use playback::{CycleError, cycle_duration, sample_cycle, validate_cycle};

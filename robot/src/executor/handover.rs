@@ -92,7 +92,9 @@ impl Executor {
                 robot_time_ns: super::duration_ns(now),
             }),
             // A read-only station steers nothing either.
-            StationDatagram::Correction { .. } | StationDatagram::WalkVelocity { .. } => {
+            StationDatagram::Correction { .. }
+            | StationDatagram::WalkVelocity { .. }
+            | StationDatagram::FootPlacement { .. } => {
                 self.counters.rejected_corrections += 1;
                 None
             }

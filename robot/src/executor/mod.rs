@@ -12,6 +12,7 @@
 pub mod correction;
 mod handover;
 pub mod leds;
+pub mod placement;
 pub mod poses;
 mod protection;
 pub use handover::ObserverRequest;
@@ -24,17 +25,18 @@ use std::time::Duration;
 use crate::limits::{ActuationLimiter, LimitOutcome, LimiterConfig};
 use protocol::{
     Actuation, AgentDatagram, AgentEvent, AgentMessage, AgentState, ArmState, BodySensors, Command,
-    CommandEnvelope, CorrectionPolicy, GaitTag, Hello, HipCorrection, Joints, NackReason, ProgramKind, Reply,
-    SensorFrame, StationDatagram, StationMessage, WalkProgram, WatchdogState,
+    CommandEnvelope, CorrectionPolicy, FootPlacement, GaitTag, Hello, HipCorrection, Joints, NackReason,
+    ProgramKind, Reply, SensorFrame, StationDatagram, StationMessage, WalkProgram, WatchdogState,
 };
 
 use control::smoothing::ImuSmoother;
-use control::walk::{WalkEngine, WalkOutput};
+use control::walk::{FootPlacer, WalkEngine, WalkOutput};
 
 use crate::heading::HeadingHold;
 use crate::health::{Health, HealthConfig};
 use crate::watchdog::{Activity, Watchdog, WatchdogConfig};
 use correction::{CorrectionIssue, LiveCorrection};
+use placement::{LivePlacement, PlacementIssue};
 use poses::{PoseTransition, active_stiffness, sit_pose, stand_pose};
 use session::Session;
 use walk_request::{LiveWalkRequest, WalkRequestIssue};
@@ -117,6 +119,7 @@ pub struct Executor {
     pending_gait: Option<GaitTag>,
     transition: Option<PoseTransition>,
     correction: LiveCorrection,
+    live_placement: LivePlacement,
     walk_request: LiveWalkRequest,
     heading: HeadingHold,
     policy: Option<CorrectionPolicy>,
@@ -132,6 +135,8 @@ pub struct Executor {
     counters: ExecutorCounters,
     walk: WalkEngine,
     walk_output: Option<WalkOutput>,
+    /// Moves the swing foot's landing point for a policy's foot placement (issue 24).
+    placer: FootPlacer,
     last_cycle: Option<Duration>,
     imu_smoother: ImuSmoother,
     smoothed_imu: protocol::Imu,
@@ -156,6 +161,7 @@ impl Executor {
             pending_gait: None,
             transition: None,
             correction: LiveCorrection::default(),
+            live_placement: LivePlacement::default(),
             walk_request: LiveWalkRequest::default(),
             heading: HeadingHold::default(),
             policy: None,
@@ -170,6 +176,7 @@ impl Executor {
             counters: ExecutorCounters::default(),
             walk: WalkEngine::new(),
             walk_output: None,
+            placer: FootPlacer::default(),
             imu_smoother: ImuSmoother::default(),
             smoothed_imu: protocol::Imu::default(),
             last_cycle: None,
@@ -234,6 +241,7 @@ impl Executor {
         self.counters.refused_commands += self.session.refused();
         self.session = Session::default();
         self.correction.reset();
+        self.live_placement.reset();
         self.walk_request.reset();
     }
 
@@ -504,6 +512,29 @@ impl Executor {
                 }
                 None
             }
+            StationDatagram::FootPlacement {
+                sequence,
+                placement,
+                valid_for_ms,
+            } => {
+                if !self.session.agreed() {
+                    self.counters.rejected_corrections += 1;
+                    return None;
+                }
+                let valid_for = Duration::from_millis(u64::from(valid_for_ms));
+                let (taken, issue) = self.live_placement.offer(now, sequence, placement, valid_for);
+                match issue {
+                    Some(PlacementIssue::Stale { .. }) => self.counters.stale_corrections += 1,
+                    Some(issue) => {
+                        if !taken {
+                            self.counters.rejected_corrections += 1;
+                        }
+                        self.push_event(AgentEvent::CorrectionRejected(issue.to_string()));
+                    }
+                    None => {}
+                }
+                None
+            }
             StationDatagram::WalkVelocity {
                 sequence,
                 velocity,
@@ -553,7 +584,10 @@ impl Executor {
         self.smoothed_imu = self.imu_smoother.push(&sensors.imu);
         self.steer(now, dt.as_secs_f64(), sensors);
         self.walk_output = if self.is_walking() {
-            Some(self.walk.step(dt))
+            let mut output = self.walk.step(dt);
+            let target = self.live_placement.at(now).plus(self.policy_placement());
+            output.legs = self.placer.apply(&output.legs, target, dt.as_secs_f64());
+            Some(output)
         } else {
             None
         };
@@ -644,6 +678,7 @@ impl Executor {
         // The next walk starts from the stand again, as the engine's blend expects.
         self.walk = WalkEngine::new();
         self.walk_output = None;
+        self.placer.reset();
         let to = if program == ProgramKind::Sit {
             sit_pose()
         } else {
@@ -744,6 +779,13 @@ impl Executor {
         match &self.policy {
             Some(policy) => control::policy::evaluate(policy, &self.smoothed_imu, self.sequence),
             None => HipCorrection::default(),
+        }
+    }
+
+    fn policy_placement(&self) -> FootPlacement {
+        match &self.policy {
+            Some(policy) => control::policy::evaluate_feet(policy, &self.smoothed_imu, self.sequence),
+            None => FootPlacement::ZERO,
         }
     }
 

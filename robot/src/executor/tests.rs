@@ -556,3 +556,66 @@ fn a_fallen_robot_is_armed_only_upright_and_walks_only_after_standing() {
         Reply::Ack { .. }
     ));
 }
+
+#[test]
+fn a_live_foot_placement_moves_a_swing_foot_through_the_legs_kinematics() {
+    // As for the hips: two executors walk the same gait and only one is asked to place its feet 3 cm
+    // forward, so the difference in where their soles are is the placement alone.
+    use control::gait::kinematics::{NAO_LEG, forward};
+    let mut placed_rig = Rig::new();
+    let mut plain_rig = Rig::new();
+    for rig in [&mut placed_rig, &mut plain_rig] {
+        rig.command(Command::Arm);
+        rig.run(Duration::from_secs(2), true, true);
+        rig.command(Command::SetWalkProgram(gait()));
+        rig.run(Duration::from_millis(200), true, true);
+    }
+    let placement = FootPlacement {
+        forward: 0.03,
+        left: 0.0,
+    };
+    let mut sequence = 1_000_000;
+    let mut largest_shift: f64 = 0.0;
+    let end = placed_rig.now + Duration::from_secs(3);
+    while placed_rig.now < end {
+        sequence += 1;
+        for (rig, placement) in [
+            (&mut placed_rig, placement),
+            (&mut plain_rig, FootPlacement::ZERO),
+        ] {
+            rig.executor.handle_datagram(
+                rig.now,
+                StationDatagram::FootPlacement {
+                    sequence,
+                    placement,
+                    valid_for_ms: 100,
+                },
+            );
+            rig.run(CYCLE, true, true);
+        }
+        let legs = |rig: &Rig| {
+            rig.last
+                .as_ref()
+                .expect("ran")
+                .actuation
+                .position
+                .legs
+                .map(f64::from)
+        };
+        let (placed, plain) = (legs(&placed_rig), legs(&plain_rig));
+        for side in [protocol::Side::Left, protocol::Side::Right] {
+            let shift = forward(&NAO_LEG, side, placed.side(side)).position
+                - forward(&NAO_LEG, side, plain.side(side)).position;
+            assert!(shift.x <= 0.03 + 1e-3, "never beyond the placement: {shift:?}");
+            assert!(
+                shift.y.abs() < 1e-3 && shift.z.abs() < 1e-3,
+                "only forward: {shift:?}"
+            );
+            largest_shift = largest_shift.max(shift.x);
+        }
+    }
+    assert!(
+        largest_shift > 0.029,
+        "a foot landed {largest_shift} m forward, not 0.03"
+    );
+}

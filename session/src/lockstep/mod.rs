@@ -110,6 +110,11 @@ impl Lockstep {
         self.session.station()
     }
 
+    /// The demonstrated foot placement the station sends from the next cycle on (`None`: none).
+    pub fn set_demonstrated_placement(&mut self, placement: Option<protocol::FootPlacement>) {
+        self.session.station_mut().set_demonstrated_placement(placement);
+    }
+
     /// One 12 ms cycle with the operator's events and the demonstration correction of this cycle.
     pub fn cycle(
         &mut self,

@@ -159,6 +159,27 @@ pub fn truth_terrain(kind: sim::SegmentKind) -> Terrain {
 pub trait Corrector {
     /// The correction for this cycle, given the frame the station just received.
     fn correction(&mut self, frame: &protocol::SensorFrame) -> Option<HipCorrection>;
+
+    /// The whole demonstration for this cycle: hips and, for a demonstrator that steps, the foot
+    /// placement. `truth` is the simulator's state after the cycle; only a teacher that stands in for a
+    /// person watching the robot may read it (`lab::teacher`), never anything that runs on the robot.
+    /// By default the hip correction alone, from the frame.
+    fn demonstrate(&mut self, frame: &protocol::SensorFrame, truth: &sim::GroundTruth) -> Demonstration {
+        let _ = truth;
+        Demonstration {
+            hips: self.correction(frame),
+            feet: None,
+        }
+    }
+}
+
+/// One cycle's demonstration: what the station sends as the hip correction and the foot placement.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Demonstration {
+    /// The hip correction, `None` when nobody corrects the hips.
+    pub hips: Option<HipCorrection>,
+    /// The landing-point displacement of the next swing foot, `None` when nobody places the feet.
+    pub feet: Option<protocol::FootPlacement>,
 }
 
 /// Nobody corrects.
@@ -223,6 +244,7 @@ pub fn run_course(
     let mut last_distance = 0.0;
     let (mut fall_time, mut switches) = (None, 0u32);
     let mut demonstration = None;
+    let mut placement = None;
     let mut walk_requested = false;
     let mut online = Vec::new();
     let mut decisions = Vec::new();
@@ -254,6 +276,7 @@ pub fn run_course(
             }
         }
         let events = events.as_slice();
+        lockstep.set_demonstrated_placement(placement);
         let estimate = lockstep.heading_estimate();
         let report = lockstep.cycle(events, demonstration);
         if now >= walk_after && start_pose.is_none() {
@@ -317,7 +340,9 @@ pub fn run_course(
         if plan.periods.is_some_and(|periods| periods_done >= Some(periods)) {
             break;
         }
-        demonstration = corrector.correction(report.frame);
+        let demonstrated = corrector.demonstrate(report.frame, &report.truth);
+        demonstration = demonstrated.hips;
+        placement = demonstrated.feet;
     }
     let truth = lockstep.simulation_mut().ground_truth().torso;
     let start = start_pose.unwrap_or(truth);

@@ -14,6 +14,7 @@
 
 mod buttons;
 mod files;
+pub mod foot;
 mod gilrs_thread;
 pub mod motion;
 mod state;
