@@ -81,12 +81,11 @@ pub struct RoundReport {
 pub fn least_squares(rows: &[([f64; 2], f64)]) -> Option<[f64; 3]> {
     let mut normal = [[0.0f64; 4]; 3];
     for &([x1, x2], y) in rows {
-        let x = [x1, x2, 1.0];
-        for i in 0..3 {
-            for j in 0..3 {
-                normal[i][j] += x[i] * x[j];
+        let x = [x1, x2, 1.0, y];
+        for (row, &xi) in normal.iter_mut().zip(&x) {
+            for (cell, &xj) in row.iter_mut().zip(&x) {
+                *cell += xi * xj;
             }
-            normal[i][3] += x[i] * y;
         }
     }
     // Gauss–Jordan with partial pivoting on the 3×4 augmented matrix.
@@ -97,11 +96,12 @@ pub fn least_squares(rows: &[([f64; 2], f64)]) -> Option<[f64; 3]> {
             return None;
         }
         normal.swap(column, pivot);
-        for row in 0..3 {
-            if row != column {
-                let factor = normal[row][column] / normal[column][column];
-                for k in column..4 {
-                    normal[row][k] -= factor * normal[column][k];
+        let pivot_row = normal[column];
+        for (index, row) in normal.iter_mut().enumerate() {
+            if index != column {
+                let factor = row[column] / pivot_row[column];
+                for (cell, &above) in row.iter_mut().zip(&pivot_row).skip(column) {
+                    *cell -= factor * above;
                 }
             }
         }
