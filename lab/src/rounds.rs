@@ -129,9 +129,12 @@ pub fn learn_stepping(samples: &[TaughtSample], lag: Duration) -> Result<Correct
     let mut forward_rows = Vec::with_capacity(samples.len());
     let mut left_rows = Vec::with_capacity(samples.len());
     let mut reading = 0usize;
-    for sample in samples {
-        // Samples are in time order within a session and sessions follow each other; a reading from a
-        // later time (the next session started) is never paired.
+    for (index, sample) in samples.iter().enumerate() {
+        // Samples are in time order within a session and sessions follow each other, each starting its
+        // clock again: a label is paired only with a reading of its own session.
+        if index > 0 && sample.time < samples[index - 1].time {
+            reading = index;
+        }
         while reading + 1 < samples.len() && samples[reading + 1].time <= sample.time - lag {
             reading += 1;
         }
@@ -156,8 +159,13 @@ pub fn learn_stepping(samples: &[TaughtSample], lag: Duration) -> Result<Correct
     // The hip fit has one input; a second column of zeros would be singular, so it is fitted alone.
     let hips =
         fit_one(&pitch_rows).ok_or("the hip pitch labels cannot be fitted (no spread in torso pitch)")?;
-    let forward = least_squares(&forward_rows).ok_or("the forward placements cannot be fitted")?;
-    let left = least_squares(&left_rows).ok_or("the sideways placements cannot be fitted")?;
+    // A rate that never moved (a degenerate column) leaves the angle alone to explain the placement.
+    let fit = |rows: &[([f64; 2], f64)]| {
+        least_squares(rows).or_else(|| fit_one(rows).map(|[gain, offset]| [gain, 0.0, offset]))
+    };
+    let forward =
+        fit(&forward_rows).ok_or("the forward placements cannot be fitted (no spread in torso pitch)")?;
+    let left = fit(&left_rows).ok_or("the sideways placements cannot be fitted (no spread in torso roll)")?;
     let hip = term(PolicyInput::TorsoPitch, hips[0], hips[1]);
     let zero = term(PolicyInput::TorsoRoll, 0.0, 0.0);
     let policy = CorrectionPolicy::Stepping {
@@ -416,6 +424,18 @@ mod tests {
             })
             .collect();
         let policy = learn_stepping(&samples, Duration::ZERO).unwrap();
+        // Two sessions, the second with its clock started again and another law, paired with a lag: the
+        // fit must see the second session too (it once paired only the first).
+        let mut two = samples.clone();
+        two.extend(samples.iter().map(|sample| TaughtSample {
+            hip_pitch: 1.5 * sample.imu.angles.pitch,
+            ..*sample
+        }));
+        let lagged = learn_stepping(&two, Duration::from_millis(24)).unwrap();
+        let CorrectionPolicy::Stepping { terms: both, .. } = &lagged else {
+            panic!("not stepping")
+        };
+        assert!(both.left_pitch.gain > 0.7, "{}", describe(&lagged));
         let CorrectionPolicy::Stepping { terms, feet, .. } = &policy else {
             panic!("not stepping")
         };
