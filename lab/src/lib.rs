@@ -19,8 +19,10 @@ pub mod output;
 pub mod plot;
 pub mod policy;
 pub mod progress;
+pub mod rounds;
 pub mod shard;
 pub mod tdsm;
+pub mod teacher;
 pub mod trial;
 
 use std::process::ExitCode;

@@ -373,7 +373,9 @@ impl StationLink {
     pub fn send_datagram(&self, datagram: &StationDatagram) -> Result<(), LinkError> {
         if matches!(
             datagram,
-            StationDatagram::Correction { .. } | StationDatagram::WalkVelocity { .. }
+            StationDatagram::Correction { .. }
+                | StationDatagram::WalkVelocity { .. }
+                | StationDatagram::FootPlacement { .. }
         ) {
             self.ensure_control()?;
         }

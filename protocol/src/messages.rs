@@ -10,7 +10,7 @@ use crate::sensors::SensorFrame;
 
 /// Bumped whenever a message changes meaning. Paired with [`crate::schema_hash`], which catches changes of
 /// shape that nobody remembered to version.
-pub const PROTOCOL_VERSION: u32 = 4;
+pub const PROTOCOL_VERSION: u32 = 5;
 
 /// The first message on the command stream, in both directions.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -293,6 +293,17 @@ pub enum StationDatagram {
         /// The body velocity asked for, clamped by the agent to [`crate::WALK_VELOCITY_LIMITS`].
         velocity: crate::WalkVelocity,
         /// After this long without a newer one, the request decays to zero (the robot steps in place).
+        valid_for_ms: u32,
+    },
+    /// A live foot-placement correction (a human's or the teacher's demonstration) with an expiry: where
+    /// the next swing foot should land, see [`crate::placement`]. Added for issue 24; sent only while
+    /// someone demonstrates a foot placement.
+    FootPlacement {
+        /// Increases per placement; older ones are dropped.
+        sequence: u64,
+        /// The landing-point displacement, m.
+        placement: crate::placement::FootPlacement,
+        /// After this long without a newer one, the placement decays to zero.
         valid_for_ms: u32,
     },
 }
