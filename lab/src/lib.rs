@@ -15,7 +15,7 @@
 
 pub mod collect;
 pub mod demonstrate;
-pub mod output;
+pub use session::output;
 pub mod plot;
 pub mod policy;
 pub mod progress;

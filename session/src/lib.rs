@@ -29,6 +29,7 @@ pub mod disturbances;
 pub mod hello;
 pub mod local;
 pub mod lockstep;
+pub mod output;
 pub mod record;
 pub mod remote;
 pub mod setup;

@@ -37,7 +37,7 @@ pub fn failure_code(error: &(dyn std::error::Error + Send + Sync + 'static)) -> 
         || error
             .downcast_ref::<session::disturbances::DisturbanceError>()
             .is_some()
-        || error.downcast_ref::<lab::output::OutputExists>().is_some()
+        || error.downcast_ref::<session::output::OutputExists>().is_some()
     {
         ExitCode::from(2)
     } else {

@@ -155,7 +155,7 @@ pub fn run(args: RunArgs, plot_timeline: TimelinePlotter) -> CommandResult {
         return realtime(&args);
     }
     if let Some(path) = &args.plot {
-        lab::output::check_new_output(path, "--plot", args.force)?;
+        session::output::check_new_output(path, "--plot", args.force)?;
     }
     let walk = WalkChoice::parse(&args.walk)?;
     let course = sim::Course::parse(&args.terrain)?;

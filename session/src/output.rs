@@ -1,6 +1,7 @@
-//! Files the lab's tools write only where the operator asked, and never over an existing file unless
-//! told to: [`check_new_output`] runs before the (long) work starts, so a sweep never runs for an hour
-//! and then refuses to write, and a plot from yesterday is never lost by accident.
+//! Files the batch tools (the lab's, and `station run --plot`) write only where the operator asked, and
+//! never over an existing file unless told to: [`check_new_output`] runs before the (long) work starts,
+//! so a sweep never runs for an hour and then refuses to write, and a plot from yesterday is never lost
+//! by accident. It lives here, not in the lab, because the operator's station may not import the lab.
 
 use std::path::Path;
 
@@ -32,7 +33,7 @@ mod tests {
 
     #[test]
     fn an_existing_file_is_refused_unless_forced_and_a_new_one_is_not() {
-        let path = std::env::temp_dir().join(format!("lab-output-{}.png", std::process::id()));
+        let path = std::env::temp_dir().join(format!("session-output-{}.png", std::process::id()));
         let _ = std::fs::remove_file(&path);
         assert_eq!(check_new_output(&path, "--plot", false), Ok(()));
         std::fs::write(&path, b"yesterday's plot").unwrap();
