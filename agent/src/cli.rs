@@ -41,6 +41,11 @@ pub struct AgentCli {
     /// test about something else than falls.
     #[arg(long)]
     pub no_pushes: bool,
+    /// With `--body sim`: hold the simulated arms rigid at the hanging pose instead of servoing them.
+    /// About 2.3 times cheaper a cycle (docs/sim.md, "Speed"), for running many simulated robots on one
+    /// machine (the fleet scale experiment); fall protection's arm poses then do nothing.
+    #[arg(long)]
+    pub rigid_arms: bool,
     /// UDP address to listen on for the station.
     #[arg(long, value_name = "ADDR", default_value = "0.0.0.0:47800")]
     pub listen: SocketAddr,

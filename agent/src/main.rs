@@ -36,7 +36,11 @@ fn simulator_body(cli: &AgentCli) -> Result<Box<dyn Body>, String> {
         course,
         seed: cli.seed,
         // A stand-in for the robot in real time: its arms move (fall protection's poses).
-        arms: sim::ArmModel::Actuated,
+        arms: if cli.rigid_arms {
+            sim::ArmModel::Rigid
+        } else {
+            sim::ArmModel::Actuated
+        },
         ..sim::SimConfig::default()
     };
     if cli.no_pushes {

@@ -1,5 +1,5 @@
 //! The fleet at scale, an experiment (ignored in CI; docs/experiments/fleet-scale.md has the figures):
-//! six real agents on loopback, each on its own simulated body (`--body sim --no-pushes`), monitored by
+//! six real agents on loopback, each on its own simulated body (`--body sim --no-pushes --rigid-arms`), monitored by
 //! the fleet board's links in this process, which acts as the station. Every 5 s all six are armed and
 //! stopped with one fleet stop, then disarmed. At the end: each agent's missed cycles (from its status
 //! file) against a single agent run alone for the same time, the heartbeat RTT p99 to each, the stop's
@@ -83,6 +83,8 @@ fn start_agents(count: usize, station: &Identity, tag: &str) -> Agents {
                 "--body",
                 "sim",
                 "--no-pushes",
+                // Six servoed-arm simulators would need both cores of a 2-core machine by themselves.
+                "--rigid-arms",
                 "--seed",
                 &seed,
                 "--status-file",
