@@ -300,6 +300,9 @@ pub fn run_rounds(
     let mut policy: Option<CorrectionPolicy> = None;
     let mut reports = Vec::new();
     let mut seed = plan.seed;
+    // One tick per demonstration session and per round's evaluation (hidden unless stderr is a terminal).
+    let steps = u64::from(plan.rounds.max(1)) * (u64::from(plan.sessions.max(1)) + 1);
+    let progress = crate::progress::Progress::new(steps, "demonstrate");
     for round in 0..plan.rounds.max(1) {
         let (mut demonstrated_s, mut demonstration_falls) = (0.0, 0);
         for _ in 0..plan.sessions.max(1) {
@@ -321,12 +324,14 @@ pub fn run_rounds(
             // The last second before a fall shows the teacher failing, not what to do: left out.
             let end = summary.fall_time_s.map_or(f64::INFINITY, |fall| fall - 1.0);
             aggregated.extend(corrector.samples.into_iter().filter(|sample| sample.time < end));
+            progress.tick(format!("round {round}: session seed {seed} demonstrated"));
             seed += 1;
         }
         let learned = learn_stepping(&aggregated, plan.pairing_lag)?;
         let policy_file = plan.out.join(format!("round_{round}.json"));
         write_policy(&policy_file, &learned)?;
         let (distances, falls) = evaluate(plan, calibration, &learned)?;
+        progress.tick(format!("round {round}: evaluated"));
         let report = RoundReport {
             round,
             sessions: plan.sessions.max(1),
@@ -340,7 +345,7 @@ pub fn run_rounds(
             falls,
             distances_m: distances,
         };
-        println!(
+        progress.println(format!(
             "round {}: {:.0} s demonstrated ({} of {} sessions fell), {} samples aggregated; learned {}; \
              on seeds {}–{}: {} falls, median {:.2} m, max {:.2} m",
             report.round,
@@ -354,7 +359,7 @@ pub fn run_rounds(
             report.falls,
             report.median_m,
             report.max_m,
-        );
+        ));
         reports.push(report);
         policy = Some(learned);
     }

@@ -290,6 +290,9 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results = std::sync::Mutex::new(Vec::new());
     let failure = std::sync::Mutex::new(None);
+    // One tick per finished run (a run walks up to --max-duration simulated seconds); hidden unless
+    // stderr is a terminal.
+    let progress = crate::progress::Progress::new(runs.len() as u64, "tdsm online");
     std::thread::scope(|scope| {
         for _ in 0..threads {
             scope.spawn(|| {
@@ -308,8 +311,9 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
                     match walked {
                         Ok(result) => {
                             if !args.json {
-                                println!("{}", run_line(args.set, &result));
+                                progress.println(run_line(args.set, &result));
                             }
+                            progress.tick(format!("{} seed {seed}", course.name));
                             if let Ok(mut results) = results.lock() {
                                 results.push((index, result));
                             }
@@ -324,6 +328,7 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
             });
         }
     });
+    progress.finish();
     if let Some(error) = failure.into_inner().ok().flatten() {
         return Err(error.into());
     }
