@@ -19,11 +19,22 @@ use station::fleet::Inventory;
 use station::fleet::board::{LinkCell, StopCell};
 use station::fleet::monitor::Fleet;
 
-fn seconds() -> u64 {
-    std::env::var("FLEET_SCALE_SECONDS")
+fn seconds_from(variable: &str, default: u64) -> u64 {
+    std::env::var(variable)
         .ok()
         .and_then(|text| text.parse().ok())
-        .unwrap_or(60)
+        .unwrap_or(default)
+}
+
+/// How long the six agents run (`FLEET_SCALE_SECONDS`, default 60).
+fn seconds() -> u64 {
+    seconds_from("FLEET_SCALE_SECONDS", 60)
+}
+
+/// How long the one agent alone runs first (`FLEET_SCALE_ALONE_SECONDS`, default the same as the six):
+/// its missed-cycle count is the baseline, which does not need the whole ten minutes.
+fn alone_seconds() -> u64 {
+    seconds_from("FLEET_SCALE_ALONE_SECONDS", seconds())
 }
 
 fn cpu_seconds() -> f64 {
@@ -245,10 +256,10 @@ fn run(count: usize, duration: Duration, stops: bool) -> Figures {
 #[ignore = "an experiment of minutes; docs/experiments/fleet-scale.md"]
 fn six_agents_on_simulated_bodies() {
     let duration = Duration::from_secs(seconds());
-    let alone = run(1, duration, false);
+    let alone = run(1, Duration::from_secs(alone_seconds()), false);
     eprintln!(
         "one agent alone for {} s: (missed, frames) {:?}, RTT p99 {:.2?} ms, station CPU {:.1} %, RSS {:.1} MB",
-        duration.as_secs(),
+        alone_seconds(),
         alone.per_agent,
         alone.rtt_p99,
         alone.cpu,
