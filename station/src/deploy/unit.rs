@@ -15,15 +15,19 @@ pub fn agent_link(robot: &RobotEntry) -> String {
     format!("{}/bin/agent", robot.home)
 }
 
-/// The `ExecStart=` command for `robot`.
+/// The `ExecStart=` command for `robot`. A deployed agent announces itself under its inventory name with
+/// a signed beacon to the local broadcast address, so `station discover` lists it (a failed send is logged
+/// and retried, never fatal).
 pub fn exec_start(robot: &RobotEntry) -> String {
     format!(
-        "{} {} --listen {}:{} --config-dir {}",
+        "{} {} --listen {}:{} --config-dir {} --beacon 255.255.255.255:{} --name {}",
         agent_link(robot),
         robot.body_args.join(" "),
         robot.listen,
         robot.agent_port,
-        robot.agent_config_dir()
+        robot.agent_config_dir(),
+        link::beacon::DEFAULT_BEACON_PORT,
+        robot.name
     )
 }
 
@@ -73,7 +77,7 @@ mod tests {
         assert!(
             unit.contains(
                 "\nExecStart=/srv/r/bin/agent --body lola --lola-socket /tmp/robocup --listen 0.0.0.0:47801 \
-                 --config-dir /srv/r/.config/nao-agent\n"
+                 --config-dir /srv/r/.config/nao-agent --beacon 255.255.255.255:47801 --name a\n"
             ),
             "{unit}"
         );
