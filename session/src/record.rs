@@ -258,15 +258,7 @@ impl SessionRecorder {
         let plain = MessageTime::at(now);
         let topics = self.topics.clone();
         if let Some(frame) = cycle.frame {
-            let publish = match &mut self.stamping {
-                Stamping::Virtual(_) => now,
-                Stamping::Wall(mapper) => mapper.map(frame.robot_time_ns, now),
-            };
-            let stamped = MessageTime {
-                log_time_unix_ns: now,
-                publish_time_unix_ns: publish,
-                sequence: (frame.sequence & u64::from(u32::MAX)) as u32,
-            };
+            let stamped = self.frame_time(frame, now);
             self.put(&topics.sensors, frame, stamped);
             if let Some(truth) = cycle.truth {
                 let truth_time = MessageTime {
@@ -310,19 +302,25 @@ impl SessionRecorder {
         let now = self.recorder.now_unix_ns();
         let plain = MessageTime::at(now);
         let topics = self.topics.clone();
-        let publish = match &mut self.stamping {
-            Stamping::Virtual(_) => now,
-            Stamping::Wall(mapper) => mapper.map(frame.robot_time_ns, now),
-        };
-        let stamped = MessageTime {
-            log_time_unix_ns: now,
-            publish_time_unix_ns: publish,
-            sequence: (frame.sequence & u64::from(u32::MAX)) as u32,
-        };
+        let stamped = self.frame_time(frame, now);
         self.put(&topics.sensors, frame, stamped);
         self.record_body(&topics, frame, None, stamped);
         for event in agent_events {
             self.put(&topics.agent_events, event, plain);
+        }
+    }
+
+    /// A frame's time stamps: logged `now`, published at the robot's own time mapped onto the station's
+    /// clock (on a virtual clock, `now` too), sequenced by the frame's own counter.
+    fn frame_time(&mut self, frame: &SensorFrame, now: u64) -> MessageTime {
+        let publish = match &mut self.stamping {
+            Stamping::Virtual(_) => now,
+            Stamping::Wall(mapper) => mapper.map(frame.robot_time_ns, now),
+        };
+        MessageTime {
+            log_time_unix_ns: now,
+            publish_time_unix_ns: publish,
+            sequence: (frame.sequence & u64::from(u32::MAX)) as u32,
         }
     }
 
