@@ -13,8 +13,7 @@ use link::{Identity, Role, TrustFile};
 
 use super::CommandResult;
 use crate::deploy::{self, DeployContext, Progress, Release, progress};
-use crate::fleet::{Inventory, SshOptions};
-use crate::link_client::default_config_dir;
+use crate::fleet::SshOptions;
 
 /// Arguments of `station deploy`.
 #[derive(Debug, Args)]
@@ -53,16 +52,15 @@ pub struct DeployArgs {
 
 /// Run `station deploy`.
 pub fn run(args: DeployArgs) -> CommandResult {
-    let config_dir = match &args.config_dir {
-        Some(directory) => directory.clone(),
-        None => default_config_dir()?,
-    };
-    let inventory_path = args
-        .inventory
-        .clone()
-        .unwrap_or_else(|| Inventory::default_path(&config_dir));
-    let inventory = Inventory::load(&inventory_path)?;
-    let robots = inventory.select(&args.robots)?;
+    let super::FleetSelection {
+        config_dir,
+        inventory_path,
+        robots,
+    } = super::FleetSelection::resolve(
+        args.config_dir.as_deref(),
+        args.inventory.as_deref(),
+        &args.robots,
+    )?;
     if robots.is_empty() {
         return Err(format!("{}: no robots", inventory_path.display()).into());
     }

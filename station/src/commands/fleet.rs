@@ -17,8 +17,7 @@ use link::{Identity, Role, TrustStore};
 use super::CommandResult;
 use crate::fleet::board::{self, BoardAction, BoardKey};
 use crate::fleet::monitor::Fleet;
-use crate::fleet::{Inventory, board_view, operate};
-use crate::link_client::default_config_dir;
+use crate::fleet::{board_view, operate};
 
 /// Arguments of `station fleet`.
 #[derive(Debug, Args)]
@@ -54,15 +53,13 @@ pub fn run(args: FleetArgs) -> CommandResult {
     if !crate::runtime::has_terminal() {
         return Err("the fleet board needs a terminal, and stdin or stdout is not one".into());
     }
-    let config_dir = match &args.config_dir {
-        Some(directory) => directory.clone(),
-        None => default_config_dir()?,
-    };
-    let path = args
-        .inventory
-        .clone()
-        .unwrap_or_else(|| Inventory::default_path(&config_dir));
-    let robots = Inventory::load(&path)?.select(&args.robots)?;
+    let super::FleetSelection {
+        config_dir, robots, ..
+    } = super::FleetSelection::resolve(
+        args.config_dir.as_deref(),
+        args.inventory.as_deref(),
+        &args.robots,
+    )?;
     let station = Identity::load_or_generate(&config_dir, Role::Station)?;
     let trust = TrustStore::load(&config_dir, Role::Agent)?;
     let mut fleet = Fleet::connect(&robots, &station, &trust)?;

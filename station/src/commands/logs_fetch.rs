@@ -6,8 +6,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::CommandResult;
-use crate::fleet::{Inventory, SshOptions, fetch};
-use crate::link_client::default_config_dir;
+use crate::fleet::{SshOptions, fetch};
 
 /// Arguments of `station logs fetch`.
 #[derive(Debug, Args)]
@@ -51,16 +50,12 @@ fn stamp() -> String {
 
 /// Run `station logs fetch`.
 pub fn run(args: FetchArgs) -> CommandResult {
-    let config_dir = match &args.config_dir {
-        Some(directory) => directory.clone(),
-        None => default_config_dir()?,
-    };
-    let path = args
-        .inventory
-        .clone()
-        .unwrap_or_else(|| Inventory::default_path(&config_dir));
-    let inventory = Inventory::load(&path)?;
-    let robots = inventory.select(&args.robots)?;
+    let robots = super::FleetSelection::resolve(
+        args.config_dir.as_deref(),
+        args.inventory.as_deref(),
+        &args.robots,
+    )?
+    .robots;
     let options = SshOptions {
         config: args.ssh_config.clone(),
         connect_timeout_s: 10,

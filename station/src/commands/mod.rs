@@ -17,6 +17,41 @@ use std::process::ExitCode;
 /// What a subcommand returns: an exit code, or an error for `main` to print.
 pub type CommandResult = Result<ExitCode, Box<dyn std::error::Error + Send + Sync>>;
 
+/// The robots a fleet command (`deploy`, `fleet`, `logs fetch`) works on: the station's configuration
+/// directory (`--config-dir`, or the user's), the inventory's path (`--inventory`, or `robots.toml` in that
+/// directory) and the entries named (every robot when none is named).
+pub struct FleetSelection {
+    /// The station's configuration directory (its key and pinned agents).
+    pub config_dir: std::path::PathBuf,
+    /// The inventory file read.
+    pub inventory_path: std::path::PathBuf,
+    /// The robots selected, in inventory order.
+    pub robots: Vec<crate::fleet::RobotEntry>,
+}
+
+impl FleetSelection {
+    /// Resolve the directory and inventory and select `names` from it; errors name the file.
+    pub fn resolve(
+        config_dir: Option<&std::path::Path>,
+        inventory: Option<&std::path::Path>,
+        names: &[String],
+    ) -> Result<Self, Box<dyn std::error::Error + Send + Sync>> {
+        let config_dir = match config_dir {
+            Some(directory) => directory.to_owned(),
+            None => crate::link_client::default_config_dir()?,
+        };
+        let inventory_path = inventory
+            .map(std::path::Path::to_owned)
+            .unwrap_or_else(|| crate::fleet::Inventory::default_path(&config_dir));
+        let robots = crate::fleet::Inventory::load(&inventory_path)?.select(names)?;
+        Ok(FleetSelection {
+            config_dir,
+            inventory_path,
+            robots,
+        })
+    }
+}
+
 /// A refused argument found after parsing (an option that does nothing in the chosen mode, a value only
 /// the run can check): `main` prints it on one line and exits with status 2, as clap's own refusals do.
 /// Runtime failures stay ordinary errors and exit with status 1.
