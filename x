@@ -41,7 +41,13 @@ ensure_node_packages() {
   fi
 }
 
-step() { echo; echo "==> $*"; "$@"; }
+# Each step says how long it took, so a slow CI run shows where its time went.
+step() {
+  local t0; t0=$(date +%s)
+  echo; echo "==> $*"
+  "$@"
+  echo "<== $(( $(date +%s) - t0 )) s: $*"
+}
 
 # The NAO V6 build of the agent: Intel Atom E3845 (Silvermont: SSE4.2, no AVX), statically linked against
 # glibc (Debian's libc6-dev has libc.a) because the robot's glibc is older than the build machine's. No
@@ -81,10 +87,10 @@ case "${1:-help}" in
       "and agent/deploy/nao-agent.service to its /etc/systemd/system/ (docs/agent.md)"
     ;;
   test)
-    ensure_system_packages
-    ensure_python_packages
-    ensure_node_packages
     start=$(date +%s)
+    step ensure_system_packages
+    step ensure_python_packages
+    step ensure_node_packages
     step cargo fmt --all --check
     step python3 ci/dependency_guard.py --self-test
     step python3 ci/dependency_guard.py --manifest-path Cargo.toml
