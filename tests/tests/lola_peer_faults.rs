@@ -17,7 +17,7 @@ mod link_support;
 
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
-use std::sync::mpsc;
+use std::sync::{Mutex, mpsc};
 use std::time::Duration;
 
 use link::ControlState;
@@ -83,6 +83,12 @@ fn number(value: &Value, key: &str) -> f64 {
         .and_then(Value::as_f64)
         .unwrap_or_else(|| panic!("`{key}` in {value}"))
 }
+
+/// Held by each test for its whole run. The test harness runs the tests of this file on parallel threads,
+/// and each is a real-time agent with a real-time peer: two at once on a 2-core machine measure the machine,
+/// not the agent (a SIGTERM case running beside the first fault cases made 3 % of their replies miss the
+/// cycle).
+static ONE_REAL_TIME_CASE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 /// A peer, the real agent on it and an armed station: after this the robot stands with stiff legs.
 fn standing_robot(name: &str) -> (Peer, link_support::AgentProcess, link::BlockingStationLink) {
@@ -307,6 +313,9 @@ fn row(figures: &CaseFigures) -> String {
 /// 2-core CI machine would measure the machine, not the agent.
 #[test]
 fn every_lola_fault_is_survived_on_a_standing_robot() {
+    let _alone = ONE_REAL_TIME_CASE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let cases = [
         ("extra_key", 2500),
         ("missing_key", 2500),
@@ -335,6 +344,9 @@ fn every_lola_fault_is_survived_on_a_standing_robot() {
 /// SIGTERM on a standing robot: the agent sits it down, relaxes it and exits within 4 s.
 #[test]
 fn sigterm_sits_the_robot_down_relaxes_it_and_exits() {
+    let _alone = ONE_REAL_TIME_CASE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let (mut peer, mut agent, _station) = standing_robot("sigterm");
     peer.say("mark sigterm");
     let signalled = std::time::Instant::now();
