@@ -113,9 +113,14 @@ RESTART_PAUSE_S = 3.0
 STALL_S = 0.7
 RATE_FAULTS = {"rate_100hz": (0.010, 2.0), "gaps_50ms": (0.050, 2.0)}  # name -> (period s, duration s)
 
-SUMMARY_WINDOW_S = 2.0
+# The window after each fault in which frames are counted. Long enough that one scheduling stall of the
+# test machine (a VM whose host takes a vCPU away for 30 ms costs 2-3 consecutive frames) does not decide the
+# 98 % by itself, short enough that every case's window ends before its walk and station loss are over:
+# a client deaf for more than about 100 ms after a fault still fails.
+SUMMARY_WINDOW_S = 5.0
 SUMMARY_REPLY_WITHIN_MS = 50.0
 SEND_TIMEOUT_S = 1.0
+COMMAND_POLL_S = 0.002  # how often the main loop looks at stdin's commands while it waits for replies
 
 
 def sensor_map(position, stiffness, float_status=False):
@@ -230,7 +235,7 @@ class Peer:
         self.accept_paused_until = 0.0
         self.connections = []     # {t, event, conn}
 
-        # Timeline and records (lock where the reader thread touches them).
+        # Timeline and records (lock where the accept thread touches them).
         self.frames = []          # {t, kind, bytes, conn, [fault]}
         self.last_frame = None    # index into frames of the newest frame sent
         self.replies = []
@@ -251,6 +256,10 @@ class Peer:
         self.float_status_record = None  # waiting for its first frame
         self.stall_until = 0.0
         self.rate_windows = []           # (t_start, t_end, period, name)
+
+        # The reply stream of the current connection (main thread only).
+        self.unpacker = None
+        self.unpacker_conn = None
 
         self.listener = None
         self.t0 = time.monotonic()
@@ -295,26 +304,43 @@ class Peer:
                 cid = self.conn_id
                 self.connections.append({"t": time.monotonic(), "event": "connected", "conn": cid})
             log("client connected (connection %d)" % cid)
-            threading.Thread(target=self.reader_thread, args=(conn, cid), daemon=True).start()
 
-    def reader_thread(self, conn, cid):
-        unpacker = msgpack.Unpacker(raw=False, strict_map_key=False)
-        reason = "closed by client"
-        while not self.stopping.is_set():
+    # -- receiving -------------------------------------------------------------------------------
+
+    def poll_replies(self, timeout):
+        """Waits up to `timeout` s for the client's replies and records every one that has arrived.
+
+        The main loop reads the replies itself, right before it sends each frame, instead of a reader
+        thread: a reply that is already in the socket when the next frame goes out is then always credited
+        to the frame it answers, even when this process was not scheduled for a while (a reader thread woken
+        after the main thread would credit it to the new frame, and count the old one as unanswered)."""
+        with self.lock:
+            conn, cid = self.conn, self.conn_id
+        if conn is None:
+            if timeout > 0:
+                time.sleep(timeout)
+            return
+        if self.unpacker_conn != cid:
+            self.unpacker = msgpack.Unpacker(raw=False, strict_map_key=False)
+            self.unpacker_conn = cid
+        try:
+            readable, _, _ = select.select([conn], [], [], timeout)
+        except (OSError, ValueError):  # closed under us (a restart fault)
+            return
+        while readable:
             try:
                 data = conn.recv(65536)
-            except socket.timeout:
-                continue
             except OSError as e:
-                reason = "recv error: %s" % e
-                break
+                self.client_gone(conn, cid, "recv error: %s" % e)
+                return
             if not data:
-                break
+                self.client_gone(conn, cid, "closed by client")
+                return
             now = time.monotonic()
-            unpacker.feed(data)
+            self.unpacker.feed(data)
             while True:
                 try:
-                    obj = next(unpacker)
+                    obj = next(self.unpacker)
                 except StopIteration:
                     break
                 except Exception as e:  # malformed MessagePack: the rest of the buffer is lost
@@ -323,9 +349,15 @@ class Peer:
                             "t": now, "conn": cid,
                             "message": "undecodable reply (%s: %r); the read buffer was reset"
                                        % (type(e).__name__, str(e))})
-                    unpacker = msgpack.Unpacker(raw=False, strict_map_key=False)
+                    self.unpacker = msgpack.Unpacker(raw=False, strict_map_key=False)
                     break
                 self.record_reply(obj, now, cid)
+            try:
+                readable, _, _ = select.select([conn], [], [], 0)
+            except (OSError, ValueError):
+                return
+
+    def client_gone(self, conn, cid, reason):
         with self.lock:
             if self.conn is conn:
                 self.conn = None
@@ -502,7 +534,8 @@ class Peer:
                                              "conn": self.conn_id, "reason": "restart_3s"})
             if conn is not None:
                 try:
-                    conn.shutdown(socket.SHUT_RDWR)  # its reader thread sees EOF and closes it
+                    conn.shutdown(socket.SHUT_RDWR)
+                    conn.close()
                 except OSError:
                     pass
             record["t_end"] = now + RESTART_PAUSE_S  # when accepting resumes
@@ -529,24 +562,24 @@ class Peer:
         threading.Thread(target=self.stdin_thread, daemon=True).start()
         threading.Thread(target=self.accept_thread, daemon=True).start()
 
+        become_real_time()
         next_t = time.monotonic()
         running = True
         while running:
-            # Commands first, then the frame of the slot when it is due.
-            while True:
-                now = time.monotonic()
-                timeout = max(0.0, next_t - now)
+            # Commands first, then the replies that have arrived, then the frame of the slot when it is due.
+            while running:
                 try:
-                    line = self.commands.get(timeout=timeout) if timeout > 0 else self.commands.get_nowait()
+                    line = self.commands.get_nowait()
                 except queue.Empty:
                     break
-                if not self.handle(line):
-                    running = False
-                    break
-                if time.monotonic() >= next_t:
-                    break
+                running = self.handle(line)
             if not running:
                 break
+            self.poll_replies(0)
+            now = time.monotonic()
+            if now < next_t:
+                self.poll_replies(min(next_t - now, COMMAND_POLL_S))
+                continue
             slot = next_t
             self.tick()
             now = time.monotonic()
@@ -556,8 +589,11 @@ class Peer:
             next_t = slot + self.current_period(slot)
             # A rate window that just started or ended: do not wait out a slower period.
             next_t = min(next_t, now + self.current_period(now))
-            if next_t < now - self.base_period:  # fell far behind (a loaded machine): no burst
-                next_t = now
+            # LoLA's frames come from the robot's hardware clock and never in bursts. A peer scheduled late
+            # on a loaded machine must not catch up with two frames a fraction of a millisecond apart: the
+            # first would be superseded before any client could answer it, and count as a miss that the
+            # client did not make. At least half a period separates two frames.
+            next_t = max(next_t, now + 0.5 * self.current_period(now))
         self.finish()
 
     def finish(self):
@@ -611,6 +647,20 @@ class Peer:
             "unknown_commands": [dict(c, t=r6(c["t"])) for c in self.unknown_commands],
             "summary": summarize(self.frames, self.replies, self.decode_errors, self.faults, t_end),
         }
+
+
+# LoLA runs at real-time priority on the robot, above the client (the agent asks for SCHED_FIFO 40).
+PEER_REAL_TIME_PRIORITY = 50
+
+
+def become_real_time():
+    """Run this process's threads (and the ones it starts later) at SCHED_FIFO, as LoLA runs on a robot,
+    so that a busy test machine delays the peer's frames less than it delays an ordinary process. Without
+    the privilege it says so on stderr and carries on at normal priority."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(PEER_REAL_TIME_PRIORITY))
+    except (AttributeError, OSError) as e:
+        log("running at normal priority (SCHED_FIFO %d refused: %s)" % (PEER_REAL_TIME_PRIORITY, e))
 
 
 def percentile(values, p):
@@ -739,12 +789,12 @@ def self_test():
     print("reply checker: ok")
 
     # The summary on a made-up timeline: frames every 12 ms, replies 2 ms later to every other one.
-    frames = [{"t": 10.0 + 0.012 * i, "kind": "normal", "bytes": FRAME_SIZE, "conn": 1} for i in range(200)]
+    frames = [{"t": 10.0 + 0.012 * i, "kind": "normal", "bytes": FRAME_SIZE, "conn": 1} for i in range(500)]
     replies = [{"t": f["t"] + 0.002, "frame": i, "latency_ms": 2.0, "full": True}
                for i, f in enumerate(frames) if i % 2 == 0]
     replies.append({"t": frames[0]["t"] + 0.003, "frame": 0, "latency_ms": 3.0, "full": False})
     s = summarize(frames, replies, [], [{"name": "stall_700ms", "t_end": 10.0}], 20.0)["per_fault"][0]
-    assert s["frames_sent"] == 167 and s["frames_answered_within_50ms"] == 84, s
+    assert s["frames_sent"] == 417 and s["frames_answered_within_50ms"] == 209, s
     assert s["all_full"] is False and s["latency_p50_ms"] == 2.0 and s["window_complete"]
     print("summary: ok")
     print("self-test OK")

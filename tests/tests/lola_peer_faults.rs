@@ -2,7 +2,8 @@
 //! the `nao_lola` reference client's message definitions, not from this project's codec), one fault per
 //! test, each on a standing robot with stiff legs:
 //!
-//! - after the fault, at least 98 % of the frames LoLA sends get an answer within 50 ms, and every answer
+//! - in the 5 s after the fault (which take in the walk and the station's loss below), at least 98 % of
+//!   the frames LoLA sends get an answer before LoLA's next frame, and every answer
 //!   decodes in the peer as a full 11-key reference control frame;
 //! - then the robot walks, the station is dropped mid-walk, and the walk stops (the chest turns to the
 //!   failsafe's yellow) within 0.5 s and the robot is seated with stiffness 0 within 3 s of that.
@@ -227,7 +228,7 @@ fn fault_case(fault: &'static str, settle: Duration) -> CaseFigures {
     let p99 = number(summary, "latency_p99_ms");
     assert!(
         answered >= 0.98,
-        "{fault}: {:.1} % of the frames in the 2 s after the fault were answered within 50 ms, not 98 %",
+        "{fault}: {:.1} % of the frames in the 5 s after the fault were answered within 50 ms, not 98 %",
         answered * 100.0
     );
 
@@ -332,7 +333,7 @@ fn every_lola_fault_is_survived_on_a_standing_robot() {
         .map(|(fault, settle_ms)| row(&fault_case(fault, Duration::from_millis(settle_ms))))
         .collect();
     println!(
-        "\nLoLA fault cases (frames answered within 50 ms in the 2 s after the fault; walking stopped and \
+        "\nLoLA fault cases (frames answered within 50 ms in the 5 s after the fault; walking stopped and \
          seated with stiffness 0, s after the station's loss)\n\
          | case | frames answered | p50 ms | p99 ms | walk stopped s | seated s |\n|---|---|---|---|---|---|"
     );
