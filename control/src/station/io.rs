@@ -134,3 +134,40 @@ impl StepOutput {
 }
 
 protocol::log_tagged_enum!(OperatorEvent);
+
+/// How an operator event reads in the review's event list and in logs a person reads.
+impl std::fmt::Display for OperatorEvent {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OperatorEvent::EmergencyStop => formatter.write_str("emergency stop"),
+            OperatorEvent::Arm => formatter.write_str("arm"),
+            OperatorEvent::Disarm => formatter.write_str("disarm"),
+            OperatorEvent::Walk => formatter.write_str("walk"),
+            OperatorEvent::Stand => formatter.write_str("stand"),
+            OperatorEvent::Sit => formatter.write_str("sit"),
+            OperatorEvent::Relax => formatter.write_str("relax"),
+            OperatorEvent::ForceGait(tag) => write!(formatter, "force the {tag} gait"),
+            OperatorEvent::AutomaticGait => formatter.write_str("let terrain recognition choose the gait"),
+            OperatorEvent::LabelTerrain(Some(terrain)) => write!(formatter, "label the ground {terrain}"),
+            OperatorEvent::LabelTerrain(None) => formatter.write_str("clear the terrain label"),
+            OperatorEvent::ForceRelax => formatter.write_str("relax, forced (the robot may collapse)"),
+            OperatorEvent::GetUp => formatter.write_str("get up"),
+            OperatorEvent::TakeControl => formatter.write_str("take control"),
+            OperatorEvent::ReleaseControl => formatter.write_str("release control"),
+            OperatorEvent::Steer(velocity) => write!(
+                formatter,
+                "steer: forward {:.2} m/s, left {:.2} m/s, turn {:.2} rad/s",
+                velocity.forward, velocity.left, velocity.turn
+            ),
+        }
+    }
+}
+
+impl std::fmt::Display for SwitchCause {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.write_str(match self {
+            SwitchCause::Operator => "the operator forced it",
+            SwitchCause::TerrainRecognised => "terrain recognised",
+        })
+    }
+}

@@ -30,9 +30,7 @@ pub struct WalkSummary {
     pub fall_time_s: Option<f64>,
     /// Gait switches the station decided.
     pub gait_switches: u32,
-    /// The gait at the end, in lower case (`none`, `flat`, `uphill`, `downhill`, `custom`), as people
-    /// read it; the wire's `GaitTag` spelling stays in the logs.
-    #[serde(serialize_with = "lower_case_gait")]
+    /// The gait at the end (`none`, `flat`, `uphill`, `downhill`, `custom`, the wire's snake_case).
     pub final_gait: GaitTag,
     /// The MCAP log, when recorded.
     pub log: Option<PathBuf>,
@@ -94,10 +92,6 @@ impl VelocitySchedule {
     pub fn end(&self) -> Duration {
         self.steps.last().map_or(Duration::ZERO, |(at, _)| *at)
     }
-}
-
-fn lower_case_gait<S: serde::Serializer>(gait: &GaitTag, serializer: S) -> Result<S::Ok, S::Error> {
-    serializer.collect_str(gait)
 }
 
 /// One classified slot of a walk, with the truth it is scored against.

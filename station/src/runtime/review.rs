@@ -524,7 +524,7 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64, cancel: &AtomicBool) -> Resu
             if let Some(switch) = &output.gait_switch {
                 overview.timeline.push(mark(at, TimelineKind::GaitSwitch));
                 let reason = super::snapshot_update::switch_reason(switch.reason, output.terrain.as_ref());
-                let text = format!("gait {:?} → {:?} ({:?})", gait.0, switch.gait, switch.reason);
+                let text = format!("gait {} → {} ({})", gait.0, switch.gait, switch.reason);
                 overview.events.push(entry(at, Severity::Info, text));
                 overview.switches.push(GaitSwitch {
                     at,
@@ -613,9 +613,8 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64, cancel: &AtomicBool) -> Resu
             if matches!(event, AgentEvent::Fall { .. }) {
                 mark_fall(&mut overview, at);
             } else {
-                overview
-                    .events
-                    .push(entry(at, Severity::Warning, format!("agent: {event:?}")));
+                let (severity, text) = super::snapshot_update::describe_agent_event(&event);
+                overview.events.push(entry(at, severity, text));
             }
         } else if topic == topics.replies.name() {
             if let Reply::Nack { id, reason } = decode_or_skip!(message, Reply) {
@@ -668,7 +667,7 @@ fn survey_operator_event(
     };
     overview
         .events
-        .push(entry(at, severity, format!("operator: {event:?}")));
+        .push(entry(at, severity, format!("operator: {event}")));
 }
 
 fn mark(at: Duration, kind: TimelineKind) -> TimelineEvent {
