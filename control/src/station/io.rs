@@ -135,7 +135,7 @@ impl StepOutput {
 
 protocol::log_tagged_enum!(OperatorEvent);
 
-/// How an operator event reads in the review's event list and in logs a person reads.
+/// How an operator event reads in the logs' `/events` and in the review's event list.
 impl std::fmt::Display for OperatorEvent {
     fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -147,10 +147,10 @@ impl std::fmt::Display for OperatorEvent {
             OperatorEvent::Sit => formatter.write_str("sit"),
             OperatorEvent::Relax => formatter.write_str("relax"),
             OperatorEvent::ForceGait(tag) => write!(formatter, "force the {tag} gait"),
-            OperatorEvent::AutomaticGait => formatter.write_str("let terrain recognition choose the gait"),
-            OperatorEvent::LabelTerrain(Some(terrain)) => write!(formatter, "label the ground {terrain}"),
+            OperatorEvent::AutomaticGait => formatter.write_str("automatic gait choice"),
+            OperatorEvent::LabelTerrain(Some(terrain)) => write!(formatter, "label the terrain {terrain}"),
             OperatorEvent::LabelTerrain(None) => formatter.write_str("clear the terrain label"),
-            OperatorEvent::ForceRelax => formatter.write_str("relax, forced (the robot may collapse)"),
+            OperatorEvent::ForceRelax => formatter.write_str("force a relax (the robot may collapse)"),
             OperatorEvent::GetUp => formatter.write_str("get up"),
             OperatorEvent::TakeControl => formatter.write_str("take control"),
             OperatorEvent::ReleaseControl => formatter.write_str("release control"),
@@ -167,7 +167,7 @@ impl std::fmt::Display for SwitchCause {
     fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         formatter.write_str(match self {
             SwitchCause::Operator => "the operator forced it",
-            SwitchCause::TerrainRecognised => "terrain recognised",
+            SwitchCause::TerrainRecognised => "terrain recognition decided",
         })
     }
 }

@@ -37,7 +37,7 @@ impl SessionEvents {
             events.push(event(
                 LogLevel::Info,
                 "station",
-                format!("gait switched to {} ({})", gait_words(gait), cause_words(cause)),
+                format!("gait switched to {} ({cause})", gait_words(gait)),
             ));
         }
         if let Some(estimate) = telemetry.terrain.filter(|estimate| estimate.switched) {
@@ -95,27 +95,7 @@ fn event(level: LogLevel, name: &'static str, text: String) -> SessionEvent {
 }
 
 fn operator_event(operator: &OperatorEvent) -> SessionEvent {
-    let text = match operator {
-        OperatorEvent::EmergencyStop => "emergency stop".to_owned(),
-        OperatorEvent::Arm => "arm".to_owned(),
-        OperatorEvent::Disarm => "disarm".to_owned(),
-        OperatorEvent::Walk => "walk".to_owned(),
-        OperatorEvent::Stand => "stand".to_owned(),
-        OperatorEvent::Sit => "sit".to_owned(),
-        OperatorEvent::Relax => "relax".to_owned(),
-        OperatorEvent::ForceGait(gait) => format!("force the {} gait", gait_words(*gait)),
-        OperatorEvent::AutomaticGait => "automatic gait choice".to_owned(),
-        OperatorEvent::LabelTerrain(Some(terrain)) => format!("label the terrain {terrain}"),
-        OperatorEvent::LabelTerrain(None) => "clear the terrain label".to_owned(),
-        OperatorEvent::ForceRelax => "force a relax (the robot may collapse)".to_owned(),
-        OperatorEvent::GetUp => "get up".to_owned(),
-        OperatorEvent::TakeControl => "take control".to_owned(),
-        OperatorEvent::ReleaseControl => "release control".to_owned(),
-        OperatorEvent::Steer(velocity) => format!(
-            "steer: forward {:.2} m/s, left {:.2} m/s, turn {:.2} rad/s",
-            velocity.forward, velocity.left, velocity.turn
-        ),
-    };
+    let text = operator.to_string();
     let level = match operator {
         OperatorEvent::EmergencyStop => LogLevel::Error,
         OperatorEvent::ForceRelax => LogLevel::Warning,
@@ -131,13 +111,6 @@ fn gait_words(gait: protocol::GaitTag) -> &'static str {
         protocol::GaitTag::Uphill => "uphill",
         protocol::GaitTag::Downhill => "downhill",
         protocol::GaitTag::Custom => "custom",
-    }
-}
-
-fn cause_words(cause: control::station::SwitchCause) -> &'static str {
-    match cause {
-        control::station::SwitchCause::Operator => "the operator forced it",
-        control::station::SwitchCause::TerrainRecognised => "terrain recognition decided",
     }
 }
 
