@@ -95,7 +95,7 @@ fn review_snapshots_follow_the_log() {
     assert!(standing.link.since_last_frame.unwrap() < Duration::from_millis(20));
     assert_eq!(standing.session_time, standing_at);
     assert_eq!(standing.gait.phase, None);
-    assert!(!standing.events.iter().any(|entry| entry.text.contains("Walk")));
+    assert!(!standing.events.iter().any(|entry| entry.text == "operator: walk"));
     assert!(standing.events.iter().all(|entry| entry.at <= standing_at));
 
     let walking_at = Duration::from_millis(2_800);
@@ -104,7 +104,12 @@ fn review_snapshots_follow_the_log() {
     let walking_imu = imu_values(&player);
     assert!(walking.gait.phase.is_some(), "walking at 2.8 s");
     assert!(
-        walking.events.iter().any(|entry| entry.text.contains("Walk")),
+        walking
+            .events
+            .iter()
+            .filter(|entry| entry.text == "operator: walk")
+            .count()
+            == 1,
         "{:?}",
         walking.events
     );

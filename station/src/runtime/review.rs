@@ -524,7 +524,8 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64, cancel: &AtomicBool) -> Resu
             if let Some(switch) = &output.gait_switch {
                 overview.timeline.push(mark(at, TimelineKind::GaitSwitch));
                 let reason = super::snapshot_update::switch_reason(switch.reason, output.terrain.as_ref());
-                let text = format!("gait {} → {} ({})", gait.0, switch.gait, switch.reason);
+                // Worded as a lockstep session's `/events` words it, so that the two copies of one switch merge below.
+                let text = format!("station: gait switched to {} ({})", switch.gait, switch.reason);
                 overview.events.push(entry(at, Severity::Info, text));
                 overview.switches.push(GaitSwitch {
                     at,
@@ -641,6 +642,12 @@ fn survey(index: &mut LogIndex, start_unix_ns: u64, cancel: &AtomicBool) -> Resu
     // Marks from different topics at one time may arrive out of order; the view wants time order.
     overview.timeline.sort_by_key(|event| event.at);
     overview.events.sort_by_key(|event| event.at);
+    // A lockstep session's `/events` already tell its operator events and gait switches, in the same words
+    // as the lines made here from the decision topics: one line each.
+    let mut told = std::collections::HashSet::new();
+    overview
+        .events
+        .retain(|event| told.insert((event.at, event.text.clone())));
     Ok(overview)
 }
 
