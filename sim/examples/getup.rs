@@ -3,12 +3,14 @@
 //! core (`robot::executor`) in the loop; counts the tries that stand upright 2 s after the motion ended.
 //! Prints the table in docs/experiments/getup.md.
 //!
-//! `cargo run -p sim --example getup -- [tries] [--pushed] [--verbose] [--trace] [--keys FILE]`
+//! `cargo run -p sim --example getup -- [tries] [--pushed] [--verbose] [--trace] [--keys FILE]
+//! [--balance "hip ankle rate limit"] [--side front|back]`
 //!
 //! `--keys FILE` replaces both motions with a tuning table, one keyframe a line (`#` starts a comment):
 //! `front|back name | duration_ms | legs_stiffness arms_stiffness | max_tilt or - |`
-//! `hip_yaw_pitch hip_roll hip_pitch knee_pitch ankle_pitch | shoulder_pitch shoulder_roll elbow_yaw
-//! elbow_roll | head_pitch` (left side, rad).
+//! `hip_yaw_pitch hip_roll hip_pitch knee_pitch ankle_pitch [ankle_roll] | shoulder_pitch shoulder_roll elbow_yaw
+//! elbow_roll | head_pitch [| torso_pitch]` (left side, rad); a last field balances the phase on that
+//! IMU torso pitch (`Keyframe::torso_pitch`).
 
 #[path = "../tests/getup/harness.rs"]
 mod harness;
@@ -37,8 +39,14 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
             continue;
         }
         let fields: Vec<&str> = content.split('|').map(str::trim).collect();
-        let [head, duration, stiffness, tilt, legs, arms, head_pitch] = fields[..] else {
-            return Err(format!("line {line}: expected 7 fields separated by |"));
+        let (head, duration, stiffness, tilt, legs, arms, head_pitch, torso_pitch) = match fields[..] {
+            [a, b, c, d, e, f, g] => (a, b, c, d, e, f, g, None),
+            [a, b, c, d, e, f, g, h] => (a, b, c, d, e, f, g, Some(h)),
+            _ => return Err(format!("line {line}: expected 7 or 8 fields separated by |")),
+        };
+        let torso_pitch = match torso_pitch {
+            None | Some("-") => None,
+            Some(field) => Some(numbers(field, 1, line)?[0]),
         };
         let (side, name) = head.split_once(' ').unwrap_or((head, "phase"));
         let duration = numbers(duration, 1, line)?[0];
@@ -48,7 +56,8 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
         } else {
             Some(numbers(tilt, 1, line)?[0])
         };
-        let l = numbers(legs, 5, line)?;
+        // The legs take an optional sixth number, AnkleRoll.
+        let l = numbers(legs, 6, line).or_else(|_| numbers(legs, 5, line))?;
         let a = numbers(arms, 4, line)?;
         let head_pitch = numbers(head_pitch, 1, line)?[0];
         let frame = Keyframe {
@@ -60,7 +69,7 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
                     hip_pitch: l[2],
                     knee_pitch: l[3],
                     ankle_pitch: l[4],
-                    ankle_roll: 0.0,
+                    ankle_roll: l.get(5).copied().unwrap_or(0.0),
                 },
                 arm: Arm {
                     shoulder_pitch: a[0],
@@ -78,6 +87,7 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
                 arms: stiffness[1],
             },
             max_tilt,
+            torso_pitch,
         };
         match side {
             "front" => front.push(frame),
@@ -106,7 +116,8 @@ fn describe(outcome: &GetUpOutcome) -> String {
 
 fn main() -> Result<(), String> {
     let mut tries: u64 = 10;
-    let (mut pushed, mut verbose, mut trace, mut keys) = (false, false, false, None);
+    let (mut pushed, mut verbose, mut trace, mut keys, mut balance) = (false, false, false, None, None);
+    let mut side: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -114,10 +125,23 @@ fn main() -> Result<(), String> {
             "--verbose" => verbose = true,
             "--trace" => trace = true,
             "--keys" => keys = args.next(),
+            "--balance" => balance = args.next(),
+            "--side" => side = args.next(),
             number => tries = number.parse().map_err(|_| format!("unknown argument {number}"))?,
         }
     }
     let mut getup = GetUpConfig::default();
+    if let Some(gains) = balance {
+        let [hip, ankle, rate, limit] = numbers(&gains, 4, 0)?[..] else {
+            return Err("--balance takes \"hip ankle rate limit\"".to_owned());
+        };
+        getup.balance = robot::executor::getup::BalanceGains {
+            hip,
+            ankle,
+            rate,
+            limit,
+        };
+    }
     if let Some(path) = keys {
         let text = std::fs::read_to_string(&path).map_err(|error| format!("{path}: {error}"))?;
         let (front, back) = parse_keys(&text).map_err(|error| format!("{path}: {error}"))?;
@@ -150,6 +174,11 @@ fn main() -> Result<(), String> {
             ),
         ];
     }
+    if let Some(side) = side {
+        // "front" keeps the first start (laid on or pushed onto the front), "back" the second.
+        let keep = usize::from(side == "back");
+        starts = vec![starts.swap_remove(keep)];
+    }
     println!("| start | stood up | tries (seeds 1..={tries}) |");
     println!("|---|---|---|");
     for (name, lying) in starts {
@@ -164,9 +193,22 @@ fn main() -> Result<(), String> {
                 }
             }
             if trace {
-                for (time, phase, pitch, roll, height, com) in &outcome.trace {
+                for row in &outcome.trace {
                     println!(
-                        "    {time:5.2} s {phase:28} pitch {pitch:+.2} roll {roll:+.2} height {height:.3} CoM ahead {com:+.3}"
+                        "    {:5.2} s {:28} pitch {:+.2} (IMU {:+.2}) roll {:+.2} height {:.3} CoM ahead {:+.3} FSR {:.1} {:.1} kg (left {:.1} {:.1} / {:.1} {:.1})",
+                        row.time,
+                        row.phase,
+                        row.pitch,
+                        row.imu_pitch,
+                        row.roll,
+                        row.height,
+                        row.com_ahead,
+                        row.fsr[0],
+                        row.fsr[1],
+                        row.left_fsr[0],
+                        row.left_fsr[1],
+                        row.left_fsr[2],
+                        row.left_fsr[3]
                     );
                 }
             }

@@ -1,6 +1,8 @@
 //! Foot pressure: where the ground pushes under each foot, from the solver's contact impulses over the
 //! cycle's physics steps, shared out to the four FSR positions by bilinear weights and scaled so that the
-//! eight sensors sum to the ground's true normal force (from the robot's momentum balance).
+//! eight sensors sum to the feet's share of the ground's true normal force (from the robot's momentum
+//! balance): the feet's contact impulses over those of every robot part that touches the ground, so that a
+//! robot lying or kneeling reads on its FSRs only what its soles carry.
 //!
 //! Values are reported in kilograms-force (N / 9.81): docs/nao.md notes that sources disagree between N
 //! and kg, and kg keeps a standing NAO's total near its 5.3 kg mass, which is what most team code expects.
@@ -20,6 +22,8 @@ pub const STANDARD_GRAVITY: f32 = 9.81;
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FsrAccumulator {
     sums: [[f32; 4]; 2],
+    /// Every robot–ground contact's force summed the same way (feet, knees, hands, torso).
+    all: f32,
     steps: u32,
 }
 
@@ -70,13 +74,22 @@ impl FsrAccumulator {
                 }
             }
         }
+        for pair in world.narrow_phase.contact_pairs() {
+            for manifold in pair.solver_manifolds() {
+                for point in &manifold.points {
+                    self.all += point.data.impulse.max(0.0) / dt;
+                }
+            }
+        }
         self.steps += 1;
     }
 
-    /// The cycle's readings in kg with noise, scaled to a total of `normal_force` newtons, and a fresh
-    /// start for the next cycle.
+    /// The cycle's readings in kg with noise, scaled so that all the robot's ground contacts together
+    /// carry `normal_force` newtons, and a fresh start for the next cycle.
     pub fn take(&mut self, normal_force: f32, noise: &NoiseConfig, random: &mut Random) -> Fsr {
-        let total: f32 = self.sums.iter().flatten().sum();
+        let feet: f32 = self.sums.iter().flatten().sum();
+        // Only robot–ground pairs collide, so `all` includes the feet's own contacts.
+        let total = self.all.max(feet);
         let scale = if total > 0.0 { normal_force / total } else { 0.0 };
         let mut feet = [[0.0_f32; 4]; 2];
         for (foot, sums) in feet.iter_mut().zip(self.sums) {

@@ -5,6 +5,9 @@
 //! x component has the sign of the torso pitch (leaning forward or standing downhill reads positive).
 //! The `Angles` are a complementary filter: the gyroscope integrated through the Euler-rate equations,
 //! pulled toward the accelerometer's tilt with a time constant of about 0.6 s, as the board's fusion does.
+//! The roll is an angle on the circle: it is pulled toward the accelerometer's roll the short way round
+//! and kept within ±π, so a torso turned over (roll near ±π, as in a get-up or a fall onto the face) reads
+//! a steady roll instead of one blended through 0 between +π and −π.
 
 use protocol::sensors::{Imu, TorsoAngles, Vector3};
 
@@ -32,6 +35,16 @@ pub fn degrade(value: f64, bias: f64, sigma: f64, range: f64, resolution: f64, r
         (saturated / resolution).round() * resolution
     } else {
         saturated
+    }
+}
+
+/// `angle` wrapped into [−π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if (-PI..=PI).contains(&angle) {
+        angle
+    } else {
+        angle - TAU * ((angle + PI) / TAU).floor()
     }
 }
 
@@ -119,7 +132,7 @@ impl ImuModel {
             let pitch_rate = cos_roll * gyro[1] - sin_roll * gyro[2];
             let predicted_roll = self.roll + roll_rate * cycle_seconds;
             let predicted_pitch = self.pitch + pitch_rate * cycle_seconds;
-            self.roll = predicted_roll + FUSION_GAIN * (tilt_roll - predicted_roll);
+            self.roll = wrap_angle(predicted_roll + FUSION_GAIN * wrap_angle(tilt_roll - predicted_roll));
             self.pitch = predicted_pitch + FUSION_GAIN * (tilt_pitch - predicted_pitch);
         } else {
             // The board starts from the accelerometer's tilt: the robot is at rest at power-up.
@@ -179,5 +192,30 @@ mod tests {
             0.30000000000000004
         );
         assert_eq!(degrade(50.0, 0.0, 0.0, 19.62, 0.0, &mut random), 19.62);
+    }
+
+    #[test]
+    fn a_roll_near_half_a_turn_stays_there_instead_of_blending_through_zero() {
+        let noise = NoiseConfig::none();
+        let mut random = Random::new(3);
+        let mut imu = ImuModel::new(&noise, &mut random);
+        let g = 9.81_f64;
+        // Upside down with a slight lean: the accelerometer's roll alternates across ±π.
+        let reading = |side: f64| [0.0, -g * (side * 0.01_f64).sin(), g * 0.99995];
+        let first = imu.measure(reading(1.0), [0.0; 3], 0.012, &noise, &mut random);
+        assert!(f64::from(first.angles.roll).abs() > 3.1, "{}", first.angles.roll);
+        for cycle in 0..200 {
+            let side = if cycle % 2 == 0 { -1.0 } else { 1.0 };
+            let angles = imu
+                .measure(reading(side), [0.0; 3], 0.012, &noise, &mut random)
+                .angles;
+            assert!(
+                f64::from(angles.roll).abs() > 3.0,
+                "cycle {cycle}: roll {} blended away from ±π",
+                angles.roll
+            );
+        }
+        assert!((wrap_angle(3.0 * std::f64::consts::PI).abs() - std::f64::consts::PI).abs() < 1e-9);
+        assert!((wrap_angle(-4.0) - (2.0 * std::f64::consts::PI - 4.0)).abs() < 1e-9);
     }
 }

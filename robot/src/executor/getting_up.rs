@@ -78,7 +78,7 @@ impl Executor {
         let Some(motion) = &mut self.getup else {
             return;
         };
-        match motion.step(now, getup::torso_tilt(&sensors.imu), &self.config.getup) {
+        match motion.step(now, &sensors.imu, &self.config.getup) {
             GetUpStep::Running => {}
             GetUpStep::Failed(failure) => {
                 self.abort_getup(now);

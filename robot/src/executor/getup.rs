@@ -95,6 +95,54 @@ pub struct Keyframe {
     pub stiffness: PhaseStiffness,
     /// The largest torso tilt from vertical allowed when the phase ends, rad; `None`: not checked.
     pub max_tilt: Option<f32>,
+    /// The IMU torso pitch this phase ends at, rad, if the phase is balanced: during it the hips and
+    /// ankles get [`BalanceGains`] feedback on the pitch's error against a reference that moves (with the
+    /// same smoothstep as the joints) from the previous keyframe's pitch, or the pitch measured when the
+    /// phase began if that one has none, to this. `None`: open loop.
+    pub torso_pitch: Option<f32>,
+}
+
+/// The balance feedback of the phases that carry a [`Keyframe::torso_pitch`]: a PD term on the IMU's
+/// torso pitch, as SPL teams balance their get-ups. A torso pitched further forward than the reference
+/// extends the hips (HipPitch up) and presses the toes down (AnklePitch up), which moves the centre of
+/// mass back over the feet; a torso behind it does the opposite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BalanceGains {
+    /// HipPitch added per radian of pitch error, rad/rad.
+    pub hip: f32,
+    /// AnklePitch added per radian of pitch error, rad/rad.
+    pub ankle: f32,
+    /// The pitch rate's weight against the error (the derivative time), s.
+    pub rate: f32,
+    /// The largest correction of either joint, rad.
+    pub limit: f32,
+}
+
+impl Default for BalanceGains {
+    fn default() -> Self {
+        BalanceGains {
+            hip: 0.8,
+            ankle: 0.4,
+            rate: 0.1,
+            limit: 0.35,
+        }
+    }
+}
+
+impl BalanceGains {
+    /// The HipPitch and AnklePitch corrections for a pitch `error` (measured minus reference, rad) and
+    /// the pitch `rate` (rad/s); non-finite readings give none.
+    pub fn correction(&self, error: f32, rate: f32) -> (f32, f32) {
+        let signal = error + self.rate * rate;
+        if !signal.is_finite() {
+            return (0.0, 0.0);
+        }
+        let limit = self.limit.abs();
+        (
+            (self.hip * signal).clamp(-limit, limit),
+            (self.ankle * signal).clamp(-limit, limit),
+        )
+    }
 }
 
 /// The get-up's tuning: the two motions and the conditions to start one.
@@ -113,6 +161,8 @@ pub struct GetUpConfig {
     /// A tilt from vertical beyond this at any time during a motion aborts it (the robot rolled past
     /// lying), rad.
     pub abort_tilt: f32,
+    /// The balance feedback of the phases that carry a torso pitch.
+    pub balance: BalanceGains,
 }
 
 impl Default for GetUpConfig {
@@ -124,6 +174,7 @@ impl Default for GetUpConfig {
             still_rate: 0.25,
             still_time: Duration::from_millis(500),
             abort_tilt: 2.0,
+            balance: BalanceGains::default(),
         }
     }
 }
@@ -238,6 +289,9 @@ pub struct GetUp {
     phase_started: Duration,
     /// Where that phase started.
     from: Joints<f32>,
+    /// The torso pitch reference when that phase started, rad (see [`Keyframe::torso_pitch`]); `None`
+    /// until the first cycle has read the IMU.
+    pitch_from: Option<f32>,
     /// This cycle's request.
     actuation: Actuation,
 }
@@ -251,6 +305,7 @@ impl GetUp {
             index: 0,
             phase_started: now,
             from: measured,
+            pitch_from: None,
             actuation: Actuation {
                 position: measured,
                 stiffness: motion
@@ -275,8 +330,9 @@ impl GetUp {
         self.actuation
     }
 
-    /// Advance to `now` with the IMU's `tilt` (see [`torso_tilt`]).
-    pub fn step(&mut self, now: Duration, tilt: f32, config: &GetUpConfig) -> GetUpStep {
+    /// Advance to `now` with this cycle's IMU reading.
+    pub fn step(&mut self, now: Duration, imu: &Imu, config: &GetUpConfig) -> GetUpStep {
+        let tilt = torso_tilt(imu);
         if tilt > config.abort_tilt {
             return GetUpStep::Failed(GetUpFailure {
                 phase: self.phase().unwrap_or("the end"),
@@ -284,7 +340,14 @@ impl GetUp {
                 limit: config.abort_tilt,
             });
         }
+        let pitch = if imu.angles.pitch.is_finite() {
+            imu.angles.pitch
+        } else {
+            0.0
+        };
+        self.pitch_from.get_or_insert(pitch);
         loop {
+            let pitch_from = self.pitch_from.unwrap_or(pitch);
             let Some(frame) = self.motion.get(self.index) else {
                 return GetUpStep::Done;
             };
@@ -293,17 +356,26 @@ impl GetUp {
             if elapsed < frame.duration {
                 let fraction = elapsed.as_secs_f32() / frame.duration.as_secs_f32().max(f32::EPSILON);
                 let eased = fraction * fraction * (3.0 - 2.0 * fraction);
+                let mut position = self
+                    .from
+                    .zip_with(target, |_, from, to| from + (to - from) * eased);
+                if let Some(end) = frame.torso_pitch {
+                    let reference = pitch_from + (end - pitch_from) * eased;
+                    balance(&mut position, &config.balance, pitch - reference, imu.gyroscope.y);
+                }
                 self.actuation = Actuation {
-                    position: self
-                        .from
-                        .zip_with(target, |_, from, to| from + (to - from) * eased),
+                    position,
                     stiffness: frame.stiffness.joints(),
                 };
                 return GetUpStep::Running;
             }
             // The phase is over: hold its pose and check the torso before the next one.
+            let mut position = target;
+            if let Some(end) = frame.torso_pitch {
+                balance(&mut position, &config.balance, pitch - end, imu.gyroscope.y);
+            }
             self.actuation = Actuation {
-                position: target,
+                position,
                 stiffness: frame.stiffness.joints(),
             };
             if let Some(limit) = frame.max_tilt
@@ -318,7 +390,22 @@ impl GetUp {
             self.index += 1;
             self.phase_started += frame.duration;
             self.from = target;
+            self.pitch_from = Some(frame.torso_pitch.unwrap_or(pitch));
         }
+    }
+}
+
+/// Add the balance correction for a pitch `error` and `rate` to both legs' HipPitch and AnklePitch,
+/// within the joint limits.
+fn balance(position: &mut Joints<f32>, gains: &BalanceGains, error: f32, rate: f32) {
+    let (hip, ankle) = gains.correction(error, rate);
+    let limits = &nao::joint_limits::JOINT_LIMITS.legs;
+    for (leg, limit) in [
+        (&mut position.legs.left, &limits.left),
+        (&mut position.legs.right, &limits.right),
+    ] {
+        leg.hip_pitch = limit.hip_pitch.clamp(leg.hip_pitch + hip);
+        leg.ankle_pitch = limit.ankle_pitch.clamp(leg.ankle_pitch + ankle);
     }
 }
 

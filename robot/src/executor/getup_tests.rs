@@ -197,7 +197,7 @@ fn a_finished_get_up_stands_disarmed_and_walks_after_a_fresh_arm() {
     let mut rig = Rig::lying(1.5);
     rig.command(Command::Arm);
     rig.command(Command::GetUp);
-    let events = rig.run(Duration::from_secs(8), &BodySensors::default());
+    let events = rig.run(Duration::from_secs(11), &BodySensors::default());
     assert!(
         events.contains(&AgentEvent::GetUp(protocol::GetUpEvent::Finished)),
         "{events:?}"

@@ -53,9 +53,32 @@ pub struct GetUpOutcome {
     pub tilt_after_finish: f64,
     /// The true torso tilt at the end of each keyframe (for tuning), rad.
     pub phase_tilts: Vec<(String, f64)>,
-    /// Every 96 ms from the `GetUp` on (for tuning): time s, phase, true pitch and roll rad, torso height m,
-    /// centre of mass ahead of the soles' midpoint m.
-    pub trace: Vec<(f64, String, f64, f64, f64, f64)>,
+    /// Every 96 ms from the `GetUp` on (for tuning).
+    pub trace: Vec<TraceRow>,
+}
+
+/// One line of a tuning trace: ground truth beside what the robot senses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceRow {
+    /// s after `GetUp`.
+    pub time: f64,
+    /// The phase running.
+    pub phase: String,
+    /// True torso pitch and roll, rad.
+    pub pitch: f64,
+    /// See `pitch`.
+    pub roll: f64,
+    /// The IMU's fused pitch, rad (what the robot balances on).
+    pub imu_pitch: f32,
+    /// True torso origin above the ground, m.
+    pub height: f64,
+    /// Centre of mass ahead of the soles' midpoint, m.
+    pub com_ahead: f64,
+    /// The FSRs' total load, left and right foot, kg.
+    pub fsr: [f32; 2],
+    /// The left foot's four FSRs (front-left, front-right, rear-left, rear-right), kg: where the sole
+    /// bears.
+    pub left_fsr: [f32; 4],
 }
 
 impl GetUpOutcome {
@@ -216,14 +239,20 @@ pub fn run(seed: u64, lying: Lying, getup: GetUpConfig) -> Option<GetUpOutcome> 
         now += CYCLE;
         if cycle >= getup_cycle && (cycle - getup_cycle) % 8 == 0 {
             let truth = simulation.ground_truth();
-            outcome.trace.push((
-                (cycle - getup_cycle) as f64 * CYCLE.as_secs_f64(),
-                current.unwrap_or("-").to_owned(),
-                truth.torso.pitch,
-                truth.torso.roll,
-                truth.torso_height,
-                simulation.centre_of_mass_over_soles(),
-            ));
+            outcome.trace.push(TraceRow {
+                time: (cycle - getup_cycle) as f64 * CYCLE.as_secs_f64(),
+                phase: current.unwrap_or("-").to_owned(),
+                pitch: truth.torso.pitch,
+                roll: truth.torso.roll,
+                imu_pitch: sensors.imu.angles.pitch,
+                height: truth.torso_height,
+                com_ahead: simulation.centre_of_mass_over_soles(),
+                fsr: [sensors.fsr.left.total(), sensors.fsr.right.total()],
+                left_fsr: {
+                    let left = sensors.fsr.left;
+                    [left.front_left, left.front_right, left.rear_left, left.rear_right]
+                },
+            });
         }
         if let Some(end) = ended {
             let truth = simulation.ground_truth();

@@ -83,6 +83,7 @@ const TEST_MOTION: &[Keyframe] = &[
         duration: Duration::from_millis(1000),
         stiffness: PhaseStiffness { legs: 0.7, arms: 0.5 },
         max_tilt: Some(1.0),
+        torso_pitch: None,
     },
     Keyframe {
         name: "second",
@@ -101,6 +102,7 @@ const TEST_MOTION: &[Keyframe] = &[
         duration: Duration::from_millis(500),
         stiffness: PhaseStiffness { legs: 1.0, arms: 0.5 },
         max_tilt: Some(0.3),
+        torso_pitch: None,
     },
 ];
 
@@ -110,7 +112,7 @@ fn a_motion_interpolates_mirrors_checks_and_ends() {
     let start = Duration::from_secs(10);
     let mut motion = GetUp::start(LyingSide::Front, TEST_MOTION, start, Joints::splat(0.0));
     assert_eq!(
-        motion.step(start + Duration::from_millis(500), 1.5, &config),
+        motion.step(start + Duration::from_millis(500), &imu(0.0, 1.5), &config),
         GetUpStep::Running
     );
     // Halfway through smoothstep is halfway in angle; the right leg mirrors the roll.
@@ -121,17 +123,17 @@ fn a_motion_interpolates_mirrors_checks_and_ends() {
     assert_eq!(halfway.stiffness.left_arm.shoulder_pitch, 0.5);
     // The first checkpoint passes at 0.9 rad and the second phase runs from the first pose.
     assert_eq!(
-        motion.step(start + Duration::from_millis(1000), 0.9, &config),
+        motion.step(start + Duration::from_millis(1000), &imu(0.0, 0.9), &config),
         GetUpStep::Running
     );
     assert_eq!(motion.phase(), Some("second"));
     assert_eq!(
-        motion.step(start + Duration::from_millis(1250), 0.5, &config),
+        motion.step(start + Duration::from_millis(1250), &imu(0.0, 0.5), &config),
         GetUpStep::Running
     );
     assert!((motion.actuation().position.legs.left.knee_pitch - 0.5).abs() < 1e-5);
     assert_eq!(
-        motion.step(start + Duration::from_millis(1500), 0.2, &config),
+        motion.step(start + Duration::from_millis(1500), &imu(0.0, 0.2), &config),
         GetUpStep::Done
     );
 }
@@ -141,8 +143,11 @@ fn a_torso_that_does_not_follow_fails_the_checkpoint_or_the_abort_tilt() {
     let config = GetUpConfig::default();
     let start = Duration::ZERO;
     let mut motion = GetUp::start(LyingSide::Back, TEST_MOTION, start, Joints::splat(0.0));
-    assert_eq!(motion.step(start + LIMB_STILL, 1.5, &config), GetUpStep::Running);
-    match motion.step(start + Duration::from_millis(1000), 1.4, &config) {
+    assert_eq!(
+        motion.step(start + LIMB_STILL, &imu(0.0, 1.5), &config),
+        GetUpStep::Running
+    );
+    match motion.step(start + Duration::from_millis(1000), &imu(0.0, 1.4), &config) {
         GetUpStep::Failed(failure) => {
             assert_eq!((failure.phase, failure.limit), ("first", 1.0));
             assert!(failure.to_string().contains("\"first\": tilt 80°"), "{failure}");
@@ -151,7 +156,7 @@ fn a_torso_that_does_not_follow_fails_the_checkpoint_or_the_abort_tilt() {
     }
     let mut rolled = GetUp::start(LyingSide::Back, TEST_MOTION, start, Joints::splat(0.0));
     assert!(matches!(
-        rolled.step(start + LIMB_STILL, config.abort_tilt + 0.1, &config),
+        rolled.step(start + LIMB_STILL, &imu(0.0, config.abort_tilt + 0.1), &config),
         GetUpStep::Failed(_)
     ));
 }
@@ -172,4 +177,69 @@ fn stillness_needs_a_quiet_gyroscope_for_a_while() {
     );
     watch.update(Duration::from_millis(800), &moving, &config);
     assert_eq!(watch.still_for(Duration::from_millis(800)), Duration::ZERO);
+}
+
+/// [`TEST_MOTION`] with its second phase balanced on a torso pitch of 0.2 rad.
+const BALANCED_MOTION: &[Keyframe] = &[
+    TEST_MOTION[0],
+    Keyframe {
+        torso_pitch: Some(0.2),
+        ..TEST_MOTION[1]
+    },
+];
+
+#[test]
+fn a_balanced_phase_extends_the_hips_and_presses_the_toes_when_the_torso_leans_past_its_reference() {
+    let config = GetUpConfig::default();
+    let gains = config.balance;
+    let start = Duration::ZERO;
+    let mut motion = GetUp::start(LyingSide::Front, BALANCED_MOTION, start, Joints::splat(0.0));
+    // The first phase is open loop: whatever the pitch, the targets are the interpolation.
+    assert_eq!(
+        motion.step(start + Duration::from_millis(500), &imu(0.0, 1.5), &config),
+        GetUpStep::Running
+    );
+    assert!((motion.actuation().position.legs.left.hip_pitch + 0.5).abs() < 1e-5);
+    // The first phase ends at a pitch of 0.9, which is where the second phase's reference starts; a
+    // quarter through (smoothstep 0.15625) it is 0.9 − 0.7 × 0.15625.
+    motion.step(start + Duration::from_millis(1000), &imu(0.0, 0.9), &config);
+    let at = start + Duration::from_millis(1125);
+    let reference = 0.9 - 0.7 * 0.15625;
+    let open_loop_hip = -1.0 + 1.0 * 0.15625;
+    let open_loop_ankle = 0.0;
+    let leaning = reference + 0.1;
+    assert_eq!(motion.step(at, &imu(0.0, leaning), &config), GetUpStep::Running);
+    let (hip, ankle) = gains.correction(0.1, 0.0);
+    assert!(hip > 0.0 && ankle > 0.0, "{hip} {ankle}");
+    let legs = motion.actuation().position.legs;
+    for leg in [legs.left, legs.right] {
+        assert!(
+            (leg.hip_pitch - (open_loop_hip + hip)).abs() < 1e-4,
+            "{}",
+            leg.hip_pitch
+        );
+        assert!(
+            (leg.ankle_pitch - (open_loop_ankle + ankle)).abs() < 1e-4,
+            "{}",
+            leg.ankle_pitch
+        );
+    }
+    // Behind the reference and falling back, the other way, no further than the limit.
+    let mut falling = imu(0.0, reference - 1.0);
+    falling.gyroscope.y = -3.0;
+    motion.step(at, &falling, &config);
+    let hip = motion.actuation().position.legs.left.hip_pitch;
+    assert!((hip - (open_loop_hip - gains.limit)).abs() < 1e-4, "{hip}");
+}
+
+#[test]
+fn the_balance_correction_is_bounded_and_ignores_bad_readings() {
+    let gains = BalanceGains::default();
+    let (hip, ankle) = gains.correction(10.0, 0.0);
+    assert_eq!((hip, ankle), (gains.limit, gains.limit));
+    assert_eq!(gains.correction(f32::NAN, 0.0), (0.0, 0.0));
+    assert_eq!(gains.correction(0.0, f32::INFINITY), (0.0, 0.0));
+    // The rate term: falling forward at 1 rad/s weighs as `rate` radians of error.
+    let (hip, _) = gains.correction(0.0, 1.0);
+    assert!((hip - gains.hip * gains.rate).abs() < 1e-6);
 }
