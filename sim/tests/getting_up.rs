@@ -1,14 +1,14 @@
 //! The get-up motions in the simulator with the robot core in the loop (harness in `getup/harness.rs`),
-//! one try from the back (about 4 s in a debug build; the front's try is as long, so it runs in the
-//! example only). The tables as tuned do not yet stand the simulated robot up (0 of 10 from
-//! either side, docs/experiments/getup.md), so this test asserts what they do and what the robot core
-//! must do when the torso does not follow: the side is chosen from the IMU, the back motion sits the torso
-//! up, and the motion stops at a checkpoint (never runs on to the
-//! stand) with the robot lying relaxed 2 s later. The 10-try figures: `cargo run -p sim --example getup`.
+//! one try from each side (a few seconds each in a debug build). From the front the motion stands the
+//! robot up (10 of 10 laid down and 10 of 10 pushed over, docs/experiments/getup.md); from the back it
+//! does not yet (0 of 10), so that test asserts what the back motion does and what the robot core must
+//! do when the torso does not follow: the side is chosen from the IMU, the motion sits the torso up, and
+//! it stops at a checkpoint (never runs on to the stand) with the robot lying relaxed 2 s later. The
+//! 10-try figures: `cargo run -p sim --release --example getup`.
 
 mod getup;
 
-use getup::harness::{GetUpOutcome, Lying, run};
+use getup::harness::{GetUpOutcome, Lying, STANDING_HEIGHT, UPRIGHT_TILT, run};
 use robot::executor::getup::GetUpConfig;
 use sim::StartPose;
 
@@ -21,9 +21,28 @@ fn tilt_after(outcome: &GetUpOutcome, phase: &str) -> f64 {
 }
 
 #[test]
+fn the_front_get_up_stands_the_robot_up() {
+    let outcome = run(1, Lying::Laid(StartPose::LyingFront), GetUpConfig::default()).expect("simulator");
+    assert_eq!(outcome.refused, None);
+    assert_eq!(
+        outcome.side,
+        Some(protocol::LyingSide::Front),
+        "the side comes from the IMU"
+    );
+    assert_eq!(outcome.aborted, None, "{outcome:?}");
+    // The wide squat on flat feet is where the old table failed (it knelt at 1.35 rad, the feet on
+    // their edges): measured 0.80 rad.
+    let squat = tilt_after(&outcome, "weight settled on the feet");
+    assert!(squat < 0.95, "true tilt {squat:.2} rad in the wide squat");
+    assert!(outcome.finished.is_some(), "{outcome:?}");
+    // Measured: tilt 0.04 rad and 0.315 m two seconds after the finish.
+    assert!(outcome.stood(), "{outcome:?}");
+    assert!(outcome.final_tilt < UPRIGHT_TILT && outcome.final_height > STANDING_HEIGHT);
+}
+
+#[test]
 fn a_get_up_the_torso_does_not_follow_stops_at_a_checkpoint_and_the_robot_lies_relaxed() {
-    let start = StartPose::LyingBack;
-    let outcome = run(1, Lying::Laid(start), GetUpConfig::default()).expect("simulator");
+    let outcome = run(1, Lying::Laid(StartPose::LyingBack), GetUpConfig::default()).expect("simulator");
     assert_eq!(outcome.refused, None);
     assert_eq!(
         outcome.side,
