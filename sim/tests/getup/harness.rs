@@ -2,7 +2,7 @@
 //! `robot::executor::Executor` in lockstep on a virtual clock, with the handshake and heartbeats a station
 //! sends. The robot starts lying on its front or back (or falls there from a push), lies relaxed, is
 //! armed, and the operator sends `GetUp`. Success is scored on ground truth only: torso upright and
-//! standing 2 s after the motion ended. Shared by `sim/tests/getup.rs` and `sim/examples/getup.rs`.
+//! standing 2 s after the motion ended. Shared by `sim/tests/getting_up.rs` and `sim/examples/getup.rs`.
 
 use std::time::Duration;
 
