@@ -1,5 +1,5 @@
 //! What the simulator's speed knobs cost in fidelity: for each arm model, physics timestep and solver
-//! substep count, an open-loop flat walk (default noise, no pushes) for a fixed time, printing the time per
+//! substep count (and with the soles' grip, `SimConfig::stiction`, on and off), an open-loop flat walk (default noise, no pushes) for a fixed time, printing the time per
 //! 12 ms cycle, the real-time factor, the distance walked and the largest torso tilt, side by side with
 //! the default configuration in the same run (configurations alternate in slices, so a busy machine slows
 //! them alike). Run: `cargo run --release -p sim --example speed -- [SECONDS]`.
@@ -20,8 +20,9 @@ struct Variant {
     fell: bool,
 }
 
-fn variant(arms: ArmModel, timestep_ms: u64, solver_iterations: u32) -> Option<Variant> {
+fn variant(arms: ArmModel, timestep_ms: u64, solver_iterations: u32, stiction: bool) -> Option<Variant> {
     let config = SimConfig {
+        stiction,
         arms,
         timestep: Duration::from_millis(timestep_ms),
         solver_iterations,
@@ -44,7 +45,10 @@ fn variant(arms: ArmModel, timestep_ms: u64, solver_iterations: u32) -> Option<V
         ArmModel::Rigid => "rigid",
     };
     Some(Variant {
-        name: format!("arms {arms:8} step {timestep_ms:2} ms  substeps {solver_iterations}"),
+        name: format!(
+            "arms {arms:8} step {timestep_ms:2} ms  substeps {solver_iterations}{}",
+            if stiction { "" } else { "  soles' grip off" }
+        ),
         simulation,
         engine,
         command: sim::stand_actuation(),
@@ -78,18 +82,20 @@ fn main() {
         .and_then(|text| text.parse().ok())
         .unwrap_or(20.0);
     let mut variants: Vec<Variant> = [
-        (ArmModel::Actuated, 4, 4),
-        (ArmModel::Rigid, 4, 4),
-        (ArmModel::Actuated, 4, 2),
-        (ArmModel::Actuated, 4, 1),
-        (ArmModel::Actuated, 6, 2),
-        (ArmModel::Actuated, 6, 3),
-        (ArmModel::Actuated, 12, 4),
-        (ArmModel::Actuated, 12, 6),
-        (ArmModel::Rigid, 6, 2),
+        (ArmModel::Actuated, 4, 4, true),
+        (ArmModel::Rigid, 4, 4, true),
+        (ArmModel::Actuated, 4, 4, false),
+        (ArmModel::Rigid, 4, 4, false),
+        (ArmModel::Actuated, 4, 2, true),
+        (ArmModel::Actuated, 4, 1, true),
+        (ArmModel::Actuated, 6, 2, true),
+        (ArmModel::Actuated, 6, 3, true),
+        (ArmModel::Actuated, 12, 4, true),
+        (ArmModel::Actuated, 12, 6, true),
+        (ArmModel::Rigid, 6, 2, true),
     ]
     .into_iter()
-    .filter_map(|(arms, step, iterations)| variant(arms, step, iterations))
+    .filter_map(|(arms, step, iterations, stiction)| variant(arms, step, iterations, stiction))
     .collect();
     let slices = 10u32;
     let cycles = (seconds / 0.012 / f64::from(slices)).round() as u32;

@@ -189,6 +189,14 @@ pub struct SimConfig {
     /// How the robot starts: standing (every run but the get-up's), or lying on its front or back.
     #[serde(default)]
     pub start: StartPose,
+    /// Whether a loaded sole keeps its place on the ground against the solver's drift (static friction
+    /// with memory, [`crate::stiction`]); on by default. Off reproduces the soles' creep of earlier runs.
+    #[serde(default = "default_stiction")]
+    pub stiction: bool,
+}
+
+fn default_stiction() -> bool {
+    true
 }
 
 /// rapier's default, and what every figure before the knob existed was measured with.
@@ -241,6 +249,7 @@ impl Default for SimConfig {
             arms: ArmModel::default(),
             solver_iterations: DEFAULT_SOLVER_ITERATIONS,
             start: StartPose::default(),
+            stiction: true,
         }
     }
 }

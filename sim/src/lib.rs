@@ -39,6 +39,7 @@ pub mod model;
 pub mod random;
 pub mod servo;
 pub mod simulation;
+pub mod stiction;
 pub mod truth;
 
 pub use config::{

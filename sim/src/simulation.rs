@@ -18,6 +18,7 @@ use crate::imu::ImuModel;
 use crate::model;
 use crate::random::Random;
 use crate::servo::{self, ServoBank};
+use crate::stiction::Stiction;
 use crate::truth::{GroundTruth, TorsoPose};
 
 const GRAVITY: f32 = 9.81;
@@ -108,6 +109,7 @@ pub struct Simulation {
     /// An impulse from [`Simulation::push`] waiting for the next physics step, N·s.
     pending_impulse: Vector,
     impacts: Impacts,
+    stiction: Stiction,
 }
 
 impl Simulation {
@@ -156,6 +158,9 @@ impl Simulation {
             }
         };
         body::translate_robot(&mut world, &robot, Vector::new(0.0, 0.0, -clearance));
+        if config.stiction {
+            Stiction::enable(&mut world, &robot);
+        }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
         let imu = ImuModel::new(&config.noise, &mut imu_random);
@@ -179,6 +184,7 @@ impl Simulation {
             battery_charge: 1.0,
             pending_impulse: Vector::ZERO,
             impacts: Impacts::default(),
+            stiction: Stiction::default(),
             config,
         })
     }
@@ -272,7 +278,13 @@ impl Simulation {
                 }
             }
             let speeds = impact::part_speeds(&self.world, &self.robot);
-            self.world.step();
+            let rotation_before = self.torso_rotation();
+            if self.config.stiction {
+                let hooks = self.stiction.prepare(&self.world, &self.robot);
+                self.world.step_with_events(&hooks, &());
+            } else {
+                self.world.step();
+            }
             impact::record(
                 &self.world,
                 &self.robot,
@@ -281,7 +293,7 @@ impl Simulation {
                 &mut self.impacts,
             );
             self.fsr.accumulate(&self.world, &self.robot, dt);
-            rate_sum += self.torso_body_rate();
+            rate_sum += Self::body_rate_between(rotation_before, self.torso_rotation(), dt);
         }
         self.cycles += 1;
         let mean_rate = rate_sum / self.substeps as f32;
@@ -308,17 +320,32 @@ impl Simulation {
             })
     }
 
-    /// The torso's angular velocity in its own frame, rad/s.
-    fn torso_body_rate(&self) -> Vector {
+    /// The torso's orientation in the world.
+    fn torso_rotation(&self) -> Rotation {
         self.world
             .bodies
             .get(self.robot.torso)
-            .map_or(Vector::ZERO, |torso| torso.rotation().inverse() * torso.angvel())
+            .map_or(Rotation::IDENTITY, |torso| torso.position().rotation)
     }
 
-    /// `gyroscope`: the torso's body-frame rate averaged over the cycle's physics steps, as a band-limited
-    /// gyroscope reports it (docs/sim.md, "Sensors"); an instantaneous sample would alias the servos'
-    /// within-cycle vibration into the reading.
+    /// The mean angular velocity in the body's own frame that turns `before` into `after` in `dt`
+    /// seconds, rad/s: the rotation the step really made, which is what a gyroscope integrates. rapier's
+    /// reported velocity is not that: each step moves the bodies with the velocities of its
+    /// penetration-correcting solve and then reports the velocities of a second solve without that
+    /// correction, so a walking torso's turn from the correction never shows in its velocity (0.001 rad/s
+    /// over a straight walk, `session/tests/steering.rs::heading_error_budget`).
+    fn body_rate_between(before: Rotation, after: Rotation, dt: f32) -> Vector {
+        if dt > 0.0 {
+            (before.inverse() * after).to_scaled_axis() / dt
+        } else {
+            Vector::ZERO
+        }
+    }
+
+    /// `gyroscope`: the torso's body-frame rate averaged over the cycle's physics steps (from the rotation
+    /// each step made, [`Simulation::body_rate_between`]), as a band-limited gyroscope reports it
+    /// (docs/sim.md, "Sensors"); an instantaneous sample would alias the servos' within-cycle vibration
+    /// into the reading.
     fn read_sensors(
         &mut self,
         applied: &Actuation,
@@ -554,6 +581,19 @@ impl Simulation {
             }
         }
         f64::from(centre_of_mass.x - sum / 2.0)
+    }
+
+    /// The feet's true poses in the world (left, right), the foot frame as [`TorsoPose`] decomposes it.
+    /// Ground truth, like [`Simulation::ground_truth`]: not a sensor. Used to tell a robot turning on
+    /// its soles (both feet turn) from one turning in its legs (`sim/examples/creep.rs`).
+    pub fn foot_poses(&self) -> [TorsoPose; 2] {
+        let mut poses = [TorsoPose::default(); 2];
+        for (pose, leg) in poses.iter_mut().zip(self.robot.legs.iter()) {
+            if let Some(foot) = self.world.bodies.get(leg.bodies[LEG_JOINT_COUNT - 1]) {
+                *pose = TorsoPose::from_pose(foot.position());
+            }
+        }
+        poses
     }
 
     /// Start the run again from the start pose, with the same seed: the same inputs replay exactly.
