@@ -89,7 +89,6 @@ fn distance_from_start(summary: &WalkSummary) -> f64 {
 }
 
 #[test]
-#[ignore = "issue 19 target not met yet: the heading drifts 5.65 degrees in the minute (target 5); BENCHMARKS.md"]
 fn a_straight_minute_holds_its_heading_and_line() {
     let summary = course(1, &VelocitySchedule::default(), 60.0);
     let (along, across) = along_and_across(&summary, 0.0);
@@ -136,7 +135,6 @@ fn turning_in_place_by_ninety_degrees() {
 }
 
 #[test]
-#[ignore = "issue 19 target not met yet: 8 of 10 scored seeds end within 15 cm (target 9 of 10; `steering_figures`)"]
 fn a_scripted_square_ends_near_its_start() {
     let schedule = square();
     let walk = schedule.end().as_secs_f64() + 3.0;
