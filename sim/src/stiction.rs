@@ -1,8 +1,8 @@
 //! Static friction that remembers where a sole stands: a loaded foot that is not sliding stays where it
 //! touched down. rapier's friction is a velocity constraint with no memory of position, so the small
-//! velocity it leaves each step under the servos' vibration integrates into a drift: the standing robot
-//! turned on its soles by up to 0.6° in 11 s, and it still did with a friction coefficient of 10, where
-//! Coulomb's law allows no slip at all (`cargo run -p sim --release --example creep`, docs/sim.md,
+//! velocity it leaves each step under the servos' vibration integrates into a drift: the standing robot's
+//! feet turned by 0.2–0.3° in 9.5 s while its joints did not move, and still did with a friction
+//! coefficient of 10, where Coulomb's law allows no slip at all (`cargo run -p sim --release --example creep`, docs/sim.md,
 //! "Contact"). A real sole is held by its rubber's elastic grip until the static limit is reached.
 //!
 //! The grip is given to rapier's own friction rather than added beside it: per foot, an anchor (the
