@@ -53,6 +53,46 @@ fn summary(name: &str, outcomes: &[FallOutcome]) {
     );
 }
 
+/// `FALL_CONFIGS="0.8:0.15:1.05;0.4:0.3:0.9"`: fall protection with these protective stiffness, impact
+/// stiffness and impact tilt (rad), each against the same pushes, instead of the default-against-legacy
+/// table. `FALL_FIRST_SEED` (default 1) moves the seeds, so that a sweep tunes on other seeds than the ones
+/// it reports (docs/experiments/fall-protection.md).
+fn sweep(configs: &str, first: u64, runs: u64, strength: f64) {
+    println!(
+        "{runs} pushed falls, {strength} N·s, seeds {first}..={}",
+        first + runs - 1
+    );
+    println!(
+        "| protective stiffness : impact stiffness : impact tilt | fell | detected | detection before first impact, ms: median (min..max) | head touched | head speed at touch, m/s: median / max | hand speed | torso speed | peak arm torque, N·m |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for entry in configs.split(';').filter(|entry| !entry.trim().is_empty()) {
+        let values: Vec<f32> = entry.split(':').filter_map(|v| v.trim().parse().ok()).collect();
+        let [protective, impact, tilt] = values[..] else {
+            eprintln!("falls: FALL_CONFIGS entry {entry:?} is not protective:impact:tilt; skipped");
+            continue;
+        };
+        let config = robot::executor::fall::FallConfig {
+            protective_stiffness: protective,
+            impact_stiffness: impact,
+            impact_tilt: tilt,
+            ..robot::executor::fall::FallConfig::default()
+        };
+        let outcomes: Vec<FallOutcome> = (first..first + runs)
+            .filter_map(|seed| {
+                run(
+                    seed,
+                    Handling::Custom(config),
+                    Some(push_for(seed, strength)),
+                    0.0,
+                    DisturbanceConfig::none(),
+                )
+            })
+            .collect();
+        summary(&format!("{protective} : {impact} : {tilt}"), &outcomes);
+    }
+}
+
 fn main() {
     let mut args = std::env::args().skip(1);
     let runs: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(50);
@@ -60,6 +100,14 @@ fn main() {
         .next()
         .and_then(|a| a.parse().ok())
         .unwrap_or(harness::FALL_IMPULSE);
+    if let Ok(configs) = std::env::var("FALL_CONFIGS") {
+        let first = std::env::var("FALL_FIRST_SEED")
+            .ok()
+            .and_then(|value| value.parse().ok())
+            .unwrap_or(1);
+        sweep(&configs, first, runs, strength);
+        return;
+    }
     println!("{runs} pushed falls, {strength} N·s at the torso, seeds 1..={runs}");
     println!(
         "| handling | fell | detected | detection before first impact, ms: median (min..max) | head touched | head speed at touch, m/s: median / max | hand speed | torso speed | peak arm torque, N·m |"

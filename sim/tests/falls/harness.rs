@@ -19,12 +19,15 @@ const CYCLE: Duration = Duration::from_millis(12);
 pub const FALL_IMPULSE: f64 = 7.0;
 
 /// How the executor handles a fall.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Handling {
     /// Fall protection ([`FallConfig::default`]).
     Protected,
     /// The old handling ([`FallConfig::legacy`]): detect past 1 rad, ramp to the stand at full stiffness.
     Legacy,
+    /// Fall protection with other thresholds or stiffness (the example's tuning sweep).
+    #[allow(dead_code)] // Only the example builds it; the CI test shares this file.
+    Custom(FallConfig),
 }
 
 /// What one pushed run did.
@@ -110,6 +113,7 @@ pub fn executor_config(handling: Handling) -> ExecutorConfig {
         fall: match handling {
             Handling::Protected => FallConfig::default(),
             Handling::Legacy => FallConfig::legacy(),
+            Handling::Custom(config) => config,
         },
         ..ExecutorConfig::default()
     }
