@@ -53,8 +53,8 @@ fn summary(name: &str, outcomes: &[FallOutcome]) {
     );
 }
 
-/// `FALL_CONFIGS="0.8:0.15:1.05;0.4:0.3:0.9"`: fall protection with these protective stiffness, impact
-/// stiffness and impact tilt (rad), each against the same pushes, instead of the default-against-legacy
+/// `FALL_CONFIGS="0.8:0.15:1.05;0.4:0.3:0.9;legacy"`: fall protection with these protective stiffness,
+/// impact stiffness and impact tilt (rad), or the old handling, each against the same pushes, instead of the default-against-legacy
 /// table. `FALL_FIRST_SEED` (default 1) moves the seeds, so that a sweep tunes on other seeds than the ones
 /// it reports (docs/experiments/fall-protection.md).
 fn sweep(configs: &str, first: u64, runs: u64, strength: f64) {
@@ -67,29 +67,39 @@ fn sweep(configs: &str, first: u64, runs: u64, strength: f64) {
     );
     println!("|---|---|---|---|---|---|---|---|---|");
     for entry in configs.split(';').filter(|entry| !entry.trim().is_empty()) {
-        let values: Vec<f32> = entry.split(':').filter_map(|v| v.trim().parse().ok()).collect();
-        let [protective, impact, tilt] = values[..] else {
-            eprintln!("falls: FALL_CONFIGS entry {entry:?} is not protective:impact:tilt; skipped");
-            continue;
-        };
-        let config = robot::executor::fall::FallConfig {
-            protective_stiffness: protective,
-            impact_stiffness: impact,
-            impact_tilt: tilt,
-            ..robot::executor::fall::FallConfig::default()
+        let (name, handling) = if entry.trim() == "legacy" {
+            ("legacy".to_owned(), Handling::Legacy)
+        } else {
+            let values: Vec<f32> = entry.split(':').filter_map(|v| v.trim().parse().ok()).collect();
+            let [protective, impact, tilt] = values[..] else {
+                eprintln!(
+                    "falls: FALL_CONFIGS entry {entry:?} is not protective:impact:tilt or legacy; skipped"
+                );
+                continue;
+            };
+            let config = robot::executor::fall::FallConfig {
+                protective_stiffness: protective,
+                impact_stiffness: impact,
+                impact_tilt: tilt,
+                ..robot::executor::fall::FallConfig::default()
+            };
+            (
+                format!("{protective} : {impact} : {tilt}"),
+                Handling::Custom(config),
+            )
         };
         let outcomes: Vec<FallOutcome> = (first..first + runs)
             .filter_map(|seed| {
                 run(
                     seed,
-                    Handling::Custom(config),
+                    handling,
                     Some(push_for(seed, strength)),
                     0.0,
                     DisturbanceConfig::none(),
                 )
             })
             .collect();
-        summary(&format!("{protective} : {impact} : {tilt}"), &outcomes);
+        summary(&name, &outcomes);
     }
 }
 
