@@ -7,10 +7,14 @@
 //! [--balance "hip ankle rate limit"] [--side front|back]`
 //!
 //! `--keys FILE` replaces both motions with a tuning table, one keyframe a line (`#` starts a comment):
-//! `front|back name | duration_ms | legs_stiffness arms_stiffness | max_tilt or - |`
+//! `front|back name | duration_ms | legs_stiffness arms_stiffness | max_tilt, front, back or - |`
 //! `hip_yaw_pitch hip_roll hip_pitch knee_pitch ankle_pitch [ankle_roll] | shoulder_pitch shoulder_roll elbow_yaw
 //! elbow_roll | head_pitch [| torso_pitch]` (left side, rad); a last field balances the phase on that
-//! IMU torso pitch (`Keyframe::torso_pitch`).
+//! IMU torso pitch (`Keyframe::torso_pitch`). `front` or `back` in the tilt field checks that the IMU
+//! says the robot lies on that side when the phase ends (`Keyframe::lying`). The leg and arm fields may
+//! give the right side its own posture after a `/` (`left numbers / right numbers`, the right written as
+//! for the left: `KeyPose::right`). A line `back then front` appends the committed front motion to the
+//! back's table (a roll onto the front, then the front get-up).
 
 #[path = "../tests/getup/harness.rs"]
 mod harness;
@@ -19,7 +23,7 @@ use std::time::Duration;
 
 use harness::{GetUpOutcome, Lying, run};
 use protocol::{Arm, Leg};
-use robot::executor::getup::{GetUpConfig, KeyPose, Keyframe, PhaseStiffness};
+use robot::executor::getup::{FRONT, GetUpConfig, KeyPose, Keyframe, LyingSide, PhaseStiffness, SidePose};
 use sim::StartPose;
 
 fn numbers(field: &str, count: usize, line: usize) -> Result<Vec<f32>, String> {
@@ -38,6 +42,11 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
         if content.is_empty() {
             continue;
         }
+        if content.split_whitespace().eq(["back", "then", "front"]) {
+            // The roll's phases are followed by the committed front motion.
+            back.extend_from_slice(FRONT);
+            continue;
+        }
         let fields: Vec<&str> = content.split('|').map(str::trim).collect();
         let (head, duration, stiffness, tilt, legs, arms, head_pitch, torso_pitch) = match fields[..] {
             [a, b, c, d, e, f, g] => (a, b, c, d, e, f, g, None),
@@ -51,35 +60,57 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
         let (side, name) = head.split_once(' ').unwrap_or((head, "phase"));
         let duration = numbers(duration, 1, line)?[0];
         let stiffness = numbers(stiffness, 2, line)?;
-        let max_tilt = if tilt == "-" {
-            None
-        } else {
-            Some(numbers(tilt, 1, line)?[0])
+        let (max_tilt, lying) = match tilt {
+            "-" => (None, None),
+            "front" => (None, Some(LyingSide::Front)),
+            "back" => (None, Some(LyingSide::Back)),
+            number => (Some(numbers(number, 1, line)?[0]), None),
         };
+        // A side's legs or arms may differ: "left / right", the right written as for the left.
+        // (The right legs have no HipYawPitch: hip_roll hip_pitch knee_pitch ankle_pitch [ankle_roll].)
+        let (legs, right_legs) = legs.split_once('/').map_or((legs, None), |(l, r)| (l, Some(r)));
+        let (arms, right_arms) = arms.split_once('/').unwrap_or((arms, arms));
+        let asymmetric = right_legs.is_some() || arms.trim() != right_arms.trim();
         // The legs take an optional sixth number, AnkleRoll.
         let l = numbers(legs, 6, line).or_else(|_| numbers(legs, 5, line))?;
         let a = numbers(arms, 4, line)?;
+        let rl = match right_legs {
+            // Prefixed with the shared HipYawPitch so that it reads as the left legs do.
+            Some(right) => [
+                vec![l[0]],
+                numbers(right, 5, line).or_else(|_| numbers(right, 4, line))?,
+            ]
+            .concat(),
+            None => l.clone(),
+        };
+        let ra = numbers(right_arms, 4, line)?;
+        let leg_of = |l: &[f32]| Leg {
+            hip_roll: l[1],
+            hip_pitch: l[2],
+            knee_pitch: l[3],
+            ankle_pitch: l[4],
+            ankle_roll: l.get(5).copied().unwrap_or(0.0),
+        };
+        let arm_of = |a: &[f32]| Arm {
+            shoulder_pitch: a[0],
+            shoulder_roll: a[1],
+            elbow_yaw: a[2],
+            elbow_roll: a[3],
+            wrist_yaw: 0.0,
+            hand: 0.0,
+        };
         let head_pitch = numbers(head_pitch, 1, line)?[0];
         let frame = Keyframe {
             name: Box::leak(name.trim().to_owned().into_boxed_str()),
             pose: KeyPose {
                 hip_yaw_pitch: l[0],
-                leg: Leg {
-                    hip_roll: l[1],
-                    hip_pitch: l[2],
-                    knee_pitch: l[3],
-                    ankle_pitch: l[4],
-                    ankle_roll: l.get(5).copied().unwrap_or(0.0),
-                },
-                arm: Arm {
-                    shoulder_pitch: a[0],
-                    shoulder_roll: a[1],
-                    elbow_yaw: a[2],
-                    elbow_roll: a[3],
-                    wrist_yaw: 0.0,
-                    hand: 0.0,
-                },
+                leg: leg_of(&l),
+                arm: arm_of(&a),
                 head_pitch,
+                right: asymmetric.then(|| SidePose {
+                    leg: leg_of(&rl),
+                    arm: arm_of(&ra),
+                }),
             },
             duration: Duration::from_millis(duration as u64),
             stiffness: PhaseStiffness {
@@ -88,6 +119,7 @@ fn parse_keys(text: &str) -> Result<(Vec<Keyframe>, Vec<Keyframe>), String> {
             },
             max_tilt,
             torso_pitch,
+            lying,
         };
         match side {
             "front" => front.push(frame),
@@ -195,12 +227,13 @@ fn main() -> Result<(), String> {
             if trace {
                 for row in &outcome.trace {
                     println!(
-                        "    {:5.2} s {:28} pitch {:+.2} (IMU {:+.2}) roll {:+.2} height {:.3} CoM ahead {:+.3} FSR {:.1} {:.1} kg (left {:.1} {:.1} / {:.1} {:.1})",
+                        "    {:5.2} s {:28} pitch {:+.2} (IMU {:+.2}) roll {:+.2} turn {:+.2} height {:.3} CoM ahead {:+.3} FSR {:.1} {:.1} kg (left {:.1} {:.1} / {:.1} {:.1})",
                         row.time,
                         row.phase,
                         row.pitch,
                         row.imu_pitch,
                         row.roll,
+                        row.turn,
                         row.height,
                         row.com_ahead,
                         row.fsr[0],

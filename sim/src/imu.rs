@@ -3,11 +3,15 @@
 //!
 //! LoLA's accelerometer reads the negated specific force, Rᵀ(g − a): about (0, 0, −9.81) upright, and its
 //! x component has the sign of the torso pitch (leaning forward or standing downhill reads positive).
-//! The `Angles` are a complementary filter: the gyroscope integrated through the Euler-rate equations,
-//! pulled toward the accelerometer's tilt with a time constant of about 0.6 s, as the board's fusion does.
-//! The roll is an angle on the circle: it is pulled toward the accelerometer's roll the short way round
-//! and kept within ±π, so a torso turned over (roll near ±π, as in a get-up or a fall onto the face) reads
-//! a steady roll instead of one blended through 0 between +π and −π.
+//! The `Angles` are a complementary filter on the direction of gravity in the torso frame: the gyroscope
+//! turns the estimated direction each cycle, and it is pulled toward the accelerometer's direction with a
+//! time constant of about 0.6 s, as the board's fusion does; roll and pitch are read off the estimate.
+//! Filtering the direction rather than the two Euler angles has no singularity: a torso that turns over
+//! through a quarter pitch (lying, rolling from the back onto the front) keeps an estimate that describes
+//! one attitude, where integrating the Euler rates mixed the two ways of writing it, (roll, pitch) and
+//! (roll ± π, π − pitch), and read the tilt 0.3 rad wrong for seconds after a roll. The roll is within
+//! ±π, so a torso turned over (roll near ±π, as in a get-up or a fall onto the face) reads a steady roll
+//! instead of one blended through 0 between +π and −π.
 
 use protocol::sensors::{Imu, TorsoAngles, Vector3};
 
@@ -56,13 +60,20 @@ pub fn tilt_from_accelerometer(lola: [f64; 3]) -> (f64, f64) {
     (roll, pitch)
 }
 
+/// `vector` scaled to unit length, or `None` for a (near) zero or non-finite one.
+fn unit(vector: [f64; 3]) -> Option<[f64; 3]> {
+    let length = vector.iter().map(|value| value * value).sum::<f64>().sqrt();
+    (length.is_finite() && length > 1e-6).then(|| vector.map(|value| value / length))
+}
+
 /// The IMU's state across cycles: per-run biases and the fused angles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImuModel {
     accelerometer_bias: [f64; 3],
     gyroscope_bias: [f64; 3],
-    roll: f64,
-    pitch: f64,
+    /// The estimated direction of gravity in the torso frame, LoLA-signed as the accelerometer (about
+    /// (0, 0, −1) upright), unit length.
+    gravity: [f64; 3],
     started: bool,
 }
 
@@ -89,8 +100,7 @@ impl ImuModel {
         ImuModel {
             accelerometer_bias,
             gyroscope_bias,
-            roll: 0.0,
-            pitch: 0.0,
+            gravity: [0.0, 0.0, -1.0],
             started: false,
         }
     }
@@ -124,28 +134,36 @@ impl ImuModel {
                 random,
             );
         }
-        let (tilt_roll, tilt_pitch) = tilt_from_accelerometer(acc);
+        let measured = unit(acc);
         if self.started {
-            let (sin_roll, cos_roll) = self.roll.sin_cos();
-            let tan_pitch = self.pitch.tan().clamp(-10.0, 10.0);
-            let roll_rate = gyro[0] + (sin_roll * gyro[1] + cos_roll * gyro[2]) * tan_pitch;
-            let pitch_rate = cos_roll * gyro[1] - sin_roll * gyro[2];
-            let predicted_roll = self.roll + roll_rate * cycle_seconds;
-            let predicted_pitch = self.pitch + pitch_rate * cycle_seconds;
-            self.roll = wrap_angle(predicted_roll + FUSION_GAIN * wrap_angle(tilt_roll - predicted_roll));
-            self.pitch = predicted_pitch + FUSION_GAIN * (tilt_pitch - predicted_pitch);
-        } else {
+            // A direction fixed in the world turns against the torso's rate: dv/dt = −ω × v.
+            let [vx, vy, vz] = self.gravity;
+            let [wx, wy, wz] = gyro;
+            let dt = cycle_seconds;
+            let predicted = [
+                vx - (wy * vz - wz * vy) * dt,
+                vy - (wz * vx - wx * vz) * dt,
+                vz - (wx * vy - wy * vx) * dt,
+            ];
+            let blended = match measured {
+                Some(m) => [0, 1, 2].map(|axis| predicted[axis] + FUSION_GAIN * (m[axis] - predicted[axis])),
+                None => predicted,
+            };
+            if let Some(direction) = unit(blended) {
+                self.gravity = direction;
+            }
+        } else if let Some(direction) = measured {
             // The board starts from the accelerometer's tilt: the robot is at rest at power-up.
-            self.roll = tilt_roll;
-            self.pitch = tilt_pitch;
+            self.gravity = direction;
             self.started = true;
         }
+        let (roll, pitch) = tilt_from_accelerometer(self.gravity);
         Imu {
             accelerometer: Vector3::new(acc[0] as f32, acc[1] as f32, acc[2] as f32),
             gyroscope: Vector3::new(gyro[0] as f32, gyro[1] as f32, gyro[2] as f32),
             angles: TorsoAngles {
-                roll: self.roll as f32,
-                pitch: self.pitch as f32,
+                roll: roll as f32,
+                pitch: pitch as f32,
             },
         }
     }

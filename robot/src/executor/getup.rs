@@ -26,36 +26,61 @@ use protocol::{Actuation, Arm, Imu, Joints, Leg, LegJoints};
 pub use keyframes::{BACK, FRONT};
 pub use protocol::LyingSide;
 
-/// One side's target pose of a keyframe; the right side mirrors it.
+/// One side's limbs in a keyframe, written as for the left side (the right side's values are mirrored
+/// from these the same way as a symmetric pose's: hip and ankle roll negated, the arm through
+/// [`nao::poses::mirror_arm`]), so that "the same numbers" means "the same posture" on either side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SidePose {
+    /// The leg, rad.
+    pub leg: Leg<f32>,
+    /// The arm, rad.
+    pub arm: Arm<f32>,
+}
+
+/// A keyframe's target pose: symmetric (the right side mirrors the left) unless [`KeyPose::right`]
+/// gives the right side its own posture, as a roll needs (one arm and leg push while the other tuck).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KeyPose {
     /// HipYawPitch (one motor for both hips), rad.
     pub hip_yaw_pitch: f32,
-    /// The left leg, rad (the right leg takes the same values with hip and ankle roll mirrored).
+    /// The left leg, rad (the right leg takes the same values with hip and ankle roll mirrored, unless
+    /// `right` is given).
     pub leg: Leg<f32>,
-    /// The left arm, rad (mirrored with [`nao::poses::mirror_arm`]).
+    /// The left arm, rad (mirrored with [`nao::poses::mirror_arm`] unless `right` is given).
     pub arm: Arm<f32>,
     /// HeadPitch, rad (head yaw stays 0).
     pub head_pitch: f32,
+    /// The right side's own posture, written as for the left side ([`SidePose`]); `None`: the right
+    /// mirrors `leg` and `arm`.
+    pub right: Option<SidePose>,
 }
 
 impl KeyPose {
+    /// The right side's posture, in the left side's convention.
+    pub fn right_side(&self) -> SidePose {
+        self.right.unwrap_or(SidePose {
+            leg: self.leg,
+            arm: self.arm,
+        })
+    }
+
     /// The full joint targets, clamped to the joint limits.
     pub fn joints(&self) -> Joints<f32> {
         let mut joints = Joints::splat(0.0);
         joints.hip_yaw_pitch = self.hip_yaw_pitch;
         joints.head_pitch = self.head_pitch;
+        let right = self.right_side();
         let right_leg = Leg {
-            hip_roll: -self.leg.hip_roll,
-            ankle_roll: -self.leg.ankle_roll,
-            ..self.leg
+            hip_roll: -right.leg.hip_roll,
+            ankle_roll: -right.leg.ankle_roll,
+            ..right.leg
         };
         joints.legs = LegJoints {
             left: self.leg,
             right: right_leg,
         };
         joints.left_arm = self.arm;
-        joints.right_arm = nao::poses::mirror_arm(self.arm);
+        joints.right_arm = nao::poses::mirror_arm(right.arm);
         let limits = &nao::joint_limits::JOINT_LIMITS;
         joints.zip_with(joints, |joint, value, _| limits.get(joint).clamp(value))
     }
@@ -100,6 +125,10 @@ pub struct Keyframe {
     /// same smoothstep as the joints) from the previous keyframe's pitch, or the pitch measured when the
     /// phase began if that one has none, to this. `None`: open loop.
     pub torso_pitch: Option<f32>,
+    /// A checkpoint on which side the robot lies when the phase ends ([`lying_side`] from the IMU), for
+    /// a motion that turns the robot over before it gets up (the back's roll onto the front); `None`:
+    /// not checked.
+    pub lying: Option<LyingSide>,
 }
 
 /// The balance feedback of the phases that carry a [`Keyframe::torso_pitch`]: a PD term on the IMU's
@@ -199,13 +228,20 @@ pub fn torso_tilt(imu: &Imu) -> f32 {
 }
 
 /// Which side the IMU says the robot lies on, or `None` (upright, or on a side).
+///
+/// It reads the sine of the pitch, the share of gravity along the torso's forward axis, rather than the
+/// pitch itself: a torso turned over can read its attitude either as (roll, pitch) or as (roll ± π,
+/// π − pitch), both the same orientation (the IMU's roll wraps at ±π, and its fused pitch can pass a
+/// quarter turn after a roll), and the sine is the same for both.
 pub fn lying_side(imu: &Imu, config: &GetUpConfig) -> Option<LyingSide> {
     let pitch = imu.angles.pitch;
-    if !pitch.is_finite() {
+    let forward = pitch.sin();
+    let threshold = config.lying_pitch.clamp(0.0, std::f32::consts::FRAC_PI_2).sin();
+    if !forward.is_finite() {
         None
-    } else if pitch > config.lying_pitch {
+    } else if forward > threshold {
         Some(LyingSide::Front)
-    } else if pitch < -config.lying_pitch {
+    } else if forward < -threshold {
         Some(LyingSide::Back)
     } else {
         None
@@ -264,10 +300,28 @@ pub struct GetUpFailure {
     pub tilt: f32,
     /// The largest tilt allowed there, rad.
     pub limit: f32,
+    /// The side the robot should have lain on there, if that was the checkpoint that failed
+    /// ([`Keyframe::lying`]).
+    pub expected_side: Option<LyingSide>,
+    /// The IMU pitch read there, rad.
+    pub pitch: f32,
 }
 
 impl std::fmt::Display for GetUpFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(side) = self.expected_side {
+            let side = match side {
+                LyingSide::Front => "front",
+                LyingSide::Back => "back",
+            };
+            return write!(
+                f,
+                "the robot did not turn onto its {side} at \"{}\": IMU pitch {:.0}°, tilt {:.0}°",
+                self.phase,
+                self.pitch.to_degrees(),
+                self.tilt.to_degrees()
+            );
+        }
         write!(
             f,
             "the torso did not follow the get-up at \"{}\": tilt {:.0}° where at most {:.0}° was expected",
@@ -315,7 +369,8 @@ impl GetUp {
         }
     }
 
-    /// Which side it gets up from.
+    /// Which side it lies on: the side it started from, or the side a [`Keyframe::lying`] checkpoint
+    /// has since confirmed.
     pub fn side(&self) -> LyingSide {
         self.side
     }
@@ -333,11 +388,20 @@ impl GetUp {
     /// Advance to `now` with this cycle's IMU reading.
     pub fn step(&mut self, now: Duration, imu: &Imu, config: &GetUpConfig) -> GetUpStep {
         let tilt = torso_tilt(imu);
-        if tilt > config.abort_tilt {
+        // While the robot turns over (a lying checkpoint is still ahead), it rolls on the ground through
+        // head-down attitudes that would read as having rolled past lying; the checkpoint judges the
+        // roll instead.
+        let turning = self
+            .motion
+            .get(self.index..)
+            .is_some_and(|rest| rest.iter().any(|frame| frame.lying.is_some()));
+        if tilt > config.abort_tilt && !turning {
             return GetUpStep::Failed(GetUpFailure {
                 phase: self.phase().unwrap_or("the end"),
                 tilt,
                 limit: config.abort_tilt,
+                expected_side: None,
+                pitch: imu.angles.pitch,
             });
         }
         let pitch = if imu.angles.pitch.is_finite() {
@@ -385,7 +449,23 @@ impl GetUp {
                     phase: frame.name,
                     tilt,
                     limit,
+                    expected_side: None,
+                    pitch,
                 });
+            }
+            if let Some(expected) = frame.lying {
+                if lying_side(imu, config) != Some(expected) {
+                    return GetUpStep::Failed(GetUpFailure {
+                        phase: frame.name,
+                        tilt,
+                        limit: config.abort_tilt,
+                        expected_side: Some(expected),
+                        pitch,
+                    });
+                }
+                // Turned over: from here on the robot lies on this side (what an interruption's
+                // protective hold is chosen for).
+                self.side = expected;
             }
             self.index += 1;
             self.phase_started += frame.duration;

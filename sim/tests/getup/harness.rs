@@ -70,6 +70,9 @@ pub struct TraceRow {
     pub roll: f64,
     /// The IMU's fused pitch, rad (what the robot balances on).
     pub imu_pitch: f32,
+    /// How far the true torso has turned about its long axis from lying on its back, rad: 0 chest up,
+    /// +π/2 on its left side, ±π chest down (for tuning a roll, where the Euler roll is ill-defined).
+    pub turn: f64,
     /// True torso origin above the ground, m.
     pub height: f64,
     /// Centre of mass ahead of the soles' midpoint, m.
@@ -245,6 +248,7 @@ pub fn run(seed: u64, lying: Lying, getup: GetUpConfig) -> Option<GetUpOutcome> 
                 pitch: truth.torso.pitch,
                 roll: truth.torso.roll,
                 imu_pitch: sensors.imu.angles.pitch,
+                turn: (-truth.torso.roll.sin() * truth.torso.pitch.cos()).atan2(-truth.torso.pitch.sin()),
                 height: truth.torso_height,
                 com_ahead: simulation.centre_of_mass_over_soles(),
                 fsr: [sensors.fsr.left.total(), sensors.fsr.right.total()],
