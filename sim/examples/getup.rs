@@ -4,7 +4,7 @@
 //! Prints the table in docs/experiments/getup.md.
 //!
 //! `cargo run -p sim --example getup -- [tries] [--pushed] [--verbose] [--trace] [--keys FILE]
-//! [--balance "hip ankle rate limit"] [--side front|back]`
+//! [--balance "hip ankle rate limit"] [--side front|back] [--first-seed N]`
 //!
 //! `--keys FILE` replaces both motions with a tuning table, one keyframe a line (`#` starts a comment):
 //! `front|back name | duration_ms | legs_stiffness arms_stiffness | max_tilt, front, back or - |`
@@ -150,6 +150,8 @@ fn main() -> Result<(), String> {
     let mut tries: u64 = 10;
     let (mut pushed, mut verbose, mut trace, mut keys, mut balance) = (false, false, false, None, None);
     let mut side: Option<String> = None;
+    // Seeds first..first + tries; the tables were tuned on 1..=10, so fresh seeds check them honestly.
+    let mut first: u64 = 1;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -159,6 +161,12 @@ fn main() -> Result<(), String> {
             "--keys" => keys = args.next(),
             "--balance" => balance = args.next(),
             "--side" => side = args.next(),
+            "--first-seed" => {
+                let text = args.next().unwrap_or_default();
+                first = text
+                    .parse()
+                    .map_err(|_| format!("--first-seed takes a seed number, not \"{text}\""))?;
+            }
             number => tries = number.parse().map_err(|_| format!("unknown argument {number}"))?,
         }
     }
@@ -211,11 +219,12 @@ fn main() -> Result<(), String> {
         let keep = usize::from(side == "back");
         starts = vec![starts.swap_remove(keep)];
     }
-    println!("| start | stood up | tries (seeds 1..={tries}) |");
+    let last = first + tries.saturating_sub(1);
+    println!("| start | stood up | tries (seeds {first}..={last}) |");
     println!("|---|---|---|");
     for (name, lying) in starts {
         let mut stood = 0;
-        for seed in 1..=tries {
+        for seed in first..=last {
             let outcome = run(seed, lying, getup).ok_or("the simulator refused its config")?;
             stood += usize::from(outcome.stood());
             if verbose {

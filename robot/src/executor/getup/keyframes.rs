@@ -258,9 +258,9 @@ const fn chain<const A: usize, const B: usize, const N: usize>(
 /// with the torso still flat, three that throw it onto its right side and over (the legs and arms on the
 /// two sides doing different things), and a soft phase lying on the front whose end checks, from the
 /// IMU, that the robot now lies on its front. While it turns, the abort tilt waits for that checkpoint
-/// (the torso passes head-down attitudes on the ground). Found by a search in the simulator scored on
-/// the true roll (docs/experiments/getup.md, `getup-trials/roll_search.py`), not designed by hand: the
-/// numbers have no meaning beyond that table.
+/// (the torso passes head-down attitudes on the ground). Found by a scripted search in the simulator,
+/// scored on the true roll on seeds 1–10 (docs/experiments/getup.md; the search script was not kept),
+/// not designed by hand: the numbers have no meaning beyond that table.
 pub const ROLL: [Keyframe; 7] = [
     Keyframe {
         name: "wound up: left knee in, right leg and arm out",
