@@ -34,7 +34,7 @@ use protocol::{
 };
 
 use control::smoothing::ImuSmoother;
-use control::walk::{FootPlacer, WalkEngine, WalkOutput};
+use control::walk::{BalanceConfig, Balancer, FootPlacer, WalkEngine, WalkOutput};
 
 use crate::heading::HeadingHold;
 use crate::health::{Health, HealthConfig};
@@ -74,6 +74,8 @@ pub struct ExecutorConfig {
     pub fall: fall::FallConfig,
     /// The get-up motions and when one may start.
     pub getup: getup::GetUpConfig,
+    /// The walk's balance stabiliser (gyroscope feedback on the support leg), on by default.
+    pub balance: BalanceConfig,
 }
 
 impl Default for ExecutorConfig {
@@ -85,6 +87,7 @@ impl Default for ExecutorConfig {
             health: HealthConfig::default(),
             fall: fall::FallConfig::default(),
             getup: getup::GetUpConfig::default(),
+            balance: BalanceConfig::default(),
         }
     }
 }
@@ -148,6 +151,9 @@ pub struct Executor {
     walk_output: Option<WalkOutput>,
     /// Moves the swing foot's landing point for a policy's foot placement (issue 24).
     placer: FootPlacer,
+    /// The balance stabiliser's filters, and what it adds to the walk's legs this cycle.
+    balancer: Balancer,
+    balance_offsets: protocol::LegJoints<f64>,
     last_cycle: Option<Duration>,
     imu_smoother: ImuSmoother,
     smoothed_imu: protocol::Imu,
@@ -196,6 +202,8 @@ impl Executor {
             walk: WalkEngine::new(),
             walk_output: None,
             placer: FootPlacer::default(),
+            balancer: Balancer::default(),
+            balance_offsets: protocol::LegJoints::default(),
             imu_smoother: ImuSmoother::default(),
             smoothed_imu: protocol::Imu::default(),
             last_cycle: None,
@@ -652,6 +660,14 @@ impl Executor {
         } else {
             None
         };
+        // The stabiliser's filters run every cycle, so they have settled when a walk starts; it adds
+        // offsets only while a walk program reports a phase.
+        self.balancer
+            .update(&self.config.balance, dt.as_secs_f64(), &sensors.imu);
+        let phase = self.walk_output.as_ref().and_then(|output| output.phase);
+        self.balance_offsets = self
+            .balancer
+            .offsets(&self.config.balance, phase.as_ref(), &sensors.imu);
         if let Some(tag) = self.walk_output.as_ref().and_then(|output| output.switched_to) {
             // A requested switch takes effect at the walk engine's next cycle boundary.
             self.pending_gait = None;
@@ -746,6 +762,8 @@ impl Executor {
         self.walk = WalkEngine::new();
         self.walk_output = None;
         self.placer.reset();
+        self.balancer.reset();
+        self.balance_offsets = protocol::LegJoints::default();
         let to = if program == ProgramKind::Sit {
             sit_pose()
         } else {
@@ -832,6 +850,9 @@ impl Executor {
                 let correction = add(self.correction.at(now), self.policy_correction());
                 let offsets = correction.to_leg_offsets();
                 position.legs = position.legs.zip_with(offsets, |value, delta| value + delta);
+                position.legs = position
+                    .legs
+                    .zip_with(self.balance_offsets, |value, delta| value + delta as f32);
                 Actuation {
                     position,
                     stiffness: active_stiffness(),

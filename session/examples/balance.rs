@@ -1,0 +1,180 @@
+//! Walk a course through the whole robot core (station, executor with its balance stabiliser, simulator in
+//! lockstep, default pushes), with the stabiliser on or off, and report falls and distance per seed.
+//!
+//! `cargo run -p session --release --example balance -- COURSE SECONDS SEEDS on|off|both`
+//! e.g. `... -- uphill:4 120 1,2,3,4 both`. The station is the one `lab tdsm online` walks with (the gait
+//! database, terrain recognition choosing the gait). `BALANCE='{"ankle_pitch_gain":0.2}'` overrides the
+//! stabiliser's defaults for tuning runs (serde, missing fields take the defaults). Development seeds only:
+//! the seeds of `lab/evaluation/terrain.json`'s test set and steering's scored seeds must not be walked.
+
+use std::time::Duration;
+
+use control::walk::BalanceConfig;
+use session::lockstep::LockstepConfig;
+use session::lockstep::walk::{Corrector, Demonstration, WalkPlan, run_walk};
+use session::setup::WalkChoice;
+
+type Error = Box<dyn std::error::Error + Send + Sync>;
+
+/// Corrects nothing; keeps the simulator's last torso pose to say which way a fall went (reporting only:
+/// nothing on the robot reads it).
+#[derive(Default)]
+struct Watcher {
+    last: Option<sim::TorsoPose>,
+}
+
+impl Corrector for Watcher {
+    fn correction(&mut self, _frame: &protocol::SensorFrame) -> Option<protocol::HipCorrection> {
+        None
+    }
+
+    fn demonstrate(&mut self, _frame: &protocol::SensorFrame, truth: &sim::GroundTruth) -> Demonstration {
+        self.last = Some(truth.torso);
+        Demonstration {
+            hips: None,
+            feet: None,
+        }
+    }
+}
+
+/// Which way the torso went, from its pitch and roll at the end: "back", "forward", "left", "right".
+fn direction(pose: Option<sim::TorsoPose>) -> &'static str {
+    match pose {
+        None => "?",
+        Some(pose) if pose.pitch.abs() >= pose.roll.abs() => {
+            if pose.pitch > 0.0 {
+                "forward"
+            } else {
+                "back"
+            }
+        }
+        Some(pose) => {
+            if pose.roll > 0.0 {
+                "right"
+            } else {
+                "left"
+            }
+        }
+    }
+}
+
+/// Seeds no tuning run may walk: terrain's test set and steering's scored square and sideways seeds.
+const RESERVED: [std::ops::RangeInclusive<u64>; 3] = [7001..=7010, 100..=109, 200..=209];
+
+fn main() -> Result<(), Error> {
+    let arguments: Vec<String> = std::env::args().collect();
+    let course_text = arguments.get(1).map_or("flat", String::as_str);
+    let course = sim::Course::parse(course_text)?;
+    let seconds: f64 = arguments
+        .get(2)
+        .map_or(Ok(120.0), |text| text.parse())
+        .map_err(|error| format!("SECONDS {:?}: {error}", arguments.get(2)))?;
+    let seeds = arguments
+        .get(3)
+        .map_or("1", String::as_str)
+        .split(',')
+        .map(|text| {
+            text.trim()
+                .parse::<u64>()
+                .map_err(|error| format!("seed {text:?}: {error}"))
+        })
+        .collect::<Result<Vec<u64>, String>>()?;
+    if let Some(seed) = seeds
+        .iter()
+        .find(|seed| RESERVED.iter().any(|range| range.contains(seed)))
+    {
+        return Err(
+            format!("seed {seed} is a reserved test or scored seed: walk development seeds only").into(),
+        );
+    }
+    let modes: &[bool] = match arguments.get(4).map_or("both", String::as_str) {
+        "on" => &[true],
+        "off" => &[false],
+        "both" => &[false, true],
+        other => return Err(format!("mode {other:?}: expected on, off or both").into()),
+    };
+    let tuned: BalanceConfig = match std::env::var("BALANCE") {
+        Ok(json) => serde_json::from_str(&json).map_err(|error| format!("BALANCE {json:?}: {error}"))?,
+        Err(_) => BalanceConfig::default(),
+    };
+    let station = session::setup::station_config(&WalkChoice::Gait)?;
+    for &on in modes {
+        let balance = if on { tuned } else { BalanceConfig::off() };
+        let label = if on { "on " } else { "off" };
+        // Two walks at a time: the machine has two cores.
+        let results = seeds
+            .chunks(2)
+            .flat_map(|pair| {
+                std::thread::scope(|scope| {
+                    let handles: Vec<_> = pair
+                        .iter()
+                        .map(|&seed| {
+                            let mut config =
+                                LockstepConfig::with_simulator(course.clone(), seed, station.clone());
+                            config.executor.balance = balance;
+                            scope.spawn(move || walk(config, seconds))
+                        })
+                        .collect();
+                    handles
+                        .into_iter()
+                        .map(|handle| {
+                            handle
+                                .join()
+                                .unwrap_or_else(|_| Err("a walk thread panicked".to_owned()))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect::<Vec<_>>();
+        let (mut falls, mut distance) = (0, 0.0);
+        for result in results {
+            let (summary, way) = result?;
+            // The last push that started before the fall, and how long before it.
+            let push = summary.fall_time_s.and_then(|fall| {
+                summary
+                    .pushes
+                    .iter()
+                    .rev()
+                    .find(|push| push.start_s <= fall)
+                    .map(|push| {
+                        format!(
+                            ", last push {:.2} s before from {:.0}°",
+                            fall - push.start_s,
+                            push.direction_deg
+                        )
+                    })
+            });
+            falls += u32::from(summary.fell);
+            distance += summary.distance_m;
+            println!(
+                "balance {label} {course_text} seed {}: {:.2} m, {}{}",
+                summary.seed,
+                summary.distance_m,
+                summary
+                    .fall_time_s
+                    .map_or(format!("no fall in {seconds} s"), |time| format!(
+                        "fell {way} at {time:.1} s"
+                    )),
+                push.unwrap_or_default()
+            );
+        }
+        println!(
+            "balance {label} {course_text}: {falls}/{} fell within {seconds} s, {distance:.1} m in all",
+            seeds.len()
+        );
+    }
+    Ok(())
+}
+
+/// One walk, and which way it fell.
+fn walk(
+    config: LockstepConfig,
+    seconds: f64,
+) -> Result<(session::lockstep::walk::WalkSummary, &'static str), String> {
+    let seed = config.sim.seed;
+    let mut watcher = Watcher::default();
+    let plan = WalkPlan::for_duration(Duration::from_secs_f64(seconds));
+    let summary =
+        run_walk(config, &plan, None, &mut watcher).map_err(|error| format!("seed {seed}: {error}"))?;
+    Ok((summary, direction(watcher.last)))
+}
