@@ -4,7 +4,8 @@
 //! `cargo run -p session --release --example balance -- COURSE SECONDS SEEDS on|off|both`
 //! e.g. `... -- uphill:4 120 1,2,3,4 both`. The station is the one `lab tdsm online` walks with (the gait
 //! database, terrain recognition choosing the gait). `BALANCE='{"ankle_pitch_gain":0.2}'` overrides the
-//! stabiliser's defaults for tuning runs (serde, missing fields take the defaults). Development seeds only:
+//! stabiliser's defaults for tuning runs (serde, missing fields take the defaults); `QUIET=1` walks without
+//! pushes, noise or backlash, `NO_PUSHES=1` without pushes only. Development seeds only:
 //! the seeds of `lab/evaluation/terrain.json`'s test set and steering's scored seeds must not be walked.
 
 use std::time::Duration;
@@ -112,6 +113,14 @@ fn main() -> Result<(), Error> {
                             let mut config =
                                 LockstepConfig::with_simulator(course.clone(), seed, station.clone());
                             config.executor.balance = balance;
+                            // QUIET=1: no pushes, noise or backlash, to tell the slope from the pushes.
+                            if std::env::var("QUIET").is_ok_and(|value| value == "1") {
+                                config.sim.disturbances = sim::DisturbanceConfig::none();
+                            }
+                            // NO_PUSHES=1: the default noise and backlash, but no pushes.
+                            if std::env::var("NO_PUSHES").is_ok_and(|value| value == "1") {
+                                config.sim.disturbances.push_rate = 0.0;
+                            }
                             scope.spawn(move || walk(config, seconds))
                         })
                         .collect();
