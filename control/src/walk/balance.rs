@@ -123,12 +123,12 @@ impl Balancer {
         let tau = 1.0 / (std::f64::consts::TAU * config.gyro_cutoff_hz.max(1e-3));
         let fast = dt / (tau + dt);
         let slow = dt / (config.reference_time_constant_s.max(dt) + dt);
-        for axis in 0..2 {
-            self.rate[axis] += fast * (rate[axis] - self.rate[axis]);
+        for (filtered, reading) in self.rate.iter_mut().zip(rate) {
+            *filtered += fast * (reading - *filtered);
         }
         let reference = self.reference.get_or_insert(angles);
-        for axis in 0..2 {
-            reference[axis] += slow * (angles[axis] - reference[axis]);
+        for (mean, reading) in reference.iter_mut().zip(angles) {
+            *mean += slow * (reading - *mean);
         }
     }
 
