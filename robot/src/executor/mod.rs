@@ -7,7 +7,8 @@
 //! missing or bad data degrades to holding a safe pose.
 //!
 //! The walk programs `Gait` and `Playback` run `control::walk::WalkEngine`, whose phase goes into every
-//! frame; gait switches take effect at its next cycle boundary.
+//! frame; gait switches take effect at its next cycle boundary. While one runs, the balance stabiliser
+//! (`control::walk::balance`, [`ExecutorConfig::balance`]) adds its feedback from the IMU to the legs.
 
 pub mod correction;
 pub mod fall;
