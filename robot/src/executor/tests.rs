@@ -24,7 +24,11 @@ struct Rig {
 
 impl Rig {
     fn new() -> Self {
-        let mut executor = Executor::new(ExecutorConfig::default());
+        Rig::with_config(ExecutorConfig::default())
+    }
+
+    fn with_config(config: ExecutorConfig) -> Self {
+        let mut executor = Executor::new(config);
         let hello = executor.hello().clone();
         assert!(matches!(
             executor.handle_message(Duration::ZERO, StationMessage::Hello(hello)),
@@ -370,6 +374,39 @@ fn corrections_move_hips_and_the_opposite_ankles_and_expire() {
         (corrected.hip_roll - plain.hip_roll).abs() < 1e-4,
         "{corrected:?} vs {plain:?}"
     );
+}
+
+#[test]
+fn the_balance_stabiliser_turns_a_torso_pitched_back_forward_about_the_hips_and_off_adds_nothing() {
+    // Two executors walk the same gait on the same (tilted) IMU; only one runs the stabiliser.
+    let mut balanced = Rig::new();
+    let mut plain = Rig::with_config(ExecutorConfig {
+        balance: control::walk::BalanceConfig::off(),
+        ..ExecutorConfig::default()
+    });
+    let pitch = -0.15;
+    for rig in [&mut balanced, &mut plain] {
+        rig.sensors.imu.angles.pitch = pitch;
+        rig.command(Command::Arm);
+        rig.run(Duration::from_secs(2), true, true);
+        rig.command(Command::SetWalkProgram(gait()));
+        rig.run(Duration::from_millis(600), true, true);
+    }
+    let config = control::walk::BalanceConfig::default();
+    let expected = (config.posture_pitch_gain * (f64::from(pitch) - config.lean_target)) as f32;
+    let legs = |rig: &Rig| rig.last.as_ref().expect("ran").actuation.position.legs;
+    let (with, without) = (legs(&balanced), legs(&plain));
+    for (with, without) in [(with.left, without.left), (with.right, without.right)] {
+        assert!(
+            (with.hip_pitch - without.hip_pitch - expected).abs() < 1e-3,
+            "{with:?} vs {without:?}"
+        );
+        assert!(
+            (with.ankle_pitch - without.ankle_pitch + expected).abs() < 1e-3,
+            "{with:?} vs {without:?}"
+        );
+        assert!((with.knee_pitch - without.knee_pitch).abs() < 1e-6);
+    }
 }
 
 #[test]
