@@ -75,7 +75,10 @@ pub struct ExecutorConfig {
     pub fall: fall::FallConfig,
     /// The get-up motions and when one may start.
     pub getup: getup::GetUpConfig,
-    /// The walk's balance stabiliser (gyroscope feedback on the support leg), on by default.
+    /// The walk's balance stabiliser (posture and gyroscope feedback on the legs). Off by default: with
+    /// it on, "open loop" in the trial and demonstration tables would no longer be open loop, and a
+    /// station sending the hand-tuned policy would double its posture gain. `BalanceConfig::default()`
+    /// holds the gains tuned on development seeds (docs/experiments/walk-balance.md).
     pub balance: BalanceConfig,
 }
 
@@ -88,7 +91,7 @@ impl Default for ExecutorConfig {
             health: HealthConfig::default(),
             fall: fall::FallConfig::default(),
             getup: getup::GetUpConfig::default(),
-            balance: BalanceConfig::default(),
+            balance: BalanceConfig::off(),
         }
     }
 }

@@ -379,11 +379,12 @@ fn corrections_move_hips_and_the_opposite_ankles_and_expire() {
 #[test]
 fn the_balance_stabiliser_turns_a_torso_pitched_back_forward_about_the_hips_and_off_adds_nothing() {
     // Two executors walk the same gait on the same (tilted) IMU; only one runs the stabiliser.
-    let mut balanced = Rig::new();
-    let mut plain = Rig::with_config(ExecutorConfig {
-        balance: control::walk::BalanceConfig::off(),
+    // The stabiliser is off by default, so the balanced rig turns on its tuned gains.
+    let mut balanced = Rig::with_config(ExecutorConfig {
+        balance: control::walk::BalanceConfig::default(),
         ..ExecutorConfig::default()
     });
+    let mut plain = Rig::new();
     let pitch = -0.15;
     for rig in [&mut balanced, &mut plain] {
         rig.sensors.imu.angles.pitch = pitch;
