@@ -4,7 +4,8 @@
 //!   and at least 99 % of the reliable commands complete within 1 s.
 //! - 30 % loss (plus 10 % corruption): nothing unsafe is accepted. Motion requests while disarmed, NaN
 //!   parameters and NaN corrections are refused, every actuation that reaches the body is finite and
-//!   within the joint limits, and the agent never walks, although every command got its reply.
+//!   within the joint limits, and the agent never walks, although every command got its answer (sent
+//!   again, as an operator would, when the loss made it arrive after its expiry or lost the connection).
 
 mod fault_support;
 
@@ -12,7 +13,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use fault_support::{Rig, gait, name};
-use link::ControlState;
+use link::{ControlState, LinkError};
 use protocol::{
     ArmState, Command, HipCorrection, NackReason, ProgramKind, Reply, StationDatagram, WalkProgram,
 };
@@ -177,16 +178,34 @@ fn thirty_percent_loss_with_corruption_accepts_nothing_unsafe() {
     eprintln!("30 % loss: agent {statistics:?}, proxy {counts:?}");
 }
 
+/// How often the 30 % loss script sends a command whose answer the loss made late or lost.
+const COMMAND_ATTEMPTS: usize = 5;
+
 /// Commands that must be refused, interleaved with ones that must be accepted, and bad corrections.
 // A test helper outside `#[test]`, which clippy cannot tell from production code: failing loudly is its job.
 #[allow(clippy::panic)]
 fn run_script(rig: &Rig) {
+    // Under 30 % loss a command can be delivered after its expiry (the stream's retransmissions back
+    // off) or lose its connection; the agent refuses the late one, and an operator sends it again. Either
+    // way nothing ran, so the script retries those, a few times, and checks every other answer.
     let command = |command: Command| {
         let label = name(&command);
-        match rig.station.command(command) {
-            Ok(reply) => reply,
-            Err(error) => panic!("{label}: no reply under 30 % loss: {error}"),
+        let mut last = String::new();
+        for _attempt in 0..COMMAND_ATTEMPTS {
+            match rig.station.command(command.clone()) {
+                Ok(Reply::Nack {
+                    reason: reason @ NackReason::Expired { .. },
+                    ..
+                }) => last = reason.to_string(),
+                Ok(reply) => return reply,
+                Err(error @ (LinkError::Timeout { .. } | LinkError::NotConnected)) => {
+                    last = error.to_string();
+                    std::thread::sleep(Duration::from_millis(200));
+                }
+                Err(error) => panic!("{label}: no reply under 30 % loss: {error}"),
+            }
         }
+        panic!("{label}: no answer in {COMMAND_ATTEMPTS} attempts under 30 % loss, the last: {last}")
     };
     let nack = |reply: Reply| match reply {
         Reply::Nack { reason, .. } => reason,
