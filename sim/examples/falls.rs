@@ -57,6 +57,22 @@ fn summary(name: &str, outcomes: &[FallOutcome]) {
 /// impact stiffness and impact tilt (rad), or the old handling, each against the same pushes, instead of the default-against-legacy
 /// table. `FALL_FIRST_SEED` (default 1) moves the seeds, so that a sweep tunes on other seeds than the ones
 /// it reports (docs/experiments/fall-protection.md).
+/// One pushed fall per seed, with `handling`, calm otherwise (the falls of the tables).
+fn pushed_falls(seeds: impl IntoIterator<Item = u64>, handling: Handling, strength: f64) -> Vec<FallOutcome> {
+    seeds
+        .into_iter()
+        .filter_map(|seed| {
+            run(
+                seed,
+                handling,
+                Some(push_for(seed, strength)),
+                0.0,
+                DisturbanceConfig::none(),
+            )
+        })
+        .collect()
+}
+
 fn sweep(configs: &str, first: u64, runs: u64, strength: f64) {
     println!(
         "{runs} pushed falls, {strength} N·s, seeds {first}..={}",
@@ -88,18 +104,7 @@ fn sweep(configs: &str, first: u64, runs: u64, strength: f64) {
                 Handling::Custom(config),
             )
         };
-        let outcomes: Vec<FallOutcome> = (first..first + runs)
-            .filter_map(|seed| {
-                run(
-                    seed,
-                    handling,
-                    Some(push_for(seed, strength)),
-                    0.0,
-                    DisturbanceConfig::none(),
-                )
-            })
-            .collect();
-        summary(&name, &outcomes);
+        summary(&name, &pushed_falls(first..first + runs, handling, strength));
     }
 }
 
@@ -124,18 +129,7 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|---|");
     for (name, handling) in [("protected", Handling::Protected), ("legacy", Handling::Legacy)] {
-        let outcomes: Vec<FallOutcome> = (1..=runs)
-            .filter_map(|seed| {
-                run(
-                    seed,
-                    handling,
-                    Some(push_for(seed, strength)),
-                    0.0,
-                    DisturbanceConfig::none(),
-                )
-            })
-            .collect();
-        summary(name, &outcomes);
+        summary(name, &pushed_falls(1..=runs, handling, strength));
     }
     // False detections: walks that do not fall, undisturbed and under the default random pushes.
     for (name, disturbances) in [
