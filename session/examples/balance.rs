@@ -5,7 +5,8 @@
 //! e.g. `... -- uphill:4 120 1,2,3,4 both`. The station is the one `lab tdsm online` walks with (the gait
 //! database, terrain recognition choosing the gait). `BALANCE='{"ankle_pitch_gain":0.2}'` overrides the
 //! stabiliser's defaults for tuning runs (serde, missing fields take the defaults); `QUIET=1` walks without
-//! pushes, noise or backlash, `NO_PUSHES=1` without pushes only. `GAIT='{"hip_height":0.175}'` changes
+//! pushes, noise or backlash, `NO_PUSHES=1` without pushes only; `TRACE=1` prints the torso's true pitch and roll, the
+//! gyroscope, the centre of mass and the feet every cycle (one seed at a time). `GAIT='{"hip_height":0.175}'` changes
 //! these gait parameters in all three database gaits (flat, uphill, downhill), `GAIT_UPHILL` (and
 //! `GAIT_FLAT`, `GAIT_DOWNHILL`) in one of them, after `GAIT`. Development seeds only:
 //! the seeds of `lab/evaluation/terrain.json`'s test set and steering's scored seeds must not be walked.
@@ -24,6 +25,8 @@ type Error = Box<dyn std::error::Error + Send + Sync>;
 #[derive(Default)]
 struct Watcher {
     last: Option<sim::TorsoPose>,
+    /// `TRACE=1`: print a line of truth and IMU every cycle (for one seed at a time).
+    trace: bool,
 }
 
 impl Corrector for Watcher {
@@ -33,6 +36,28 @@ impl Corrector for Watcher {
 
     fn demonstrate(&mut self, _frame: &protocol::SensorFrame, truth: &sim::GroundTruth) -> Demonstration {
         self.last = Some(truth.torso);
+        if self.trace {
+            let com = truth.centre_of_mass;
+            let feet = &truth.feet;
+            let push = truth.last_push.map_or(0.0, |push| push.direction.to_degrees());
+            println!(
+                "trace t {:.3} pitch {:+.3} roll {:+.3} gyro_y {:+.2} gyro_x {:+.2} com_x {:.3} com_y {:+.3} torso_x {:.3} feet L {:.3}{} R {:.3}{} pushes {} dir {push:.0} phase {}",
+                truth.time.as_secs_f64(),
+                truth.torso.pitch,
+                truth.torso.roll,
+                _frame.imu.gyroscope.y,
+                _frame.imu.gyroscope.x,
+                com[0],
+                com[1],
+                truth.torso.position[0],
+                feet.left.distance,
+                if feet.left.in_contact() { "*" } else { " " },
+                feet.right.distance,
+                if feet.right.in_contact() { "*" } else { " " },
+                truth.pushes,
+                _frame.phase.map_or(-1, |phase| i32::from(phase.index)),
+            );
+        }
         Demonstration {
             hips: None,
             feet: None,
@@ -214,7 +239,10 @@ fn walk(
     seconds: f64,
 ) -> Result<(session::lockstep::walk::WalkSummary, &'static str), String> {
     let seed = config.sim.seed;
-    let mut watcher = Watcher::default();
+    let mut watcher = Watcher {
+        trace: std::env::var("TRACE").is_ok_and(|value| value == "1"),
+        ..Watcher::default()
+    };
     let plan = WalkPlan::for_duration(Duration::from_secs_f64(seconds));
     let summary =
         run_walk(config, &plan, None, &mut watcher).map_err(|error| format!("seed {seed}: {error}"))?;
