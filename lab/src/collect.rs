@@ -294,6 +294,8 @@ fn collect_one(
         ),
         periods: Some(u64::from(periods)),
         setup: vec![OperatorEvent::ForceGait(gait)],
+        // A set is ten periods long: the heading turns by the unlearned bias for a few seconds at most.
+        walk_after: None,
     };
     run_walk(config, &plan, Some(recorder), &mut NoCorrection)
 }

@@ -41,8 +41,9 @@ impl Corrector for Watcher {
             let feet = &truth.feet;
             let push = truth.last_push.map_or(0.0, |push| push.direction.to_degrees());
             println!(
-                "trace t {:.3} pitch {:+.3} roll {:+.3} gyro_y {:+.2} gyro_x {:+.2} com_x {:.3} com_y {:+.3} torso_x {:.3} feet L {:.3}{} R {:.3}{} pushes {} dir {push:.0} phase {}",
+                "trace t {:.3} yaw {:+.3} pitch {:+.3} roll {:+.3} gyro_y {:+.2} gyro_x {:+.2} com_x {:.3} com_y {:+.3} torso_x {:.3} feet L {:.3}{} R {:.3}{} pushes {} dir {push:.0} phase {}",
                 truth.time.as_secs_f64(),
+                truth.torso.yaw,
                 truth.torso.pitch,
                 truth.torso.roll,
                 _frame.imu.gyroscope.y,
@@ -243,7 +244,7 @@ fn walk(
         trace: std::env::var("TRACE").is_ok_and(|value| value == "1"),
         ..Watcher::default()
     };
-    let plan = WalkPlan::for_duration(Duration::from_secs_f64(seconds));
+    let plan = WalkPlan::standing_first(Duration::from_secs_f64(seconds));
     let summary =
         run_walk(config, &plan, None, &mut watcher).map_err(|error| format!("seed {seed}: {error}"))?;
     Ok((summary, direction(watcher.last)))

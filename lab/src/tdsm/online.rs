@@ -440,7 +440,7 @@ fn walk_one(
     };
     let summary = run_walk(
         config,
-        &WalkPlan::for_duration(Duration::from_secs_f64(duration)),
+        &WalkPlan::standing_first(Duration::from_secs_f64(duration)),
         None,
         &mut shadow,
     )?;

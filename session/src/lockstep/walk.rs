@@ -17,6 +17,13 @@ use crate::topics::PushRecord;
 /// When the scripted operator asks to walk: after arming, the agent stands up over 1.5 s first.
 pub const WALK_AFTER: Duration = Duration::from_secs(2);
 
+/// When a scripted operator who wants a straight walk asks for it ([`WalkPlan::standing_first`]): the
+/// agent stands up over 1.5 s, and its heading hold learns the gyroscope's bias only once the robot has
+/// stood still for a second after that (`robot::heading`). Asked for at [`WALK_AFTER`], the walk holds a
+/// heading integrated with no bias learned, and the robot turns by the bias (up to 0.02 rad/s in the
+/// simulator: a minute of walking turned development seed 4 by 0.9 rad).
+pub const STAND_TO_LEARN_BIAS: Duration = Duration::from_secs(5);
+
 /// How a scripted walk ends and what it measured. Field names are relied on by scripts (`--json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct WalkSummary {
@@ -194,6 +201,8 @@ pub struct WalkPlan {
     pub periods: Option<u64>,
     /// Sent with the arm command, before walking (e.g. forcing a gait).
     pub setup: Vec<OperatorEvent>,
+    /// When the operator asks to walk, if not at [`WALK_AFTER`] (a steering schedule's own time wins).
+    pub walk_after: Option<Duration>,
 }
 
 impl WalkPlan {
@@ -203,6 +212,16 @@ impl WalkPlan {
             duration,
             periods: None,
             setup: Vec::new(),
+            walk_after: None,
+        }
+    }
+
+    /// Stand [`STAND_TO_LEARN_BIAS`] before walking, so the heading hold knows its gyroscope's bias and
+    /// the walk goes straight; `duration` counts from the start, the stand included.
+    pub fn standing_first(duration: Duration) -> Self {
+        WalkPlan {
+            walk_after: Some(STAND_TO_LEARN_BIAS),
+            ..WalkPlan::for_duration(duration)
         }
     }
 }
@@ -218,7 +237,7 @@ pub fn run_walk(
 }
 
 /// Run a scripted walk whose operator steers by `schedule`, asking to walk after
-/// `schedule.walk_after` (default [`WALK_AFTER`]).
+/// `schedule.walk_after` (else `plan.walk_after`, else [`WALK_AFTER`]).
 pub fn run_course(
     config: LockstepConfig,
     plan: &WalkPlan,
@@ -226,7 +245,7 @@ pub fn run_course(
     mut recorder: Option<LockstepRecorder>,
     corrector: &mut dyn Corrector,
 ) -> Result<WalkSummary, Box<dyn std::error::Error + Send + Sync>> {
-    let walk_after = schedule.walk_after.unwrap_or(WALK_AFTER);
+    let walk_after = schedule.walk_after.or(plan.walk_after).unwrap_or(WALK_AFTER);
     let duration = plan.duration;
     let heading_assist = config.sim.heading_assist.describe();
     let mut first_events = vec![OperatorEvent::Arm];

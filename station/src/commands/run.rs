@@ -207,7 +207,7 @@ pub fn run(args: RunArgs, plot_timeline: TimelinePlotter) -> CommandResult {
     let terrain_unavailable = config.station.terrain_unavailable.clone();
     let summary = run_walk(
         config,
-        &WalkPlan::for_duration(Duration::from_secs_f64(args.duration)),
+        &WalkPlan::standing_first(Duration::from_secs_f64(args.duration)),
         recorder,
         &mut NoCorrection,
     )?;
