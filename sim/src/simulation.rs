@@ -600,8 +600,10 @@ impl Simulation {
     pub fn reset(&mut self) {
         if let Ok(fresh) = Simulation::new(self.config.clone()) {
             let dense = self.dense_mass_matrix();
+            let tree = self.tree_factorisation();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
+            self.set_tree_factorisation(tree);
         }
     }
 
@@ -621,6 +623,26 @@ impl Simulation {
             .multibody_joints
             .get(self.robot.multibody_joint)
             .is_some_and(|(multibody, _)| multibody.dense_mass_matrix())
+    }
+
+    /// Selects how rapier factors the sparse assembly's mass matrices every substep: the patched
+    /// tree-sparse factorisation (`true`, the default: no fill-in, no pivoting, falls back to the LU on a
+    /// small pivot) or upstream's dense LU with partial pivoting (`false`, which with the sparse assembly
+    /// is bit for bit the upstream simulation). The two agree to rounding (`vendor/rapier3d/PATCHED.md`).
+    /// The dense assembly ([`Simulation::set_dense_mass_matrix`]) always factors with the LU. Kept across
+    /// [`Simulation::reset`].
+    pub fn set_tree_factorisation(&mut self, tree: bool) {
+        if let Some((multibody, _)) = self.world.multibody_joints.get_mut(self.robot.multibody_joint) {
+            multibody.set_tree_factorisation(tree);
+        }
+    }
+
+    /// Whether the tree factorisation is selected ([`Simulation::set_tree_factorisation`]).
+    pub fn tree_factorisation(&self) -> bool {
+        self.world
+            .multibody_joints
+            .get(self.robot.multibody_joint)
+            .is_some_and(|(multibody, _)| multibody.tree_factorisation())
     }
 
     /// The robot's multibody and the world's rigid bodies, read only: for tests that compare what rapier
