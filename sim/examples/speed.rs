@@ -2,11 +2,15 @@
 //! substep count (and with the soles' grip, `SimConfig::stiction`, on and off), an open-loop flat walk (default noise, no pushes) for a fixed time, printing the time per
 //! 12 ms cycle, the real-time factor, the distance walked and the largest torso tilt, side by side with
 //! the default configuration in the same run (configurations alternate in slices, so a busy machine slows
-//! them alike). The default configurations also run with rapier's upstream dense mass-matrix assembly
-//! (`Simulation::set_dense_mass_matrix`, vendor/rapier3d/PATCHED.md) beside the patched sparse one, and the
-//! ratio of their times is printed with the largest difference of the torso's track between the two.
-//! Run: `cargo run --release -p sim --example speed -- [SECONDS]`. For a profile of one assembly,
-//! `-- SECONDS dense` or `-- SECONDS sparse` runs the default configuration (actuated arms) with it only.
+//! them alike). The default configurations also run with three mass-matrix paths of the patched rapier
+//! (vendor/rapier3d/PATCHED.md): `dense`, upstream's dense assembly and LU
+//! (`Simulation::set_dense_mass_matrix(true)`); `sparse`, the sparse assembly with upstream's LU
+//! (`Simulation::set_tree_factorisation(false)`, bit for bit the dense simulation); `tree`, the sparse
+//! assembly with the tree-sparse factorisation (the default). The ratios of their times are printed with
+//! the largest difference of the torso's track from the dense run's.
+//! Run: `cargo run --release -p sim --example speed -- [SECONDS]`. For a profile of one path,
+//! `-- SECONDS dense`, `-- SECONDS sparse` or `-- SECONDS tree` runs the default configuration (actuated
+//! arms) with it only.
 
 use std::time::{Duration, Instant};
 
@@ -14,14 +18,44 @@ use control::walk::WalkEngine;
 use protocol::{Actuation, GaitTag, WalkProgram};
 use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation};
 
+/// How the robot's mass matrix is assembled and factored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    /// Upstream: dense assembly, LU.
+    Dense,
+    /// Sparse assembly, LU (bit for bit `Dense`).
+    Sparse,
+    /// Sparse assembly, tree-sparse factorisation (the default).
+    Tree,
+}
+
+impl Path {
+    fn parse(text: &str) -> Option<Path> {
+        match text {
+            "dense" => Some(Path::Dense),
+            "sparse" => Some(Path::Sparse),
+            "tree" => Some(Path::Tree),
+            _ => None,
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Path::Dense => "  DENSE assembly + LU",
+            Path::Sparse => "  sparse assembly + LU",
+            Path::Tree => "",
+        }
+    }
+}
+
 struct Variant {
     name: String,
     arms: ArmModel,
     timestep_ms: u64,
     solver_iterations: u32,
     stiction: bool,
-    dense: bool,
-    /// Torso position after each cycle, to compare the dense and sparse runs of one configuration.
+    path: Path,
+    /// Torso position after each cycle, to compare the paths' runs of one configuration.
     track: Vec<[f64; 3]>,
     simulation: Simulation,
     engine: WalkEngine,
@@ -36,7 +70,7 @@ fn variant(
     timestep_ms: u64,
     solver_iterations: u32,
     stiction: bool,
-    dense: bool,
+    path: Path,
 ) -> Option<Variant> {
     let config = SimConfig {
         stiction,
@@ -50,7 +84,8 @@ fn variant(
         ..SimConfig::default()
     };
     let mut simulation = Simulation::new(config).ok()?;
-    simulation.set_dense_mass_matrix(dense);
+    simulation.set_dense_mass_matrix(path == Path::Dense);
+    simulation.set_tree_factorisation(path == Path::Tree);
     let mut engine = WalkEngine::new();
     engine
         .set_program(WalkProgram::Gait {
@@ -66,13 +101,13 @@ fn variant(
         name: format!(
             "arms {arm_name:8} step {timestep_ms:2} ms  substeps {solver_iterations}{}{}",
             if stiction { "" } else { "  soles' grip off" },
-            if dense { "  DENSE mass matrix" } else { "" }
+            path.label()
         ),
         arms,
         timestep_ms,
         solver_iterations,
         stiction,
-        dense,
+        path,
         track: Vec::new(),
         simulation,
         engine,
@@ -112,45 +147,43 @@ fn main() {
         .nth(1)
         .and_then(|text| text.parse().ok())
         .unwrap_or(20.0);
-    let only = std::env::args().nth(2);
-    if let Some(path) = only.as_deref()
-        && path != "dense"
-        && path != "sparse"
-    {
-        eprintln!("speed: the second argument is 'dense' or 'sparse' (one assembly only), not {path:?}");
-        std::process::exit(2);
-    }
-    // The last field selects rapier's upstream dense mass-matrix assembly: the two default configurations
-    // run with both, the others with the (default) sparse one only.
+    let only = match std::env::args().nth(2) {
+        None => None,
+        Some(text) => match Path::parse(&text) {
+            Some(path) => Some(path),
+            None => {
+                eprintln!(
+                    "speed: the second argument is 'dense', 'sparse' or 'tree' (one path only), not {text:?}"
+                );
+                std::process::exit(2);
+            }
+        },
+    };
+    // The last field selects the mass-matrix path: the two default configurations run with all three, the
+    // others with the default (tree) one only.
     let mut variants: Vec<Variant> = [
-        (ArmModel::Actuated, 4, 4, true, false),
-        (ArmModel::Actuated, 4, 4, true, true),
-        (ArmModel::Rigid, 4, 4, true, false),
-        (ArmModel::Rigid, 4, 4, true, true),
-        (ArmModel::Actuated, 4, 4, false, false),
-        (ArmModel::Rigid, 4, 4, false, false),
-        (ArmModel::Actuated, 4, 2, true, false),
-        (ArmModel::Actuated, 4, 1, true, false),
-        (ArmModel::Actuated, 6, 2, true, false),
-        (ArmModel::Actuated, 6, 3, true, false),
-        (ArmModel::Actuated, 12, 4, true, false),
-        (ArmModel::Actuated, 12, 6, true, false),
-        (ArmModel::Rigid, 6, 2, true, false),
+        (ArmModel::Actuated, 4, 4, true, Path::Tree),
+        (ArmModel::Actuated, 4, 4, true, Path::Sparse),
+        (ArmModel::Actuated, 4, 4, true, Path::Dense),
+        (ArmModel::Rigid, 4, 4, true, Path::Tree),
+        (ArmModel::Rigid, 4, 4, true, Path::Sparse),
+        (ArmModel::Rigid, 4, 4, true, Path::Dense),
+        (ArmModel::Actuated, 4, 4, false, Path::Tree),
+        (ArmModel::Rigid, 4, 4, false, Path::Tree),
+        (ArmModel::Actuated, 4, 2, true, Path::Tree),
+        (ArmModel::Actuated, 4, 1, true, Path::Tree),
+        (ArmModel::Actuated, 6, 2, true, Path::Tree),
+        (ArmModel::Actuated, 6, 3, true, Path::Tree),
+        (ArmModel::Actuated, 12, 4, true, Path::Tree),
+        (ArmModel::Actuated, 12, 6, true, Path::Tree),
+        (ArmModel::Rigid, 6, 2, true, Path::Tree),
     ]
     .into_iter()
-    .filter(
-        |&(arms, step, iterations, stiction, dense)| match only.as_deref() {
-            Some(path) => {
-                arms == ArmModel::Actuated
-                    && step == 4
-                    && iterations == 4
-                    && stiction
-                    && dense == (path == "dense")
-            }
-            None => true,
-        },
-    )
-    .filter_map(|(arms, step, iterations, stiction, dense)| variant(arms, step, iterations, stiction, dense))
+    .filter(|&(arms, step, iterations, stiction, path)| match only {
+        Some(only) => arms == ArmModel::Actuated && step == 4 && iterations == 4 && stiction && path == only,
+        None => true,
+    })
+    .filter_map(|(arms, step, iterations, stiction, path)| variant(arms, step, iterations, stiction, path))
     .collect();
     let slices = 10u32;
     let cycles = (seconds / 0.012 / f64::from(slices)).round() as u32;
@@ -174,32 +207,36 @@ fn main() {
             if variant.fell { ", FELL" } else { "" }
         );
     }
-    println!("sparse against dense mass-matrix assembly, same configuration, same run:");
-    for dense in variants.iter().filter(|v| v.dense) {
-        let Some(sparse) = variants.iter().find(|v| {
-            !v.dense
-                && v.arms == dense.arms
-                && v.timestep_ms == dense.timestep_ms
-                && v.solver_iterations == dense.solver_iterations
-                && v.stiction == dense.stiction
-        }) else {
-            continue;
-        };
-        // Largest distance between the two torso tracks, cycle by cycle: 0 when the paths agree exactly.
-        let divergence = sparse
-            .track
-            .iter()
-            .zip(&dense.track)
-            .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
-            .fold(0.0, f64::max);
-        println!(
-            "{}: dense {:.3} ms/cycle, sparse {:.3} ms/cycle: sparse {:.2}x as fast; torso tracks differ by \
-             at most {divergence:.3e} m over {} cycles",
-            sparse.name,
-            dense.per_cycle() * 1e3,
-            sparse.per_cycle() * 1e3,
-            dense.per_cycle() / sparse.per_cycle(),
-            sparse.track.len().min(dense.track.len()),
-        );
+    println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
+    for dense in variants.iter().filter(|v| v.path == Path::Dense) {
+        for path in [Path::Sparse, Path::Tree] {
+            let Some(other) = variants.iter().find(|v| {
+                v.path == path
+                    && v.arms == dense.arms
+                    && v.timestep_ms == dense.timestep_ms
+                    && v.solver_iterations == dense.solver_iterations
+                    && v.stiction == dense.stiction
+            }) else {
+                continue;
+            };
+            // Largest distance between the two torso tracks, cycle by cycle: 0 when the paths agree
+            // exactly.
+            let divergence = other
+                .track
+                .iter()
+                .zip(&dense.track)
+                .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
+                .fold(0.0, f64::max);
+            println!(
+                "arms {:8} {:6}: dense {:.3} ms/cycle, {path:?} {:.3} ms/cycle: {:.2}x as fast; torso \
+                 tracks differ by at most {divergence:.3e} m over {} cycles",
+                format!("{:?}", dense.arms).to_lowercase(),
+                format!("{path:?}").to_lowercase(),
+                dense.per_cycle() * 1e3,
+                other.per_cycle() * 1e3,
+                dense.per_cycle() / other.per_cycle(),
+                other.track.len().min(dense.track.len()),
+            );
+        }
     }
 }

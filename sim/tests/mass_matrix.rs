@@ -1,18 +1,56 @@
 //! The patched rapier (vendor/rapier3d/PATCHED.md) assembles the robot's mass matrix sparsely, on each link's
 //! ancestor columns; the upstream dense assembly stays selectable. Both must give the same matrices in
-//! every pose the simulator reaches, and so the same simulation.
+//! every pose the simulator reaches, and so the same simulation. By default the sparse assembly is fused
+//! and the matrices are factored by a tree-sparse factorisation instead of the LU: the same systems,
+//! solved to rounding.
 
 use std::time::Duration;
 
 use control::walk::WalkEngine;
 use protocol::{Actuation, GaitTag, WalkProgram};
+use rapier3d::dynamics::Multibody;
 use rapier3d::math::Real;
-use rapier3d::na::DMatrix;
+use rapier3d::na::{DMatrix, DVector};
 use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation, StartPose};
 
 /// Relative tolerance of the matrix comparison; both paths do the same floating-point operations on the
 /// non-zero terms, so any real difference is far above it.
 const RELATIVE_TOLERANCE: f64 = 1e-5;
+
+/// The poses of the comparisons: walking with swinging arms and pushes (actuated and rigid arms) and a fall
+/// from lying on the front.
+fn varied_configs() -> [(&'static str, SimConfig); 3] {
+    let pushes = DisturbanceConfig {
+        push_rate: 2.0,
+        ..DisturbanceConfig::default()
+    };
+    [
+        (
+            "actuated arms, walking, pushed",
+            SimConfig {
+                arms: ArmModel::Actuated,
+                disturbances: pushes,
+                ..SimConfig::default()
+            },
+        ),
+        (
+            "rigid arms, walking, pushed",
+            SimConfig {
+                arms: ArmModel::Rigid,
+                disturbances: pushes,
+                ..SimConfig::default()
+            },
+        ),
+        (
+            "actuated arms, falling from lying on the front",
+            SimConfig {
+                arms: ArmModel::Actuated,
+                start: StartPose::LyingFront,
+                ..SimConfig::default()
+            },
+        ),
+    ]
+}
 
 /// A flat open-loop walk with the arms swinging, so that legs and arms pass through varied poses.
 struct Walker {
@@ -23,13 +61,21 @@ struct Walker {
 }
 
 impl Walker {
-    fn new(config: SimConfig, dense: bool) -> Walker {
+    /// `dense`: upstream's dense assembly and LU; else the sparse assembly, factored by the tree
+    /// factorisation if `tree` (the default) or by the LU.
+    fn new(config: SimConfig, dense: bool, tree: bool) -> Walker {
         let mut simulation = Simulation::new(config).expect("the simulator builds");
         simulation.set_dense_mass_matrix(dense);
+        simulation.set_tree_factorisation(tree);
         assert_eq!(
             simulation.dense_mass_matrix(),
             dense,
             "the assembly switch reaches the multibody"
+        );
+        assert_eq!(
+            simulation.tree_factorisation(),
+            tree,
+            "the factorisation switch reaches the multibody"
         );
         let mut engine = WalkEngine::new();
         engine
@@ -79,15 +125,47 @@ fn relative_difference(a: &DMatrix<Real>, b: &DMatrix<Real>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Re-assembles the mass matrices of the walker's current state with both paths (on clones of the
-/// multibody, so the run itself is untouched) and returns the largest relative differences of
+/// A clone of the walker's multibody with its mass matrices re-assembled and factored by the given path
+/// (the run itself is untouched).
+fn reassembled(walker: &Walker, dense: bool, tree: bool) -> Multibody {
+    let config = walker.simulation.config();
+    let dt = config.timestep.as_secs_f32() / config.solver_iterations as f32;
+    let (multibody, bodies) = walker.simulation.multibody().expect("the robot has a multibody");
+    let mut clone = multibody.clone();
+    clone.set_dense_mass_matrix(dense);
+    clone.set_tree_factorisation(tree);
+    clone.update_mass_matrix(dt, bodies);
+    clone
+}
+
+/// Largest `|a − b|` at `(i, j)` over `√(|b_ii|·|b_jj|)`, the natural scale of a mass matrix's entry (the
+/// coupling of two DoFs against their own inertias): for the fused assembly, whose sums are computed in
+/// another order, where [`relative_difference`] would count the rounding of a small off-diagonal entry
+/// left by cancellation against the entry itself.
+fn scaled_difference(a: &DMatrix<Real>, b: &DMatrix<Real>) -> f64 {
+    assert_eq!(a.shape(), b.shape(), "mass matrices of different shapes");
+    let mut largest = 0.0f64;
+    for j in 0..b.ncols() {
+        for i in 0..b.nrows() {
+            let scale = (f64::from(b[(i, i)]).abs() * f64::from(b[(j, j)]).abs())
+                .sqrt()
+                .max(f64::MIN_POSITIVE);
+            largest = largest.max(f64::from((a[(i, j)] - b[(i, j)]).abs()) / scale);
+        }
+    }
+    largest
+}
+
+/// Re-assembles the mass matrices of the walker's current state with both assemblies (the sparse one
+/// plain if not `fused`, else fused as on the tree path) and returns the largest relative differences of
 /// `augmented_mass` and `acc_augmented_mass`.
-fn compare_paths(walker: &Walker) -> (f64, f64) {
+fn compare_paths(walker: &Walker, fused: bool) -> (f64, f64) {
     let config = walker.simulation.config();
     let dt = config.timestep.as_secs_f32() / config.solver_iterations as f32;
     let (multibody, bodies) = walker.simulation.multibody().expect("the robot has a multibody");
     let mut sparse = multibody.clone();
     sparse.set_dense_mass_matrix(false);
+    sparse.set_tree_factorisation(fused);
     sparse.update_mass_matrix(dt, bodies);
     let mut dense = multibody.clone();
     dense.set_dense_mass_matrix(true);
@@ -96,56 +174,34 @@ fn compare_paths(walker: &Walker) -> (f64, f64) {
         dense.augmented_mass().amax() > 0.0,
         "the dense path assembled a matrix"
     );
+    let difference = if fused {
+        scaled_difference
+    } else {
+        relative_difference
+    };
     (
-        relative_difference(sparse.augmented_mass(), dense.augmented_mass()),
-        relative_difference(sparse.acc_augmented_mass(), dense.acc_augmented_mass()),
+        difference(sparse.augmented_mass(), dense.augmented_mass()),
+        difference(sparse.acc_augmented_mass(), dense.acc_augmented_mass()),
     )
 }
 
 #[test]
 fn sparse_and_dense_assembly_give_the_same_mass_matrices_in_varied_poses() {
-    let pushes = DisturbanceConfig {
-        push_rate: 2.0,
-        ..DisturbanceConfig::default()
-    };
-    let configs = [
-        (
-            "actuated arms, walking, pushed",
-            SimConfig {
-                arms: ArmModel::Actuated,
-                disturbances: pushes,
-                ..SimConfig::default()
-            },
-        ),
-        (
-            "rigid arms, walking, pushed",
-            SimConfig {
-                arms: ArmModel::Rigid,
-                disturbances: pushes,
-                ..SimConfig::default()
-            },
-        ),
-        (
-            "actuated arms, falling from lying on the front",
-            SimConfig {
-                arms: ArmModel::Actuated,
-                start: StartPose::LyingFront,
-                ..SimConfig::default()
-            },
-        ),
-    ];
-    for (name, config) in configs {
-        let mut walker = Walker::new(config, false);
+    for (name, config) in varied_configs() {
+        let mut walker = Walker::new(config, false, true);
         let mut compared = 0;
         for cycle in 0..250 {
             walker.step();
             if cycle % 10 == 0 {
-                let (mass, acc_mass) = compare_paths(&walker);
-                assert!(
-                    mass <= RELATIVE_TOLERANCE && acc_mass <= RELATIVE_TOLERANCE,
-                    "{name}, cycle {cycle}: sparse and dense mass matrices differ by {mass:.3e} \
-                     (augmented_mass) and {acc_mass:.3e} (acc_augmented_mass), more than {RELATIVE_TOLERANCE:e}"
-                );
+                for (assembly, fused) in [("sparse", false), ("fused sparse", true)] {
+                    let (mass, acc_mass) = compare_paths(&walker, fused);
+                    assert!(
+                        mass <= RELATIVE_TOLERANCE && acc_mass <= RELATIVE_TOLERANCE,
+                        "{name}, cycle {cycle}: {assembly} and dense mass matrices differ by {mass:.3e} \
+                         (augmented_mass) and {acc_mass:.3e} (acc_augmented_mass), more than \
+                         {RELATIVE_TOLERANCE:e}"
+                    );
+                }
                 compared += 1;
             }
         }
@@ -153,14 +209,87 @@ fn sparse_and_dense_assembly_give_the_same_mass_matrices_in_varied_poses() {
     }
 }
 
+/// Largest `|a − b|` over the largest `|b|` (the solutions' scale).
+fn solution_difference(a: &DMatrix<Real>, b: &DMatrix<Real>) -> f64 {
+    let scale = f64::from(b.amax()).max(f64::MIN_POSITIVE);
+    f64::from((a - b).amax()) / scale
+}
+
+/// Relative tolerance of the tree factorisation's solves against the dense LU's, both in `f32` (the tree
+/// path's matrices also differ from the dense ones by rounding). Measured: at most 3.9e-6 (see
+/// `docs/sim.md`); a wrong parent index gives differences of order 1.
+const SOLVE_TOLERANCE: f64 = 2e-4;
+
 #[test]
-fn sparse_and_dense_assembly_walk_the_same_half_second() {
+fn tree_factorisation_solves_like_the_dense_lu_in_varied_poses() {
+    let mut largest = 0.0f64;
+    for (name, config) in varied_configs() {
+        let mut walker = Walker::new(config, false, true);
+        for cycle in 0..250 {
+            walker.step();
+            if cycle % 10 != 0 {
+                continue;
+            }
+            let dense = reassembled(&walker, true, false);
+            let tree = reassembled(&walker, false, true);
+            assert!(
+                tree.tree_factored(),
+                "{name}, cycle {cycle}: the tree factorisation applies"
+            );
+            assert!(
+                !dense.tree_factored(),
+                "{name}, cycle {cycle}: the dense path factors with the LU"
+            );
+            let n = dense.ndofs();
+            // Every unit vector (the joint motors' and limits' solves) and a full vector (a contact's).
+            let rhs = DMatrix::from_fn(n, n + 1, |r, c| {
+                if c < n {
+                    Real::from(u8::from(r == c))
+                } else {
+                    (r as Real * 0.37 + 0.2).sin()
+                }
+            });
+            for (matrix, acc) in [("augmented_mass", false), ("acc_augmented_mass", true)] {
+                let (mut by_lu, mut by_tree) = (rhs.clone(), rhs.clone());
+                if acc {
+                    dense.solve_acc_augmented_mass_mut(&mut by_lu);
+                    tree.solve_acc_augmented_mass_mut(&mut by_tree);
+                } else {
+                    dense.solve_augmented_mass_mut(&mut by_lu);
+                    tree.solve_augmented_mass_mut(&mut by_tree);
+                }
+                let difference = solution_difference(&by_tree, &by_lu);
+                largest = largest.max(difference);
+                assert!(
+                    difference <= SOLVE_TOLERANCE,
+                    "{name}, cycle {cycle}: {matrix} solved by the tree factorisation differs from the \
+                     dense LU by {difference:.3e} (relative), more than {SOLVE_TOLERANCE:e}"
+                );
+            }
+            // The cached unit solves of the constraint builders are the tree's solves.
+            for dof in 0..n {
+                let mut cached = DVector::zeros(n);
+                cached[dof] = 1.0;
+                let mut solved = cached.clone();
+                tree.solve_unit_inv_augmented_mass(dof, &mut cached.rows_mut(0, n));
+                tree.solve_augmented_mass_mut(&mut solved);
+                assert_eq!(cached, solved, "{name}, cycle {cycle}: cached M⁻¹·e_{dof}");
+            }
+        }
+    }
+    println!("largest relative difference of the tree and LU solves: {largest:.3e}");
+}
+
+/// Walks the given path (`tree`: the fused sparse assembly and the tree factorisation; else the sparse
+/// assembly and the LU) beside upstream's dense one for half a second, with actuated arms, and returns
+/// the largest difference of the torso's position (m) or attitude (rad).
+fn half_second_drift_from_dense(tree: bool) -> f64 {
     let config = SimConfig {
         arms: ArmModel::Actuated,
         ..SimConfig::default()
     };
-    let mut sparse = Walker::new(config.clone(), false);
-    let mut dense = Walker::new(config, true);
+    let mut sparse = Walker::new(config.clone(), false, tree);
+    let mut dense = Walker::new(config, true, false);
     let mut largest = 0.0f64;
     while sparse.simulation.time() < Duration::from_millis(500) {
         sparse.step();
@@ -183,8 +312,31 @@ fn sparse_and_dense_assembly_walk_the_same_half_second() {
         sparse.simulation.ground_truth().distance > 0.0,
         "the robot walked"
     );
+    largest
+}
+
+#[test]
+fn sparse_and_dense_assembly_walk_the_same_half_second() {
+    let largest = half_second_drift_from_dense(false);
     assert!(
         largest <= 1e-6,
         "the sparse and dense runs drift apart by {largest:.3e} (m or rad) within 0.5 s of walking"
+    );
+}
+
+/// The tree path's matrices and solves differ from the dense path's by rounding only (the tests above),
+/// but the walk amplifies rounding: with the tree factorisation alone, on matrices equal bit for bit to
+/// the dense ones, the runs drifted 2.8e-5 apart within 0.5 s; with the fused assembly too, 5.5e-5
+/// (docs/sim.md). A real difference (a dropped Coriolis term) drifted 4.8e-4.
+const TREE_DRIFT_TOLERANCE: f64 = 1.5e-4;
+
+#[test]
+fn tree_factorisation_walks_the_same_half_second_as_the_dense_lu() {
+    let largest = half_second_drift_from_dense(true);
+    println!("tree path against dense, 0.5 s of walking: {largest:.3e} (m or rad)");
+    assert!(
+        largest <= TREE_DRIFT_TOLERANCE,
+        "the tree and dense runs drift apart by {largest:.3e} (m or rad) within 0.5 s of walking, more \
+         than {TREE_DRIFT_TOLERANCE:e}"
     );
 }
