@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::CommandResult;
 use crate::shard::{self, ShardArgs};
 use control::station::OperatorEvent;
-use session::lockstep::walk::{NoCorrection, WalkPlan, run_walk};
+use session::lockstep::walk::{NoCorrection, STAND_TO_LEARN_BIAS, WalkPlan, run_walk};
 
 use crate::progress::Progress;
 use session::lockstep::{LockstepConfig, LockstepRecorder};
@@ -290,12 +290,13 @@ fn collect_one(
     let recorder = LockstepRecorder::create(path, &session, &config.station)?;
     let plan = WalkPlan {
         duration: Duration::from_secs_f64(
-            session::lockstep::walk::WALK_AFTER.as_secs_f64() + period * (f64::from(periods) + 1.0),
+            STAND_TO_LEARN_BIAS.as_secs_f64() + period * (f64::from(periods) + 1.0),
         ),
         periods: Some(u64::from(periods)),
         setup: vec![OperatorEvent::ForceGait(gait)],
-        // A set is ten periods long: the heading turns by the unlearned bias for a few seconds at most.
-        walk_after: None,
+        // Ten periods at the paper's timing are 128 s: with no bias learned the robot would turn by up to
+        // 2.6 rad in a set and walk across the slope it is recording.
+        walk_after: Some(STAND_TO_LEARN_BIAS),
     };
     run_walk(config, &plan, Some(recorder), &mut NoCorrection)
 }
