@@ -174,6 +174,15 @@ fn compare_paths(walker: &Walker, fused: bool) -> (f64, f64) {
         dense.augmented_mass().amax() > 0.0,
         "the dense path assembled a matrix"
     );
+    if fused {
+        // The fused assembly sums the upper triangle and mirrors it: exactly symmetric.
+        let mass = sparse.augmented_mass();
+        assert_eq!(
+            mass,
+            &mass.transpose(),
+            "the fused augmented_mass is exactly symmetric"
+        );
+    }
     let difference = if fused {
         scaled_difference
     } else {
