@@ -160,16 +160,8 @@ fn scaled_difference(a: &DMatrix<Real>, b: &DMatrix<Real>) -> f64 {
 /// plain if not `fused`, else fused as on the tree path) and returns the largest relative differences of
 /// `augmented_mass` and `acc_augmented_mass`.
 fn compare_paths(walker: &Walker, fused: bool) -> (f64, f64) {
-    let config = walker.simulation.config();
-    let dt = config.timestep.as_secs_f32() / config.solver_iterations as f32;
-    let (multibody, bodies) = walker.simulation.multibody().expect("the robot has a multibody");
-    let mut sparse = multibody.clone();
-    sparse.set_dense_mass_matrix(false);
-    sparse.set_tree_factorisation(fused);
-    sparse.update_mass_matrix(dt, bodies);
-    let mut dense = multibody.clone();
-    dense.set_dense_mass_matrix(true);
-    dense.update_mass_matrix(dt, bodies);
+    let sparse = reassembled(walker, false, fused);
+    let dense = reassembled(walker, true, false);
     assert!(
         dense.augmented_mass().amax() > 0.0,
         "the dense path assembled a matrix"
