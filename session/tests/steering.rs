@@ -13,7 +13,7 @@ use std::time::Duration;
 use control::station::StationConfig;
 use protocol::WalkVelocity;
 use session::lockstep::LockstepConfig;
-use session::lockstep::walk::{NoCorrection, VelocitySchedule, WalkPlan, WalkSummary, run_course};
+use session::lockstep::walk::{NoCorrection, VelocitySchedule, WalkPlan, WalkSummary, run_course, run_walk};
 use sim::{Course, DisturbanceConfig, HeadingAssist};
 
 /// The scripted operator's turn rate, rad/s.
@@ -22,7 +22,7 @@ const TURN_RATE: f32 = 0.3;
 const SIDE_SPEED: f32 = 0.1;
 /// How long the robot stands, armed, before the operator asks it to walk: 1.5 s of standing up and 3.5 s
 /// still, over which it learns its gyroscope's bias (`robot::heading`).
-const STAND: Duration = Duration::from_secs(5);
+const STAND: Duration = session::lockstep::walk::STAND_TO_LEARN_BIAS;
 
 fn calm(seed: u64) -> LockstepConfig {
     let gaits = session::setup::gait_choices().expect("shipped gait database");
@@ -103,6 +103,39 @@ fn a_straight_minute_holds_its_heading_and_line() {
     assert!(
         across.abs() <= 0.10 * along,
         "{across:.3} m across over {along:.3} m"
+    );
+}
+
+/// The scripted operators of `lab tdsm online`, `station run` and `lab collect` stand first
+/// (`WalkPlan::standing_first`): asked to walk at 2 s, before the heading hold has learned its gyroscope's
+/// bias, the same walk turns by the bias (development seed 4 draws about 0.015 rad/s).
+#[test]
+fn a_walk_that_stands_first_holds_the_heading_that_an_early_walk_loses() {
+    let walk = 25.0;
+    let standing = run_walk(
+        calm(4),
+        &WalkPlan::standing_first(STAND + seconds(walk)),
+        None,
+        &mut NoCorrection,
+    )
+    .expect("lockstep walk");
+    let early = run_walk(
+        calm(4),
+        &WalkPlan::for_duration(session::lockstep::walk::WALK_AFTER + seconds(walk)),
+        None,
+        &mut NoCorrection,
+    )
+    .expect("lockstep walk");
+    let (held, lost) = (
+        standing.heading_change_rad.to_degrees(),
+        early.heading_change_rad.to_degrees(),
+    );
+    println!("{walk} s straight: stood first {held:.2}°, walked at 2 s {lost:.2}°");
+    assert!(!standing.fell && !early.fell, "{standing:?} {early:?}");
+    assert!(held.abs() <= 3.0, "stood first and still turned {held:.2}°");
+    assert!(
+        lost.abs() >= 10.0,
+        "the early walk turned only {lost:.2}°: is the bias learned sooner now?"
     );
 }
 
