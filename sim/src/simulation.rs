@@ -612,16 +612,14 @@ impl Simulation {
     /// default), which gives the same matrices faster (`vendor/rapier3d/PATCHED.md`). For the tests and
     /// speed measurements that run both side by side; kept across [`Simulation::reset`].
     pub fn set_dense_mass_matrix(&mut self, dense: bool) {
-        if let Some((multibody, _)) = self.world.multibody_joints.get_mut(self.robot.multibody_joint) {
+        if let Some(multibody) = self.multibody_mut() {
             multibody.set_dense_mass_matrix(dense);
         }
     }
 
     /// Whether the robot's mass matrix is assembled by the dense path ([`Simulation::set_dense_mass_matrix`]).
     pub fn dense_mass_matrix(&self) -> bool {
-        self.world
-            .multibody_joints
-            .get(self.robot.multibody_joint)
+        self.multibody()
             .is_some_and(|(multibody, _)| multibody.dense_mass_matrix())
     }
 
@@ -632,16 +630,14 @@ impl Simulation {
     /// The dense assembly ([`Simulation::set_dense_mass_matrix`]) always factors with the LU. Kept across
     /// [`Simulation::reset`].
     pub fn set_tree_factorisation(&mut self, tree: bool) {
-        if let Some((multibody, _)) = self.world.multibody_joints.get_mut(self.robot.multibody_joint) {
+        if let Some(multibody) = self.multibody_mut() {
             multibody.set_tree_factorisation(tree);
         }
     }
 
     /// Whether the tree factorisation is selected ([`Simulation::set_tree_factorisation`]).
     pub fn tree_factorisation(&self) -> bool {
-        self.world
-            .multibody_joints
-            .get(self.robot.multibody_joint)
+        self.multibody()
             .is_some_and(|(multibody, _)| multibody.tree_factorisation())
     }
 
@@ -650,6 +646,12 @@ impl Simulation {
     pub fn multibody(&self) -> Option<(&Multibody, &RigidBodySet)> {
         let (multibody, _) = self.world.multibody_joints.get(self.robot.multibody_joint)?;
         Some((multibody, &self.world.bodies))
+    }
+
+    /// The robot's multibody, to select its mass-matrix paths.
+    fn multibody_mut(&mut self) -> Option<&mut Multibody> {
+        let (multibody, _) = self.world.multibody_joints.get_mut(self.robot.multibody_joint)?;
+        Some(multibody)
     }
 
     /// Start again with another seed (new noise biases, pushes and actuation noise).
