@@ -58,6 +58,29 @@ impl Corrector for Watcher {
                 truth.pushes,
                 _frame.phase.map_or(-1, |phase| i32::from(phase.index)),
             );
+            // The sagittal leg joints' tracking: measured minus commanded angle, and the motor current
+            // (the simulator's estimated PD torque / 1.25 N·m/A, so 4 A is the 5 N·m limit).
+            if let Some(target) = &_frame.target {
+                let error = target.error(&_frame.position);
+                let (left, right) = (&error.legs.left, &error.legs.right);
+                let (cl, cr) = (&_frame.current.legs.left, &_frame.current.legs.right);
+                println!(
+                    "joints t {:.3} err hip {:+.3} {:+.3} knee {:+.3} {:+.3} ankle {:+.3} {:+.3} A hip {:.2} {:.2} knee {:.2} {:.2} ankle {:.2} {:.2}",
+                    truth.time.as_secs_f64(),
+                    left.hip_pitch,
+                    right.hip_pitch,
+                    left.knee_pitch,
+                    right.knee_pitch,
+                    left.ankle_pitch,
+                    right.ankle_pitch,
+                    cl.hip_pitch,
+                    cr.hip_pitch,
+                    cl.knee_pitch,
+                    cr.knee_pitch,
+                    cl.ankle_pitch,
+                    cr.ankle_pitch,
+                );
+            }
         }
         Demonstration {
             hips: None,
