@@ -27,6 +27,9 @@ enum Path {
     Sparse,
     /// Sparse assembly, tree-sparse factorisation (the default).
     Tree,
+    /// `Tree` with the mass matrices rebuilt once per physics step, not every substep
+    /// (`Simulation::set_mass_matrix_per_step`).
+    Step,
 }
 
 impl Path {
@@ -35,6 +38,7 @@ impl Path {
             "dense" => Some(Path::Dense),
             "sparse" => Some(Path::Sparse),
             "tree" => Some(Path::Tree),
+            "step" => Some(Path::Step),
             _ => None,
         }
     }
@@ -44,6 +48,7 @@ impl Path {
             Path::Dense => "  DENSE assembly + LU",
             Path::Sparse => "  sparse assembly + LU",
             Path::Tree => "",
+            Path::Step => "  tree, mass matrix once per STEP",
         }
     }
 }
@@ -85,7 +90,8 @@ fn variant(
     };
     let mut simulation = Simulation::new(config).ok()?;
     simulation.set_dense_mass_matrix(path == Path::Dense);
-    simulation.set_tree_factorisation(path == Path::Tree);
+    simulation.set_tree_factorisation(matches!(path, Path::Tree | Path::Step));
+    simulation.set_mass_matrix_per_step(path == Path::Step);
     let mut engine = WalkEngine::new();
     engine
         .set_program(WalkProgram::Gait {
@@ -153,7 +159,7 @@ fn main() {
             Some(path) => Some(path),
             None => {
                 eprintln!(
-                    "speed: the second argument is 'dense', 'sparse' or 'tree' (one path only), not {text:?}"
+                    "speed: the second argument is 'dense', 'sparse', 'tree' or 'step' (one path only), not {text:?}"
                 );
                 std::process::exit(2);
             }
@@ -163,9 +169,11 @@ fn main() {
     // others with the default (tree) one only.
     let mut variants: Vec<Variant> = [
         (ArmModel::Actuated, 4, 4, true, Path::Tree),
+        (ArmModel::Actuated, 4, 4, true, Path::Step),
         (ArmModel::Actuated, 4, 4, true, Path::Sparse),
         (ArmModel::Actuated, 4, 4, true, Path::Dense),
         (ArmModel::Rigid, 4, 4, true, Path::Tree),
+        (ArmModel::Rigid, 4, 4, true, Path::Step),
         (ArmModel::Rigid, 4, 4, true, Path::Sparse),
         (ArmModel::Rigid, 4, 4, true, Path::Dense),
         (ArmModel::Actuated, 4, 4, false, Path::Tree),
@@ -209,7 +217,7 @@ fn main() {
     }
     println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
     for dense in variants.iter().filter(|v| v.path == Path::Dense) {
-        for path in [Path::Sparse, Path::Tree] {
+        for path in [Path::Sparse, Path::Tree, Path::Step] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == dense.arms
@@ -219,14 +227,7 @@ fn main() {
             }) else {
                 continue;
             };
-            // Largest distance between the two torso tracks, cycle by cycle: 0 when the paths agree
-            // exactly.
-            let divergence = other
-                .track
-                .iter()
-                .zip(&dense.track)
-                .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
-                .fold(0.0, f64::max);
+            let divergence = divergence(&other.track, &dense.track);
             println!(
                 "arms {:8} {:6}: dense {:.3} ms/cycle, {path:?} {:.3} ms/cycle: {:.2}x as fast; torso \
                  tracks differ by at most {divergence:.3e} m over {} cycles",
@@ -239,4 +240,36 @@ fn main() {
             );
         }
     }
+    // The per-step mass matrix against the current default (tree, every substep), which is what it would
+    // replace.
+    println!("mass matrix once per step against every substep (both tree), same configuration, same run:");
+    for tree in variants.iter().filter(|v| v.path == Path::Tree) {
+        let Some(step) = variants.iter().find(|v| {
+            v.path == Path::Step
+                && v.arms == tree.arms
+                && v.timestep_ms == tree.timestep_ms
+                && v.solver_iterations == tree.solver_iterations
+                && v.stiction == tree.stiction
+        }) else {
+            continue;
+        };
+        println!(
+            "arms {:8}: every substep {:.3} ms/cycle, once per step {:.3} ms/cycle: {:.2}x as fast; torso \
+             tracks differ by at most {:.3e} m over {} cycles",
+            format!("{:?}", tree.arms).to_lowercase(),
+            tree.per_cycle() * 1e3,
+            step.per_cycle() * 1e3,
+            tree.per_cycle() / step.per_cycle(),
+            divergence(&step.track, &tree.track),
+            step.track.len().min(tree.track.len()),
+        );
+    }
+}
+
+/// Largest distance between two torso tracks, cycle by cycle: 0 when the runs agree exactly.
+fn divergence(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
+        .fold(0.0, f64::max)
 }

@@ -601,9 +601,11 @@ impl Simulation {
         if let Ok(fresh) = Simulation::new(self.config.clone()) {
             let dense = self.dense_mass_matrix();
             let tree = self.tree_factorisation();
+            let per_step = self.mass_matrix_per_step();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
+            self.set_mass_matrix_per_step(per_step);
         }
     }
 
@@ -639,6 +641,23 @@ impl Simulation {
     pub fn tree_factorisation(&self) -> bool {
         self.multibody()
             .is_some_and(|(multibody, _)| multibody.tree_factorisation())
+    }
+
+    /// Selects how often rapier rebuilds the robot's mass matrices (assembly, factorisation, the joint
+    /// rows' cached unit solves): once per physics step (`true`), reused by the step's later substeps, or
+    /// after every substep (`false`, upstream; `vendor/rapier3d/PATCHED.md`, item 13). The substeps'
+    /// forces, Coriolis and gyroscopic terms are computed afresh either way. Kept across
+    /// [`Simulation::reset`].
+    pub fn set_mass_matrix_per_step(&mut self, per_step: bool) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_mass_matrix_per_step(per_step);
+        }
+    }
+
+    /// Whether the mass matrices are rebuilt once per physics step ([`Simulation::set_mass_matrix_per_step`]).
+    pub fn mass_matrix_per_step(&self) -> bool {
+        self.multibody()
+            .is_some_and(|(multibody, _)| multibody.mass_matrix_per_step())
     }
 
     /// The robot's multibody and the world's rigid bodies, read only: for tests that compare what rapier
