@@ -9,8 +9,10 @@
 //! assembly with the tree-sparse factorisation (the default). The ratios of their times are printed with
 //! the largest difference of the torso's track from the dense run's.
 //! Run: `cargo run --release -p sim --example speed -- [SECONDS]`. For a profile of one path,
-//! `-- SECONDS dense`, `-- SECONDS sparse` or `-- SECONDS tree` runs the default configuration (actuated
-//! arms) with it only.
+//! `-- SECONDS dense`, `-- SECONDS sparse`, `-- SECONDS tree`, `-- SECONDS half` or `-- SECONDS step` (tree
+//! with the mass matrix rebuilt every second substep or once per physics step,
+//! `Simulation::set_mass_matrix_interval`) runs the default configuration (actuated arms; `-- SECONDS PATH
+//! rigid` the rigid ones) with it only.
 
 use std::time::{Duration, Instant};
 
@@ -27,8 +29,9 @@ enum Path {
     Sparse,
     /// Sparse assembly, tree-sparse factorisation (the default).
     Tree,
-    /// `Tree` with the mass matrices rebuilt once per physics step, not every substep
-    /// (`Simulation::set_mass_matrix_per_step`).
+    /// `Tree` with the mass matrices rebuilt every second substep (`Simulation::set_mass_matrix_interval`).
+    Half,
+    /// `Tree` with the mass matrices rebuilt once per physics step, not every substep.
     Step,
 }
 
@@ -38,6 +41,7 @@ impl Path {
             "dense" => Some(Path::Dense),
             "sparse" => Some(Path::Sparse),
             "tree" => Some(Path::Tree),
+            "half" => Some(Path::Half),
             "step" => Some(Path::Step),
             _ => None,
         }
@@ -48,6 +52,7 @@ impl Path {
             Path::Dense => "  DENSE assembly + LU",
             Path::Sparse => "  sparse assembly + LU",
             Path::Tree => "",
+            Path::Half => "  tree, mass matrix every 2nd substep",
             Path::Step => "  tree, mass matrix once per STEP",
         }
     }
@@ -90,8 +95,12 @@ fn variant(
     };
     let mut simulation = Simulation::new(config).ok()?;
     simulation.set_dense_mass_matrix(path == Path::Dense);
-    simulation.set_tree_factorisation(matches!(path, Path::Tree | Path::Step));
-    simulation.set_mass_matrix_per_step(path == Path::Step);
+    simulation.set_tree_factorisation(matches!(path, Path::Tree | Path::Half | Path::Step));
+    simulation.set_mass_matrix_interval(match path {
+        Path::Half => 2,
+        Path::Step => solver_iterations,
+        Path::Dense | Path::Sparse | Path::Tree => 1,
+    });
     let mut engine = WalkEngine::new();
     engine
         .set_program(WalkProgram::Gait {
@@ -159,20 +168,27 @@ fn main() {
             Some(path) => Some(path),
             None => {
                 eprintln!(
-                    "speed: the second argument is 'dense', 'sparse', 'tree' or 'step' (one path only), not {text:?}"
+                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half' or 'step' (one path only), not {text:?}"
                 );
                 std::process::exit(2);
             }
         },
     };
+    // `-- SECONDS PATH rigid` profiles the rigid arms instead of the actuated ones.
+    let only_arms = match std::env::args().nth(3).as_deref() {
+        Some("rigid") => ArmModel::Rigid,
+        _ => ArmModel::Actuated,
+    };
     // The last field selects the mass-matrix path: the two default configurations run with all three, the
     // others with the default (tree) one only.
     let mut variants: Vec<Variant> = [
         (ArmModel::Actuated, 4, 4, true, Path::Tree),
+        (ArmModel::Actuated, 4, 4, true, Path::Half),
         (ArmModel::Actuated, 4, 4, true, Path::Step),
         (ArmModel::Actuated, 4, 4, true, Path::Sparse),
         (ArmModel::Actuated, 4, 4, true, Path::Dense),
         (ArmModel::Rigid, 4, 4, true, Path::Tree),
+        (ArmModel::Rigid, 4, 4, true, Path::Half),
         (ArmModel::Rigid, 4, 4, true, Path::Step),
         (ArmModel::Rigid, 4, 4, true, Path::Sparse),
         (ArmModel::Rigid, 4, 4, true, Path::Dense),
@@ -188,7 +204,7 @@ fn main() {
     ]
     .into_iter()
     .filter(|&(arms, step, iterations, stiction, path)| match only {
-        Some(only) => arms == ArmModel::Actuated && step == 4 && iterations == 4 && stiction && path == only,
+        Some(only) => arms == only_arms && step == 4 && iterations == 4 && stiction && path == only,
         None => true,
     })
     .filter_map(|(arms, step, iterations, stiction, path)| variant(arms, step, iterations, stiction, path))
@@ -217,7 +233,7 @@ fn main() {
     }
     println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
     for dense in variants.iter().filter(|v| v.path == Path::Dense) {
-        for path in [Path::Sparse, Path::Tree, Path::Step] {
+        for path in [Path::Sparse, Path::Tree, Path::Half, Path::Step] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == dense.arms
@@ -240,29 +256,31 @@ fn main() {
             );
         }
     }
-    // The per-step mass matrix against the current default (tree, every substep), which is what it would
-    // replace.
-    println!("mass matrix once per step against every substep (both tree), same configuration, same run:");
+    // The mass matrix rebuilt less often against every substep (the default), which it would replace.
+    println!("mass matrix every 2nd substep / once per step against every substep (all tree), same run:");
     for tree in variants.iter().filter(|v| v.path == Path::Tree) {
-        let Some(step) = variants.iter().find(|v| {
-            v.path == Path::Step
-                && v.arms == tree.arms
-                && v.timestep_ms == tree.timestep_ms
-                && v.solver_iterations == tree.solver_iterations
-                && v.stiction == tree.stiction
-        }) else {
-            continue;
-        };
-        println!(
-            "arms {:8}: every substep {:.3} ms/cycle, once per step {:.3} ms/cycle: {:.2}x as fast; torso \
-             tracks differ by at most {:.3e} m over {} cycles",
-            format!("{:?}", tree.arms).to_lowercase(),
-            tree.per_cycle() * 1e3,
-            step.per_cycle() * 1e3,
-            tree.per_cycle() / step.per_cycle(),
-            divergence(&step.track, &tree.track),
-            step.track.len().min(tree.track.len()),
-        );
+        for path in [Path::Half, Path::Step] {
+            let Some(other) = variants.iter().find(|v| {
+                v.path == path
+                    && v.arms == tree.arms
+                    && v.timestep_ms == tree.timestep_ms
+                    && v.solver_iterations == tree.solver_iterations
+                    && v.stiction == tree.stiction
+            }) else {
+                continue;
+            };
+            println!(
+                "arms {:8} {:4}: every substep {:.3} ms/cycle, {path:?} {:.3} ms/cycle: {:.2}x as fast; \
+                 torso tracks differ by at most {:.3e} m over {} cycles",
+                format!("{:?}", tree.arms).to_lowercase(),
+                format!("{path:?}").to_lowercase(),
+                tree.per_cycle() * 1e3,
+                other.per_cycle() * 1e3,
+                tree.per_cycle() / other.per_cycle(),
+                divergence(&other.track, &tree.track),
+                other.track.len().min(tree.track.len()),
+            );
+        }
     }
 }
 

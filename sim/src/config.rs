@@ -210,6 +210,21 @@ pub struct SimConfig {
     /// with memory, [`crate::stiction`]); on by default. Off reproduces the soles' creep of earlier runs.
     #[serde(default = "default_stiction")]
     pub stiction: bool,
+    /// How often rapier rebuilds the robot's mass matrices (assembly, factorisation, the joint rows' unit
+    /// solves) within a physics step: at its start, then after every this many substeps; the substeps in
+    /// between reuse the last matrices, while their forces, Coriolis and gyroscopic terms are computed
+    /// afresh. 1 (the default) is upstream, every substep; [`SimConfig::solver_iterations`] or more is
+    /// once per physics step (`vendor/rapier3d/PATCHED.md` item 13, docs/sim.md "Speed").
+    #[serde(default = "default_mass_matrix_interval")]
+    pub mass_matrix_interval: u32,
+}
+
+/// Every substep, as upstream rapier: once per step walks the same but loses back get-ups (docs/sim.md,
+/// "Speed").
+const DEFAULT_MASS_MATRIX_INTERVAL: u32 = 1;
+
+fn default_mass_matrix_interval() -> u32 {
+    DEFAULT_MASS_MATRIX_INTERVAL
 }
 
 fn default_stiction() -> bool {
@@ -267,6 +282,7 @@ impl Default for SimConfig {
             solver_iterations: DEFAULT_SOLVER_ITERATIONS,
             start: StartPose::default(),
             stiction: true,
+            mass_matrix_interval: DEFAULT_MASS_MATRIX_INTERVAL,
         }
     }
 }

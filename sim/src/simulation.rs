@@ -161,6 +161,9 @@ impl Simulation {
         if config.stiction {
             Stiction::enable(&mut world, &robot);
         }
+        if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) {
+            multibody.set_mass_matrix_interval(config.mass_matrix_interval);
+        }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
         let imu = ImuModel::new(&config.noise, &mut imu_random);
@@ -601,11 +604,11 @@ impl Simulation {
         if let Ok(fresh) = Simulation::new(self.config.clone()) {
             let dense = self.dense_mass_matrix();
             let tree = self.tree_factorisation();
-            let per_step = self.mass_matrix_per_step();
+            let interval = self.mass_matrix_interval();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
-            self.set_mass_matrix_per_step(per_step);
+            self.set_mass_matrix_interval(interval);
         }
     }
 
@@ -644,20 +647,21 @@ impl Simulation {
     }
 
     /// Selects how often rapier rebuilds the robot's mass matrices (assembly, factorisation, the joint
-    /// rows' cached unit solves): once per physics step (`true`), reused by the step's later substeps, or
-    /// after every substep (`false`, upstream; `vendor/rapier3d/PATCHED.md`, item 13). The substeps'
-    /// forces, Coriolis and gyroscopic terms are computed afresh either way. Kept across
-    /// [`Simulation::reset`].
-    pub fn set_mass_matrix_per_step(&mut self, per_step: bool) {
+    /// rows' cached unit solves) within a physics step: at its start, then after every `interval`
+    /// substeps (1: every substep, upstream; the substep count or more: once per physics step). The
+    /// substeps' forces, Coriolis and gyroscopic terms are computed afresh either way
+    /// (`vendor/rapier3d/PATCHED.md`, item 13). Starts as [`SimConfig::mass_matrix_interval`] says; kept
+    /// across [`Simulation::reset`].
+    pub fn set_mass_matrix_interval(&mut self, interval: u32) {
         if let Some(multibody) = self.multibody_mut() {
-            multibody.set_mass_matrix_per_step(per_step);
+            multibody.set_mass_matrix_interval(interval);
         }
     }
 
-    /// Whether the mass matrices are rebuilt once per physics step ([`Simulation::set_mass_matrix_per_step`]).
-    pub fn mass_matrix_per_step(&self) -> bool {
+    /// The substeps between two rebuilds of the mass matrices ([`Simulation::set_mass_matrix_interval`]).
+    pub fn mass_matrix_interval(&self) -> u32 {
         self.multibody()
-            .is_some_and(|(multibody, _)| multibody.mass_matrix_per_step())
+            .map_or(1, |(multibody, _)| multibody.mass_matrix_interval())
     }
 
     /// The robot's multibody and the world's rigid bodies, read only: for tests that compare what rapier

@@ -289,8 +289,14 @@ fn half_second_drift_from_dense(tree: bool) -> f64 {
         arms: ArmModel::Actuated,
         ..SimConfig::default()
     };
-    let mut sparse = Walker::new(config.clone(), false, tree);
-    let mut dense = Walker::new(config, true, false);
+    let sparse = Walker::new(config.clone(), false, tree);
+    let dense = Walker::new(config, true, false);
+    half_second_drift(sparse, dense)
+}
+
+/// Walks both for half a second and returns the largest difference of the torso's position (m) or
+/// attitude (rad).
+fn half_second_drift(mut sparse: Walker, mut dense: Walker) -> f64 {
     let mut largest = 0.0f64;
     while sparse.simulation.time() < Duration::from_millis(500) {
         sparse.step();
@@ -339,5 +345,34 @@ fn tree_factorisation_walks_the_same_half_second_as_the_dense_lu() {
         largest <= TREE_DRIFT_TOLERANCE,
         "the tree and dense runs drift apart by {largest:.3e} (m or rad) within 0.5 s of walking, more \
          than {TREE_DRIFT_TOLERANCE:e}"
+    );
+}
+
+/// The mass matrices rebuilt once per physics step (`Simulation::set_mass_matrix_interval(4)`,
+/// vendor/rapier3d/PATCHED.md item 13) against every substep (upstream, the default), both on the tree
+/// path: a modelling change, not rounding (the later substeps solve with the step's first matrices), so
+/// it drifts more than the tree path's rounding: measured 3.9e-3 (the torso's attitude, rad; its position
+/// 0.35 mm) within 0.5 s of this walk with swinging arms, where a fifth substep per step (every
+/// substep) moves it by 1.3e-2 and the tree path's rounding by 1.1e-5 (docs/sim.md, "Speed").
+const PER_STEP_DRIFT_TOLERANCE: f64 = 1e-2;
+
+#[test]
+fn mass_matrix_once_per_step_walks_the_same_half_second() {
+    let config = SimConfig {
+        arms: ArmModel::Actuated,
+        ..SimConfig::default()
+    };
+    assert_eq!(config.mass_matrix_interval, 1, "every substep is the default");
+    let mut per_step = Walker::new(config.clone(), false, true);
+    let per_substep = Walker::new(config, false, true);
+    assert_eq!(per_substep.simulation.mass_matrix_interval(), 1, "the config reaches the multibody");
+    per_step.simulation.set_mass_matrix_interval(4);
+    assert_eq!(per_step.simulation.mass_matrix_interval(), 4, "the switch reaches the multibody");
+    let largest = half_second_drift(per_step, per_substep);
+    println!("mass matrix once per step against every substep, 0.5 s of walking: {largest:.3e} (m or rad)");
+    assert!(
+        largest <= PER_STEP_DRIFT_TOLERANCE,
+        "the per-step and per-substep runs drift apart by {largest:.3e} (m or rad) within 0.5 s of \
+         walking, more than {PER_STEP_DRIFT_TOLERANCE:e}"
     );
 }

@@ -1,0 +1,79 @@
+//! Heap allocations per 12 ms cycle of an open-loop walk with actuated arms, with the mass matrices
+//! rebuilt every substep (upstream) and once per physics step (`Simulation::set_mass_matrix_interval`,
+//! vendor/rapier3d/PATCHED.md item 13): the per-step rebuild only skips work, so it must not allocate
+//! more. A counting global allocator (this test binary only) counts every allocation and reallocation.
+
+use std::alloc::System;
+use std::time::Duration;
+
+use control::walk::WalkEngine;
+use protocol::{GaitTag, WalkProgram};
+use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation};
+use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+
+// The workspace forbids unsafe code; `stats_alloc` wraps the system allocator and counts (as
+// `logs/examples/recorder_heap` does).
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+/// Cycles walked before counting (the walk starts, contacts and buffers settle).
+const WARM_UP: usize = 200;
+/// Cycles counted.
+const COUNTED: usize = 200;
+
+/// Allocations per cycle over `COUNTED` cycles of the walk after `WARM_UP`, the mass matrices rebuilt
+/// every `interval` substeps (4: once per physics step).
+fn allocations_per_cycle(interval: u32) -> f64 {
+    let config = SimConfig {
+        arms: ArmModel::Actuated,
+        disturbances: DisturbanceConfig {
+            push_rate: 0.0,
+            ..DisturbanceConfig::default()
+        },
+        ..SimConfig::default()
+    };
+    let mut simulation = Simulation::new(config).expect("the default simulation builds");
+    simulation.set_mass_matrix_interval(interval);
+    let mut engine = WalkEngine::new();
+    engine
+        .set_program(WalkProgram::Gait {
+            tag: GaitTag::Flat,
+            parameters: control::gait::default_parameters(),
+        })
+        .expect("the default gait is accepted");
+    let mut command = sim::stand_actuation();
+    let mut cycle = |simulation: &mut Simulation| {
+        let output = engine.step(Duration::from_millis(12));
+        command.position.legs = output.legs.map(|v| v as f32);
+        std::hint::black_box(simulation.step(&command));
+    };
+    for _ in 0..WARM_UP {
+        cycle(&mut simulation);
+    }
+    let region = Region::new(GLOBAL);
+    for _ in 0..COUNTED {
+        cycle(&mut simulation);
+    }
+    let stats = region.change();
+    assert!(!simulation.ground_truth().fallen, "the walk fell");
+    (stats.allocations + stats.reallocations) as f64 / COUNTED as f64
+}
+
+#[test]
+fn mass_matrix_once_per_step_allocates_no_more() {
+    let every_substep = allocations_per_cycle(1);
+    let every_second = allocations_per_cycle(2);
+    let per_step = allocations_per_cycle(4);
+    println!(
+        "allocations per 12 ms cycle: every substep {every_substep:.2}, every second substep \
+         {every_second:.2}, once per step {per_step:.2}"
+    );
+    assert!(
+        every_second <= every_substep,
+        "every second substep allocates {every_second:.2} per cycle, every substep {every_substep:.2}"
+    );
+    assert!(
+        per_step <= every_substep,
+        "once per step allocates {per_step:.2} per cycle, every substep {every_substep:.2}"
+    );
+}
