@@ -213,15 +213,17 @@ pub struct SimConfig {
     /// How often rapier rebuilds the robot's mass matrices (assembly, factorisation, the joint rows' unit
     /// solves) within a physics step: at its start, then after every this many substeps; the substeps in
     /// between reuse the last matrices, while their forces, Coriolis and gyroscopic terms are computed
-    /// afresh. 1 (the default) is upstream, every substep; [`SimConfig::solver_iterations`] or more is
-    /// once per physics step (`vendor/rapier3d/PATCHED.md` item 13, docs/sim.md "Speed").
+    /// afresh. 1 is upstream, every substep; 2 (the default) every second substep;
+    /// [`SimConfig::solver_iterations`] or more once per physics step (`vendor/rapier3d/PATCHED.md` item
+    /// 13, docs/sim.md "Speed"). Missing from a stored config, it takes the default.
     #[serde(default = "default_mass_matrix_interval")]
     pub mass_matrix_interval: u32,
 }
 
-/// Every substep, as upstream rapier: once per step walks the same but loses back get-ups (docs/sim.md,
-/// "Speed").
-const DEFAULT_MASS_MATRIX_INTERVAL: u32 = 1;
+/// Every second substep: a quarter fewer instructions per cycle than every substep (upstream), the same
+/// walk and get-up figures within one try; once per physics step would save 40 % but loses back get-ups
+/// (docs/sim.md, "Speed").
+const DEFAULT_MASS_MATRIX_INTERVAL: u32 = 2;
 
 fn default_mass_matrix_interval() -> u32 {
     DEFAULT_MASS_MATRIX_INTERVAL
