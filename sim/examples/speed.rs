@@ -9,10 +9,12 @@
 //! assembly with the tree-sparse factorisation (the default). The ratios of their times are printed with
 //! the largest difference of the torso's track from the dense run's.
 //! Run: `cargo run --release -p sim --example speed -- [SECONDS]`. For a profile of one path,
-//! `-- SECONDS dense`, `-- SECONDS sparse`, `-- SECONDS tree`, `-- SECONDS half` or `-- SECONDS step` (tree
-//! with the mass matrix rebuilt every second substep or once per physics step,
-//! `Simulation::set_mass_matrix_interval`) runs the default configuration (actuated arms; `-- SECONDS PATH
-//! rigid` the rigid ones) with it only.
+//! `-- SECONDS dense`, `-- SECONDS sparse`, `-- SECONDS tree`, `-- SECONDS half`, `-- SECONDS step` or
+//! `-- SECONDS auto` (tree with the mass matrix rebuilt every second substep, once per physics step, or as
+//! the default configuration says: once per step or earlier when the robot moves fast;
+//! `Simulation::set_mass_matrix_interval`, `set_mass_matrix_motion_limit`; `tree` and the others every
+//! substep, as upstream) runs the default configuration (actuated arms; `-- SECONDS PATH rigid` the rigid
+//! ones) with it only.
 
 use std::time::{Duration, Instant};
 
@@ -33,6 +35,9 @@ enum Path {
     Half,
     /// `Tree` with the mass matrices rebuilt once per physics step, not every substep.
     Step,
+    /// `Tree` with the default configuration's rebuilds: once per physics step, or earlier when the robot
+    /// moves fast (`SimConfig::mass_matrix_motion_limit`).
+    Auto,
 }
 
 impl Path {
@@ -43,6 +48,7 @@ impl Path {
             "tree" => Some(Path::Tree),
             "half" => Some(Path::Half),
             "step" => Some(Path::Step),
+            "auto" => Some(Path::Auto),
             _ => None,
         }
     }
@@ -54,6 +60,7 @@ impl Path {
             Path::Tree => "",
             Path::Half => "  tree, mass matrix every 2nd substep",
             Path::Step => "  tree, mass matrix once per STEP",
+            Path::Auto => "  tree, mass matrix once per step or when MOVED (the default)",
         }
     }
 }
@@ -95,12 +102,16 @@ fn variant(
     };
     let mut simulation = Simulation::new(config).ok()?;
     simulation.set_dense_mass_matrix(path == Path::Dense);
-    simulation.set_tree_factorisation(matches!(path, Path::Tree | Path::Half | Path::Step));
-    simulation.set_mass_matrix_interval(match path {
-        Path::Half => 2,
-        Path::Step => solver_iterations,
-        Path::Dense | Path::Sparse | Path::Tree => 1,
-    });
+    simulation.set_tree_factorisation(!matches!(path, Path::Dense | Path::Sparse));
+    // Every path but `Auto` sets its rebuilds explicitly, without the motion limit.
+    if path != Path::Auto {
+        simulation.set_mass_matrix_motion_limit(0.0);
+        simulation.set_mass_matrix_interval(match path {
+            Path::Half => 2,
+            Path::Step => solver_iterations,
+            Path::Dense | Path::Sparse | Path::Tree | Path::Auto => 1,
+        });
+    }
     let mut engine = WalkEngine::new();
     engine
         .set_program(WalkProgram::Gait {
@@ -168,7 +179,7 @@ fn main() {
             Some(path) => Some(path),
             None => {
                 eprintln!(
-                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half' or 'step' (one path only), not {text:?}"
+                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half', 'step' or 'auto' (one path only), not {text:?}"
                 );
                 std::process::exit(2);
             }
@@ -185,11 +196,13 @@ fn main() {
         (ArmModel::Actuated, 4, 4, true, Path::Tree),
         (ArmModel::Actuated, 4, 4, true, Path::Half),
         (ArmModel::Actuated, 4, 4, true, Path::Step),
+        (ArmModel::Actuated, 4, 4, true, Path::Auto),
         (ArmModel::Actuated, 4, 4, true, Path::Sparse),
         (ArmModel::Actuated, 4, 4, true, Path::Dense),
         (ArmModel::Rigid, 4, 4, true, Path::Tree),
         (ArmModel::Rigid, 4, 4, true, Path::Half),
         (ArmModel::Rigid, 4, 4, true, Path::Step),
+        (ArmModel::Rigid, 4, 4, true, Path::Auto),
         (ArmModel::Rigid, 4, 4, true, Path::Sparse),
         (ArmModel::Rigid, 4, 4, true, Path::Dense),
         (ArmModel::Actuated, 4, 4, false, Path::Tree),
@@ -233,7 +246,7 @@ fn main() {
     }
     println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
     for dense in variants.iter().filter(|v| v.path == Path::Dense) {
-        for path in [Path::Sparse, Path::Tree, Path::Half, Path::Step] {
+        for path in [Path::Sparse, Path::Tree, Path::Half, Path::Step, Path::Auto] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == dense.arms
@@ -257,9 +270,9 @@ fn main() {
         }
     }
     // The mass matrix rebuilt less often against every substep (the default), which it would replace.
-    println!("mass matrix every 2nd substep / once per step against every substep (all tree), same run:");
+    println!("mass matrix every 2nd substep / once per step / the default against every substep (all tree), same run:");
     for tree in variants.iter().filter(|v| v.path == Path::Tree) {
-        for path in [Path::Half, Path::Step] {
+        for path in [Path::Half, Path::Step, Path::Auto] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == tree.arms

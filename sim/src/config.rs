@@ -213,20 +213,36 @@ pub struct SimConfig {
     /// How often rapier rebuilds the robot's mass matrices (assembly, factorisation, the joint rows' unit
     /// solves) within a physics step: at its start, then after every this many substeps; the substeps in
     /// between reuse the last matrices, while their forces, Coriolis and gyroscopic terms are computed
-    /// afresh. 1 is upstream, every substep; 2 (the default) every second substep;
-    /// [`SimConfig::solver_iterations`] or more once per physics step (`vendor/rapier3d/PATCHED.md` item
-    /// 13, docs/sim.md "Speed"). Missing from a stored config, it takes the default.
+    /// afresh. 1 is upstream, every substep; [`SimConfig::solver_iterations`] or more (the default, 4)
+    /// once per physics step, unless the motion limit below asks for a rebuild earlier
+    /// (`vendor/rapier3d/PATCHED.md` item 13, docs/sim.md "Speed"). Missing from a stored config, it takes
+    /// the default.
     #[serde(default = "default_mass_matrix_interval")]
     pub mass_matrix_interval: u32,
+    /// Within that interval, the mass matrices are rebuilt as soon as the robot has moved by more than
+    /// this since the last rebuild: the sum over substeps of the substep's length times the largest
+    /// generalized velocity, rad or m (0: the interval only). Missing from a stored config, the default.
+    #[serde(default = "default_mass_matrix_motion_limit")]
+    pub mass_matrix_motion_limit: f64,
 }
 
-/// Every second substep: a quarter fewer instructions per cycle than every substep (upstream), the same
-/// walk and get-up figures within one try; once per physics step would save 40 % but loses back get-ups
-/// (docs/sim.md, "Speed").
-const DEFAULT_MASS_MATRIX_INTERVAL: u32 = 2;
+/// Once per physics step (at the default 4 substeps) with the motion limit below: a third fewer
+/// instructions per cycle than every substep (upstream) for the walk, the same walk within millimetres
+/// and the same get-up figures within one try; once per step without the limit saves 40 % but loses back
+/// get-ups (docs/sim.md, "Speed").
+const DEFAULT_MASS_MATRIX_INTERVAL: u32 = DEFAULT_SOLVER_ITERATIONS;
 
 fn default_mass_matrix_interval() -> u32 {
     DEFAULT_MASS_MATRIX_INTERVAL
+}
+
+/// 5 mrad at the fastest joint: the walk seldom moves that much within a 4 ms step, so it mostly keeps the
+/// step's first matrices, while the get-up's fast swings rebuild them (docs/sim.md, "Speed": 0.01 lost
+/// back get-ups, 0.005 loses none against every second substep).
+const DEFAULT_MASS_MATRIX_MOTION_LIMIT: f64 = 0.005;
+
+fn default_mass_matrix_motion_limit() -> f64 {
+    DEFAULT_MASS_MATRIX_MOTION_LIMIT
 }
 
 fn default_stiction() -> bool {
@@ -285,6 +301,7 @@ impl Default for SimConfig {
             start: StartPose::default(),
             stiction: true,
             mass_matrix_interval: DEFAULT_MASS_MATRIX_INTERVAL,
+            mass_matrix_motion_limit: DEFAULT_MASS_MATRIX_MOTION_LIMIT,
         }
     }
 }
@@ -375,6 +392,20 @@ impl SimConfig {
             1.0,
             16.0,
             "must be a whole number from 1 to 16",
+        )?;
+        check(
+            "mass_matrix_interval",
+            f64::from(self.mass_matrix_interval),
+            1.0,
+            f64::from(u32::MAX),
+            "must be at least 1 substep",
+        )?;
+        check(
+            "mass_matrix_motion_limit",
+            self.mass_matrix_motion_limit,
+            0.0,
+            1.0,
+            "must be from 0 (off) to 1 (rad or m)",
         )?;
         const NONNEG: &str = "must be finite and not negative";
         let n = &self.noise;

@@ -163,6 +163,7 @@ impl Simulation {
         }
         if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) {
             multibody.set_mass_matrix_interval(config.mass_matrix_interval);
+            multibody.set_mass_matrix_motion_limit(config.mass_matrix_motion_limit as f32);
         }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
@@ -605,10 +606,12 @@ impl Simulation {
             let dense = self.dense_mass_matrix();
             let tree = self.tree_factorisation();
             let interval = self.mass_matrix_interval();
+            let motion_limit = self.mass_matrix_motion_limit();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
             self.set_mass_matrix_interval(interval);
+            self.set_mass_matrix_motion_limit(motion_limit);
         }
     }
 
@@ -656,6 +659,22 @@ impl Simulation {
         if let Some(multibody) = self.multibody_mut() {
             multibody.set_mass_matrix_interval(interval);
         }
+    }
+
+    /// Within the interval ([`Simulation::set_mass_matrix_interval`]), rebuild the mass matrices as soon as
+    /// the robot has moved by more than `limit` since the last rebuild: the sum over substeps of the
+    /// substep's length times the largest generalized velocity (rad or m); 0 turns it off. Starts as
+    /// [`SimConfig::mass_matrix_motion_limit`] says; kept across [`Simulation::reset`].
+    pub fn set_mass_matrix_motion_limit(&mut self, limit: f64) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_mass_matrix_motion_limit(limit as f32);
+        }
+    }
+
+    /// The motion that makes a rebuild due early ([`Simulation::set_mass_matrix_motion_limit`]).
+    pub fn mass_matrix_motion_limit(&self) -> f64 {
+        self.multibody()
+            .map_or(0.0, |(multibody, _)| f64::from(multibody.mass_matrix_motion_limit()))
     }
 
     /// The substeps between two rebuilds of the mass matrices ([`Simulation::set_mass_matrix_interval`]).

@@ -285,8 +285,8 @@ fn tree_factorisation_solves_like_the_dense_lu_in_varied_poses() {
 /// assembly and the LU) beside upstream's dense one for half a second, with actuated arms, and returns
 /// the largest difference of the torso's position (m) or attitude (rad). Both rebuild the mass matrices
 /// every substep, as upstream (the conditions the tolerances were measured in): how much a walk amplifies
-/// rounding depends on the run, and at the default interval of 2 substeps this comparison drifted 2.6e-4,
-/// at 4 substeps 1.1e-5 (docs/sim.md, "Speed").
+/// rounding depends on the run: with a rebuild every second substep this comparison drifted 2.6e-4,
+/// once per step 1.1e-5 (docs/sim.md, "Speed").
 fn half_second_drift_from_dense(tree: bool) -> f64 {
     let config = SimConfig {
         arms: ArmModel::Actuated,
@@ -353,8 +353,8 @@ fn tree_factorisation_walks_the_same_half_second_as_the_dense_lu() {
 }
 
 /// The mass matrices rebuilt once per physics step (`Simulation::set_mass_matrix_interval(4)`,
-/// vendor/rapier3d/PATCHED.md item 13; the default is every second substep) against every substep
-/// (upstream), both on the tree path: a modelling change, not rounding (the later substeps solve with the step's first matrices), so
+/// no motion limit, vendor/rapier3d/PATCHED.md item 13; the default adds a motion limit) against every
+/// substep (upstream), both on the tree path: a modelling change, not rounding (the later substeps solve with the step's first matrices), so
 /// it drifts more than the tree path's rounding: measured 3.9e-3 (the torso's attitude, rad; its position
 /// 0.35 mm) within 0.5 s of this walk with swinging arms, where a fifth substep per step (every
 /// substep) moves it by 1.3e-2 and the tree path's rounding by 1.1e-5 (docs/sim.md, "Speed").
@@ -366,11 +366,16 @@ fn mass_matrix_once_per_step_walks_the_same_half_second() {
         arms: ArmModel::Actuated,
         ..SimConfig::default()
     };
-    assert_eq!(config.mass_matrix_interval, 2, "every second substep is the default");
+    assert_eq!(config.mass_matrix_interval, 4, "once per step is the default interval");
+    assert_eq!(config.mass_matrix_motion_limit, 0.005, "with a motion limit");
     let mut per_step = Walker::new(config.clone(), false, true);
     let mut per_substep = Walker::new(config, false, true);
-    assert_eq!(per_substep.simulation.mass_matrix_interval(), 2, "the config reaches the multibody");
-    per_step.simulation.set_mass_matrix_interval(4);
+    assert_eq!(per_substep.simulation.mass_matrix_interval(), 4, "the config reaches the multibody");
+    assert!(
+        (per_substep.simulation.mass_matrix_motion_limit() - 0.005).abs() < 1e-9,
+        "the config reaches the multibody"
+    );
+    per_step.simulation.set_mass_matrix_motion_limit(0.0);
     per_substep.simulation.set_mass_matrix_interval(1);
     assert_eq!(per_step.simulation.mass_matrix_interval(), 4, "the switch reaches the multibody");
     assert_eq!(per_substep.simulation.mass_matrix_interval(), 1, "the switch reaches the multibody");

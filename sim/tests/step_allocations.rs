@@ -1,5 +1,6 @@
 //! Heap allocations per 12 ms cycle of an open-loop walk with actuated arms, with the mass matrices
-//! rebuilt every substep (upstream) and once per physics step (`Simulation::set_mass_matrix_interval`,
+//! rebuilt every substep (upstream), every second substep, once per physics step and as the default
+//! configuration says (once per step, or earlier after fast motion) (`Simulation::set_mass_matrix_interval`,
 //! vendor/rapier3d/PATCHED.md item 13): the per-step rebuild only skips work, so it must not allocate
 //! more. A counting global allocator (this test binary only) counts every allocation and reallocation.
 
@@ -22,8 +23,9 @@ const WARM_UP: usize = 200;
 const COUNTED: usize = 200;
 
 /// Allocations per cycle over `COUNTED` cycles of the walk after `WARM_UP`, the mass matrices rebuilt
-/// every `interval` substeps (4: once per physics step).
-fn allocations_per_cycle(interval: u32) -> f64 {
+/// every `interval` substeps (4: once per physics step) without the motion limit, or (`None`) as the
+/// default configuration says.
+fn allocations_per_cycle(interval: Option<u32>) -> f64 {
     let config = SimConfig {
         arms: ArmModel::Actuated,
         disturbances: DisturbanceConfig {
@@ -33,7 +35,10 @@ fn allocations_per_cycle(interval: u32) -> f64 {
         ..SimConfig::default()
     };
     let mut simulation = Simulation::new(config).expect("the default simulation builds");
-    simulation.set_mass_matrix_interval(interval);
+    if let Some(interval) = interval {
+        simulation.set_mass_matrix_interval(interval);
+        simulation.set_mass_matrix_motion_limit(0.0);
+    }
     let mut engine = WalkEngine::new();
     engine
         .set_program(WalkProgram::Gait {
@@ -61,12 +66,17 @@ fn allocations_per_cycle(interval: u32) -> f64 {
 
 #[test]
 fn mass_matrix_once_per_step_allocates_no_more() {
-    let every_substep = allocations_per_cycle(1);
-    let every_second = allocations_per_cycle(2);
-    let per_step = allocations_per_cycle(4);
+    let every_substep = allocations_per_cycle(Some(1));
+    let every_second = allocations_per_cycle(Some(2));
+    let per_step = allocations_per_cycle(Some(4));
+    let default = allocations_per_cycle(None);
     println!(
         "allocations per 12 ms cycle: every substep {every_substep:.2}, every second substep \
-         {every_second:.2}, once per step {per_step:.2}"
+         {every_second:.2}, once per step {per_step:.2}, the default {default:.2}"
+    );
+    assert!(
+        default <= every_substep,
+        "the default allocates {default:.2} per cycle, every substep {every_substep:.2}"
     );
     assert!(
         every_second <= every_substep,
