@@ -269,8 +269,10 @@ fn main() {
             );
         }
     }
-    // The mass matrix rebuilt less often against every substep (the default), which it would replace.
-    println!("mass matrix every 2nd substep / once per step / the default against every substep (all tree), same run:");
+    // The mass matrix rebuilt less often against every substep (upstream), which they would replace.
+    println!(
+        "mass matrix every 2nd substep / once per step / the default against every substep (all tree), same run:"
+    );
     for tree in variants.iter().filter(|v| v.path == Path::Tree) {
         for path in [Path::Half, Path::Step, Path::Auto] {
             let Some(other) = variants.iter().find(|v| {

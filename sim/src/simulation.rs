@@ -673,8 +673,9 @@ impl Simulation {
 
     /// The motion that makes a rebuild due early ([`Simulation::set_mass_matrix_motion_limit`]).
     pub fn mass_matrix_motion_limit(&self) -> f64 {
-        self.multibody()
-            .map_or(0.0, |(multibody, _)| f64::from(multibody.mass_matrix_motion_limit()))
+        self.multibody().map_or(0.0, |(multibody, _)| {
+            f64::from(multibody.mass_matrix_motion_limit())
+        })
     }
 
     /// The substeps between two rebuilds of the mass matrices ([`Simulation::set_mass_matrix_interval`]).

@@ -366,19 +366,34 @@ fn mass_matrix_once_per_step_walks_the_same_half_second() {
         arms: ArmModel::Actuated,
         ..SimConfig::default()
     };
-    assert_eq!(config.mass_matrix_interval, 4, "once per step is the default interval");
+    assert_eq!(
+        config.mass_matrix_interval, 4,
+        "once per step is the default interval"
+    );
     assert_eq!(config.mass_matrix_motion_limit, 0.005, "with a motion limit");
     let mut per_step = Walker::new(config.clone(), false, true);
     let mut per_substep = Walker::new(config, false, true);
-    assert_eq!(per_substep.simulation.mass_matrix_interval(), 4, "the config reaches the multibody");
+    assert_eq!(
+        per_substep.simulation.mass_matrix_interval(),
+        4,
+        "the config reaches the multibody"
+    );
     assert!(
         (per_substep.simulation.mass_matrix_motion_limit() - 0.005).abs() < 1e-9,
         "the config reaches the multibody"
     );
     per_step.simulation.set_mass_matrix_motion_limit(0.0);
     per_substep.simulation.set_mass_matrix_interval(1);
-    assert_eq!(per_step.simulation.mass_matrix_interval(), 4, "the switch reaches the multibody");
-    assert_eq!(per_substep.simulation.mass_matrix_interval(), 1, "the switch reaches the multibody");
+    assert_eq!(
+        per_step.simulation.mass_matrix_interval(),
+        4,
+        "the switch reaches the multibody"
+    );
+    assert_eq!(
+        per_substep.simulation.mass_matrix_interval(),
+        1,
+        "the switch reaches the multibody"
+    );
     let largest = half_second_drift(per_step, per_substep);
     println!("mass matrix once per step against every substep, 0.5 s of walking: {largest:.3e} (m or rad)");
     assert!(
