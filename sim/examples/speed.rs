@@ -9,8 +9,12 @@
 //! assembly with the tree-sparse factorisation (the default). The ratios of their times are printed with
 //! the largest difference of the torso's track from the dense run's.
 //! Run: `cargo run --release -p sim --example speed -- [SECONDS]`. For a profile of one path,
-//! `-- SECONDS dense`, `-- SECONDS sparse` or `-- SECONDS tree` runs the default configuration (actuated
-//! arms) with it only.
+//! `-- SECONDS dense`, `-- SECONDS sparse`, `-- SECONDS tree`, `-- SECONDS half`, `-- SECONDS step` or
+//! `-- SECONDS auto` (tree with the mass matrix rebuilt every second substep, once per physics step, or as
+//! the default configuration says: once per step or earlier when the robot moves fast;
+//! `Simulation::set_mass_matrix_interval`, `set_mass_matrix_motion_limit`; `tree` and the others every
+//! substep, as upstream) runs the default configuration (actuated arms; `-- SECONDS PATH rigid` the rigid
+//! ones) with it only.
 
 use std::time::{Duration, Instant};
 
@@ -27,6 +31,13 @@ enum Path {
     Sparse,
     /// Sparse assembly, tree-sparse factorisation (the default).
     Tree,
+    /// `Tree` with the mass matrices rebuilt every second substep (`Simulation::set_mass_matrix_interval`).
+    Half,
+    /// `Tree` with the mass matrices rebuilt once per physics step, not every substep.
+    Step,
+    /// `Tree` with the default configuration's rebuilds: once per physics step, or earlier when the robot
+    /// moves fast (`SimConfig::mass_matrix_motion_limit`).
+    Auto,
 }
 
 impl Path {
@@ -35,6 +46,9 @@ impl Path {
             "dense" => Some(Path::Dense),
             "sparse" => Some(Path::Sparse),
             "tree" => Some(Path::Tree),
+            "half" => Some(Path::Half),
+            "step" => Some(Path::Step),
+            "auto" => Some(Path::Auto),
             _ => None,
         }
     }
@@ -44,6 +58,9 @@ impl Path {
             Path::Dense => "  DENSE assembly + LU",
             Path::Sparse => "  sparse assembly + LU",
             Path::Tree => "",
+            Path::Half => "  tree, mass matrix every 2nd substep",
+            Path::Step => "  tree, mass matrix once per STEP",
+            Path::Auto => "  tree, mass matrix once per step or when MOVED (the default)",
         }
     }
 }
@@ -85,7 +102,16 @@ fn variant(
     };
     let mut simulation = Simulation::new(config).ok()?;
     simulation.set_dense_mass_matrix(path == Path::Dense);
-    simulation.set_tree_factorisation(path == Path::Tree);
+    simulation.set_tree_factorisation(!matches!(path, Path::Dense | Path::Sparse));
+    // Every path but `Auto` sets its rebuilds explicitly, without the motion limit.
+    if path != Path::Auto {
+        simulation.set_mass_matrix_motion_limit(0.0);
+        simulation.set_mass_matrix_interval(match path {
+            Path::Half => 2,
+            Path::Step => solver_iterations,
+            Path::Dense | Path::Sparse | Path::Tree | Path::Auto => 1,
+        });
+    }
     let mut engine = WalkEngine::new();
     engine
         .set_program(WalkProgram::Gait {
@@ -153,19 +179,30 @@ fn main() {
             Some(path) => Some(path),
             None => {
                 eprintln!(
-                    "speed: the second argument is 'dense', 'sparse' or 'tree' (one path only), not {text:?}"
+                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half', 'step' or 'auto' (one path only), not {text:?}"
                 );
                 std::process::exit(2);
             }
         },
     };
+    // `-- SECONDS PATH rigid` profiles the rigid arms instead of the actuated ones.
+    let only_arms = match std::env::args().nth(3).as_deref() {
+        Some("rigid") => ArmModel::Rigid,
+        _ => ArmModel::Actuated,
+    };
     // The last field selects the mass-matrix path: the two default configurations run with all three, the
     // others with the default (tree) one only.
     let mut variants: Vec<Variant> = [
         (ArmModel::Actuated, 4, 4, true, Path::Tree),
+        (ArmModel::Actuated, 4, 4, true, Path::Half),
+        (ArmModel::Actuated, 4, 4, true, Path::Step),
+        (ArmModel::Actuated, 4, 4, true, Path::Auto),
         (ArmModel::Actuated, 4, 4, true, Path::Sparse),
         (ArmModel::Actuated, 4, 4, true, Path::Dense),
         (ArmModel::Rigid, 4, 4, true, Path::Tree),
+        (ArmModel::Rigid, 4, 4, true, Path::Half),
+        (ArmModel::Rigid, 4, 4, true, Path::Step),
+        (ArmModel::Rigid, 4, 4, true, Path::Auto),
         (ArmModel::Rigid, 4, 4, true, Path::Sparse),
         (ArmModel::Rigid, 4, 4, true, Path::Dense),
         (ArmModel::Actuated, 4, 4, false, Path::Tree),
@@ -180,7 +217,7 @@ fn main() {
     ]
     .into_iter()
     .filter(|&(arms, step, iterations, stiction, path)| match only {
-        Some(only) => arms == ArmModel::Actuated && step == 4 && iterations == 4 && stiction && path == only,
+        Some(only) => arms == only_arms && step == 4 && iterations == 4 && stiction && path == only,
         None => true,
     })
     .filter_map(|(arms, step, iterations, stiction, path)| variant(arms, step, iterations, stiction, path))
@@ -209,7 +246,7 @@ fn main() {
     }
     println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
     for dense in variants.iter().filter(|v| v.path == Path::Dense) {
-        for path in [Path::Sparse, Path::Tree] {
+        for path in [Path::Sparse, Path::Tree, Path::Half, Path::Step, Path::Auto] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == dense.arms
@@ -219,14 +256,7 @@ fn main() {
             }) else {
                 continue;
             };
-            // Largest distance between the two torso tracks, cycle by cycle: 0 when the paths agree
-            // exactly.
-            let divergence = other
-                .track
-                .iter()
-                .zip(&dense.track)
-                .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
-                .fold(0.0, f64::max);
+            let divergence = divergence(&other.track, &dense.track);
             println!(
                 "arms {:8} {:6}: dense {:.3} ms/cycle, {path:?} {:.3} ms/cycle: {:.2}x as fast; torso \
                  tracks differ by at most {divergence:.3e} m over {} cycles",
@@ -239,4 +269,40 @@ fn main() {
             );
         }
     }
+    // The mass matrix rebuilt less often against every substep (upstream), which they would replace.
+    println!(
+        "mass matrix every 2nd substep / once per step / the default against every substep (all tree), same run:"
+    );
+    for tree in variants.iter().filter(|v| v.path == Path::Tree) {
+        for path in [Path::Half, Path::Step, Path::Auto] {
+            let Some(other) = variants.iter().find(|v| {
+                v.path == path
+                    && v.arms == tree.arms
+                    && v.timestep_ms == tree.timestep_ms
+                    && v.solver_iterations == tree.solver_iterations
+                    && v.stiction == tree.stiction
+            }) else {
+                continue;
+            };
+            println!(
+                "arms {:8} {:4}: every substep {:.3} ms/cycle, {path:?} {:.3} ms/cycle: {:.2}x as fast; \
+                 torso tracks differ by at most {:.3e} m over {} cycles",
+                format!("{:?}", tree.arms).to_lowercase(),
+                format!("{path:?}").to_lowercase(),
+                tree.per_cycle() * 1e3,
+                other.per_cycle() * 1e3,
+                tree.per_cycle() / other.per_cycle(),
+                divergence(&other.track, &tree.track),
+                other.track.len().min(tree.track.len()),
+            );
+        }
+    }
+}
+
+/// Largest distance between two torso tracks, cycle by cycle: 0 when the runs agree exactly.
+fn divergence(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
+        .fold(0.0, f64::max)
 }

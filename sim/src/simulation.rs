@@ -161,6 +161,10 @@ impl Simulation {
         if config.stiction {
             Stiction::enable(&mut world, &robot);
         }
+        if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) {
+            multibody.set_mass_matrix_interval(config.mass_matrix_interval);
+            multibody.set_mass_matrix_motion_limit(config.mass_matrix_motion_limit as f32);
+        }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
         let imu = ImuModel::new(&config.noise, &mut imu_random);
@@ -601,9 +605,13 @@ impl Simulation {
         if let Ok(fresh) = Simulation::new(self.config.clone()) {
             let dense = self.dense_mass_matrix();
             let tree = self.tree_factorisation();
+            let interval = self.mass_matrix_interval();
+            let motion_limit = self.mass_matrix_motion_limit();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
+            self.set_mass_matrix_interval(interval);
+            self.set_mass_matrix_motion_limit(motion_limit);
         }
     }
 
@@ -639,6 +647,41 @@ impl Simulation {
     pub fn tree_factorisation(&self) -> bool {
         self.multibody()
             .is_some_and(|(multibody, _)| multibody.tree_factorisation())
+    }
+
+    /// Selects how often rapier rebuilds the robot's mass matrices (assembly, factorisation, the joint
+    /// rows' cached unit solves) within a physics step: at its start, then after every `interval`
+    /// substeps (1: every substep, upstream; the substep count or more: once per physics step). The
+    /// substeps' forces, Coriolis and gyroscopic terms are computed afresh either way
+    /// (`vendor/rapier3d/PATCHED.md`, item 13). Starts as [`SimConfig::mass_matrix_interval`] says; kept
+    /// across [`Simulation::reset`].
+    pub fn set_mass_matrix_interval(&mut self, interval: u32) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_mass_matrix_interval(interval);
+        }
+    }
+
+    /// Within the interval ([`Simulation::set_mass_matrix_interval`]), rebuild the mass matrices as soon as
+    /// the robot has moved by more than `limit` since the last rebuild: the sum over substeps of the
+    /// substep's length times the largest generalized velocity (rad or m); 0 turns it off. Starts as
+    /// [`SimConfig::mass_matrix_motion_limit`] says; kept across [`Simulation::reset`].
+    pub fn set_mass_matrix_motion_limit(&mut self, limit: f64) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_mass_matrix_motion_limit(limit as f32);
+        }
+    }
+
+    /// The motion that makes a rebuild due early ([`Simulation::set_mass_matrix_motion_limit`]).
+    pub fn mass_matrix_motion_limit(&self) -> f64 {
+        self.multibody().map_or(0.0, |(multibody, _)| {
+            f64::from(multibody.mass_matrix_motion_limit())
+        })
+    }
+
+    /// The substeps between two rebuilds of the mass matrices ([`Simulation::set_mass_matrix_interval`]).
+    pub fn mass_matrix_interval(&self) -> u32 {
+        self.multibody()
+            .map_or(1, |(multibody, _)| multibody.mass_matrix_interval())
     }
 
     /// The robot's multibody and the world's rigid bodies, read only: for tests that compare what rapier
