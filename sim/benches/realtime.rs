@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use control::walk::WalkEngine;
 use criterion::{Criterion, criterion_group, criterion_main};
-use protocol::{Actuation, GaitTag, WalkProgram};
+use protocol::Actuation;
 use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation};
 
 struct Walker {
@@ -30,12 +30,7 @@ impl Walker {
         };
         let simulation = Simulation::new(config).ok()?;
         let mut engine = WalkEngine::new();
-        engine
-            .set_program(WalkProgram::Gait {
-                tag: GaitTag::Flat,
-                parameters: control::gait::default_parameters(),
-            })
-            .ok()?;
+        engine.set_program(control::gait::default_flat_program()).ok()?;
         Some(Walker {
             simulation,
             engine,

@@ -8,7 +8,7 @@
 use std::time::Duration;
 
 use control::walk::WalkEngine;
-use protocol::{GaitTag, JointId, WalkProgram};
+use protocol::JointId;
 use sim::{DisturbanceConfig, NoiseConfig, SimConfig, Simulation};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -29,10 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut samples = 0u32;
     for cycle in 0..cycles {
         if cycle == cycles_standing {
-            engine.set_program(WalkProgram::Gait {
-                tag: GaitTag::Flat,
-                parameters: control::gait::default_parameters(),
-            })?;
+            engine.set_program(control::gait::default_flat_program())?;
         }
         if cycle >= cycles_standing {
             let output = engine.step(Duration::from_millis(12));

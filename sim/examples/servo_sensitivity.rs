@@ -18,7 +18,6 @@
 use std::time::Duration;
 
 use control::walk::WalkEngine;
-use protocol::{GaitTag, WalkProgram};
 use sim::{Course, DisturbanceConfig, HeadingAssist, ServoConfig, SimConfig, Simulation};
 
 /// One row of the table.
@@ -84,10 +83,7 @@ fn settings(all: bool) -> Vec<Setting> {
 fn walk(config: SimConfig, seconds: f64) -> Result<(f64, f64, bool), Box<dyn std::error::Error>> {
     let mut simulation = Simulation::new(config)?;
     let mut engine = WalkEngine::new();
-    engine.set_program(WalkProgram::Gait {
-        tag: GaitTag::Flat,
-        parameters: control::gait::default_parameters(),
-    })?;
+    engine.set_program(control::gait::default_flat_program())?;
     let mut command = sim::stand_actuation();
     for _ in 0..(seconds / 0.012) as usize {
         let output = engine.step(Duration::from_millis(12));

@@ -19,7 +19,7 @@
 use std::time::{Duration, Instant};
 
 use control::walk::WalkEngine;
-use protocol::{Actuation, GaitTag, WalkProgram};
+use protocol::Actuation;
 use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation};
 
 /// How the robot's mass matrix is assembled and factored.
@@ -113,12 +113,7 @@ fn variant(
         });
     }
     let mut engine = WalkEngine::new();
-    engine
-        .set_program(WalkProgram::Gait {
-            tag: GaitTag::Flat,
-            parameters: control::gait::default_parameters(),
-        })
-        .ok()?;
+    engine.set_program(control::gait::default_flat_program()).ok()?;
     let arm_name = match arms {
         ArmModel::Actuated => "actuated",
         ArmModel::Rigid => "rigid",

@@ -6,7 +6,6 @@
 use std::time::Duration;
 
 use control::walk::WalkEngine;
-use protocol::{GaitTag, WalkProgram};
 use sim::{Course, DisturbanceConfig, SimConfig, Simulation};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -61,10 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let mut simulation = Simulation::new(config)?;
         let mut engine = WalkEngine::new();
-        engine.set_program(WalkProgram::Gait {
-            tag: GaitTag::Flat,
-            parameters: control::gait::default_parameters(),
-        })?;
+        engine.set_program(control::gait::default_flat_program())?;
         let mut command = sim::stand_actuation();
         let cycles = (seconds / 0.012) as usize;
         let trace = std::env::var("SIM_TRACE").is_ok();

@@ -7,7 +7,7 @@
 use std::time::Duration;
 
 use control::walk::WalkEngine;
-use protocol::{Actuation, GaitTag, WalkProgram};
+use protocol::Actuation;
 use rapier3d::dynamics::Multibody;
 use rapier3d::math::Real;
 use rapier3d::na::{DMatrix, DVector};
@@ -79,10 +79,7 @@ impl Walker {
         );
         let mut engine = WalkEngine::new();
         engine
-            .set_program(WalkProgram::Gait {
-                tag: GaitTag::Flat,
-                parameters: control::gait::default_parameters(),
-            })
+            .set_program(control::gait::default_flat_program())
             .expect("the default gait is accepted");
         Walker {
             simulation,

@@ -8,7 +8,6 @@ use std::alloc::System;
 use std::time::Duration;
 
 use control::walk::WalkEngine;
-use protocol::{GaitTag, WalkProgram};
 use sim::{ArmModel, DisturbanceConfig, SimConfig, Simulation};
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
@@ -41,10 +40,7 @@ fn allocations_per_cycle(interval: Option<u32>) -> f64 {
     }
     let mut engine = WalkEngine::new();
     engine
-        .set_program(WalkProgram::Gait {
-            tag: GaitTag::Flat,
-            parameters: control::gait::default_parameters(),
-        })
+        .set_program(control::gait::default_flat_program())
         .expect("the default gait is accepted");
     let mut command = sim::stand_actuation();
     let mut cycle = |simulation: &mut Simulation| {

@@ -16,6 +16,9 @@ pub mod steps;
 pub mod trajectory;
 
 pub use kinematics::{FootPose, KinematicsError, LegDimensions, NAO_LEG, forward, inverse};
-pub use parameters::{GaitError, default_parameters, joints_at, paper_parameters, standing_joints, validate};
+pub use parameters::{
+    GaitError, default_flat_program, default_parameters, joints_at, paper_parameters, standing_joints,
+    validate,
+};
 pub use phase::{phase_at, position_of};
 pub use trajectory::{FootTargets, foot_targets, half_period};

@@ -2,7 +2,7 @@
 //! passes before it is executed (finite, in range, α₁ = 2α₂, and reachable within the joint limits over a
 //! whole period).
 
-use protocol::{GaitParameters, LegJoints, Side};
+use protocol::{GaitParameters, GaitTag, LegJoints, Side, WalkProgram};
 
 use super::kinematics::{KinematicsError, LegDimensions, inverse};
 use super::trajectory::{foot_targets, half_period, standing_targets};
@@ -70,6 +70,15 @@ pub fn default_parameters() -> GaitParameters {
         sample_time: 0.01,
         torso_pitch: 0.05,
         ..paper_parameters()
+    }
+}
+
+/// [`default_parameters`] as the flat gait's walk program: what the simulator's examples, benchmarks and
+/// tests walk when they drive the walk engine without a station.
+pub fn default_flat_program() -> WalkProgram {
+    WalkProgram::Gait {
+        tag: GaitTag::Flat,
+        parameters: default_parameters(),
     }
 }
 
