@@ -16,6 +16,7 @@ use calibration::walk_cycle::{WalkCycleFile, shipped_directory};
 use control::walk::WalkEngine;
 use protocol::{Actuation, GaitParameters, GaitTag, WalkProgram};
 use robot::heading::HeadingHold;
+use session::lockstep::walk::STAND_TO_LEARN_BIAS;
 use sim::{Course, DisturbanceConfig, SimConfig, Simulation, stand_actuation};
 
 /// What one lockstep run did.
@@ -31,7 +32,9 @@ struct Outcome {
     lateral: f64,
 }
 
-/// Stand 1 s, then run `program` until `seconds` of simulated time have passed (or a fall).
+/// Stand [`STAND_TO_LEARN_BIAS`] (the heading hold learns its gyroscope's bias while the robot stands:
+/// a walk asked for sooner holds a heading integrated from the raw rate and turns by the bias, docs/gait.md),
+/// then walk `program` for `seconds` (or until a fall).
 fn walk(course: Course, program: WalkProgram, seconds: f64, seed: u64) -> Outcome {
     let config = SimConfig {
         course,
@@ -43,8 +46,8 @@ fn walk(course: Course, program: WalkProgram, seconds: f64, seed: u64) -> Outcom
     let mut engine = WalkEngine::new();
     let mut actuation: Actuation = stand_actuation();
     let cycle = sim::CYCLE;
-    let cycles = (seconds / cycle.as_secs_f64()).round() as u64;
-    let start_cycle = (1.0 / cycle.as_secs_f64()).round() as u64;
+    let start_cycle = (STAND_TO_LEARN_BIAS.as_secs_f64() / cycle.as_secs_f64()).round() as u64;
+    let cycles = start_cycle + (seconds / cycle.as_secs_f64()).round() as u64;
     let mut program = Some(program);
     let mut fall_time = None;
     let mut heading = HeadingHold::default();
