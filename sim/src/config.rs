@@ -227,7 +227,7 @@ pub struct SimConfig {
     pub mass_matrix_motion_limit: f64,
     /// Whether that motion weights each generalized velocity by the share of the robot's mass it moves
     /// (its link's subtree; 0 for the torso's translation, which changes neither matrix): a forearm's
-    /// swing then counts about a fiftieth of the torso's rotation, so the walk keeps its
+    /// swing then counts a small fraction of the torso's rotation, so the walk keeps its
     /// matrices almost as if once per step while the get-ups' whole-body swings still rebuild them.
     /// `true` by default (`vendor/rapier3d/PATCHED.md` item 14, docs/sim.md "Speed", fifth round);
     /// `false` takes the largest unweighted velocity (item 13). Missing from a stored config, the default.
