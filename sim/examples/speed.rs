@@ -38,9 +38,6 @@ enum Path {
     /// `Tree` with the default configuration's rebuilds: once per physics step, or earlier when the robot
     /// moves fast (`SimConfig::mass_matrix_motion_limit`).
     Auto,
-    /// Item 13's default (before the fifth round): the largest unweighted generalized velocity, a 5 mrad
-    /// limit, and the step's first forward kinematics every step.
-    AutoAll,
 }
 
 impl Path {
@@ -52,7 +49,6 @@ impl Path {
             "half" => Some(Path::Half),
             "step" => Some(Path::Step),
             "auto" => Some(Path::Auto),
-            "autoall" => Some(Path::AutoAll),
             _ => None,
         }
     }
@@ -65,7 +61,6 @@ impl Path {
             Path::Half => "  tree, mass matrix every 2nd substep",
             Path::Step => "  tree, mass matrix once per STEP",
             Path::Auto => "  tree, mass matrix once per step or when MOVED (the default)",
-            Path::AutoAll => "  tree, mass matrix once per step or when MOVED (item 13's measure)",
         }
     }
 }
@@ -109,18 +104,12 @@ fn variant(
     simulation.set_dense_mass_matrix(path == Path::Dense);
     simulation.set_tree_factorisation(!matches!(path, Path::Dense | Path::Sparse));
     // Every path but `Auto` sets its rebuilds explicitly, without the motion limit.
-    if path == Path::AutoAll {
-        // Item 13's default: the largest unweighted velocity, 5 mrad, the step's first kinematics always.
-        simulation.set_mass_matrix_motion_weighted(false);
-        simulation.set_mass_matrix_motion_limit(0.005);
-        simulation.set_skip_unchanged_forward_kinematics(false);
-    }
-    if !matches!(path, Path::Auto | Path::AutoAll) {
+    if path != Path::Auto {
         simulation.set_mass_matrix_motion_limit(0.0);
         simulation.set_mass_matrix_interval(match path {
             Path::Half => 2,
             Path::Step => solver_iterations,
-            Path::Dense | Path::Sparse | Path::Tree | Path::Auto | Path::AutoAll => 1,
+            Path::Dense | Path::Sparse | Path::Tree | Path::Auto => 1,
         });
     }
     let mut engine = WalkEngine::new();
@@ -185,7 +174,7 @@ fn main() {
             Some(path) => Some(path),
             None => {
                 eprintln!(
-                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half', 'step', 'auto' or 'autoall' (one path only), not {text:?}"
+                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half', 'step' or 'auto' (one path only), not {text:?}"
                 );
                 std::process::exit(2);
             }
@@ -203,14 +192,12 @@ fn main() {
         (ArmModel::Actuated, 4, 4, true, Path::Half),
         (ArmModel::Actuated, 4, 4, true, Path::Step),
         (ArmModel::Actuated, 4, 4, true, Path::Auto),
-        (ArmModel::Actuated, 4, 4, true, Path::AutoAll),
         (ArmModel::Actuated, 4, 4, true, Path::Sparse),
         (ArmModel::Actuated, 4, 4, true, Path::Dense),
         (ArmModel::Rigid, 4, 4, true, Path::Tree),
         (ArmModel::Rigid, 4, 4, true, Path::Half),
         (ArmModel::Rigid, 4, 4, true, Path::Step),
         (ArmModel::Rigid, 4, 4, true, Path::Auto),
-        (ArmModel::Rigid, 4, 4, true, Path::AutoAll),
         (ArmModel::Rigid, 4, 4, true, Path::Sparse),
         (ArmModel::Rigid, 4, 4, true, Path::Dense),
         (ArmModel::Actuated, 4, 4, false, Path::Tree),
@@ -254,14 +241,7 @@ fn main() {
     }
     println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
     for dense in variants.iter().filter(|v| v.path == Path::Dense) {
-        for path in [
-            Path::Sparse,
-            Path::Tree,
-            Path::Half,
-            Path::Step,
-            Path::Auto,
-            Path::AutoAll,
-        ] {
+        for path in [Path::Sparse, Path::Tree, Path::Half, Path::Step, Path::Auto] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == dense.arms
@@ -284,30 +264,12 @@ fn main() {
             );
         }
     }
-    // The default against item 13's default, which it replaces.
-    for before in variants.iter().filter(|v| v.path == Path::AutoAll) {
-        if let Some(now) = variants
-            .iter()
-            .find(|v| v.path == Path::Auto && v.arms == before.arms)
-        {
-            println!(
-                "arms {:8} default against item 13's: {:.3} ms/cycle against {:.3}: {:.2}x as fast; torso \
-                 tracks differ by at most {:.3e} m over {} cycles",
-                format!("{:?}", before.arms).to_lowercase(),
-                now.per_cycle() * 1e3,
-                before.per_cycle() * 1e3,
-                before.per_cycle() / now.per_cycle(),
-                divergence(&now.track, &before.track),
-                now.track.len().min(before.track.len()),
-            );
-        }
-    }
     // The mass matrix rebuilt less often against every substep (upstream), which they would replace.
     println!(
         "mass matrix every 2nd substep / once per step / the default against every substep (all tree), same run:"
     );
     for tree in variants.iter().filter(|v| v.path == Path::Tree) {
-        for path in [Path::Half, Path::Step, Path::Auto, Path::AutoAll] {
+        for path in [Path::Half, Path::Step, Path::Auto] {
             let Some(other) = variants.iter().find(|v| {
                 v.path == path
                     && v.arms == tree.arms

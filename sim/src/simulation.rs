@@ -164,10 +164,6 @@ impl Simulation {
         if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) {
             multibody.set_mass_matrix_interval(config.mass_matrix_interval);
             multibody.set_mass_matrix_motion_limit(config.mass_matrix_motion_limit as f32);
-            multibody.set_mass_matrix_motion_weighted(config.mass_matrix_motion_weighted);
-            // Exact (the skipped kinematics would give the same poses and Jacobians), so always on;
-            // `Simulation::set_skip_unchanged_forward_kinematics` turns it off for comparisons.
-            multibody.set_skip_unchanged_forward_kinematics(true);
         }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
@@ -611,15 +607,11 @@ impl Simulation {
             let tree = self.tree_factorisation();
             let interval = self.mass_matrix_interval();
             let motion_limit = self.mass_matrix_motion_limit();
-            let weighted = self.mass_matrix_motion_weighted();
-            let skip_fk = self.skip_unchanged_forward_kinematics();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
             self.set_mass_matrix_interval(interval);
             self.set_mass_matrix_motion_limit(motion_limit);
-            self.set_mass_matrix_motion_weighted(weighted);
-            self.set_skip_unchanged_forward_kinematics(skip_fk);
         }
     }
 
@@ -684,41 +676,6 @@ impl Simulation {
         self.multibody().map_or(0.0, |(multibody, _)| {
             f64::from(multibody.mass_matrix_motion_limit())
         })
-    }
-
-    /// Whether the motion of [`Simulation::set_mass_matrix_motion_limit`] weights each generalized
-    /// velocity by the share of the robot's mass it moves (`true`; 0 for the torso's translation, which
-    /// changes neither matrix; `vendor/rapier3d/PATCHED.md` item 14) or takes the largest unweighted one
-    /// (`false`, item 13). Starts as [`SimConfig::mass_matrix_motion_weighted`] says; kept across
-    /// [`Simulation::reset`].
-    pub fn set_mass_matrix_motion_weighted(&mut self, weighted: bool) {
-        if let Some(multibody) = self.multibody_mut() {
-            multibody.set_mass_matrix_motion_weighted(weighted);
-        }
-    }
-
-    /// Whether the motion measure is weighted by the mass moved
-    /// ([`Simulation::set_mass_matrix_motion_weighted`]).
-    pub fn mass_matrix_motion_weighted(&self) -> bool {
-        self.multibody()
-            .is_some_and(|(multibody, _)| multibody.mass_matrix_motion_weighted())
-    }
-
-    /// Whether rapier may skip a physics step's first forward kinematics (run for user changes) when
-    /// nothing it reads changed since the previous step's last substep (`true`, the default: the same
-    /// poses and body Jacobians, bit for bit, `vendor/rapier3d/PATCHED.md` item 15) or runs it every
-    /// step (`false`, upstream). Kept across [`Simulation::reset`].
-    pub fn set_skip_unchanged_forward_kinematics(&mut self, skip: bool) {
-        if let Some(multibody) = self.multibody_mut() {
-            multibody.set_skip_unchanged_forward_kinematics(skip);
-        }
-    }
-
-    /// Whether the step's first forward kinematics may be skipped
-    /// ([`Simulation::set_skip_unchanged_forward_kinematics`]).
-    pub fn skip_unchanged_forward_kinematics(&self) -> bool {
-        self.multibody()
-            .is_some_and(|(multibody, _)| multibody.skip_unchanged_forward_kinematics())
     }
 
     /// The substeps between two rebuilds of the mass matrices ([`Simulation::set_mass_matrix_interval`]).
