@@ -140,6 +140,15 @@ fn variant(
 }
 
 impl Variant {
+    /// Whether `other` walked the same configuration (arms, step, substeps, soles' grip), whatever its
+    /// mass-matrix path: the rows compared side by side.
+    fn same_configuration(&self, other: &Variant) -> bool {
+        self.arms == other.arms
+            && self.timestep_ms == other.timestep_ms
+            && self.solver_iterations == other.solver_iterations
+            && self.stiction == other.stiction
+    }
+
     fn run(&mut self, cycles: u32) {
         let start = Instant::now();
         for _ in 0..cycles {
@@ -242,13 +251,10 @@ fn main() {
     println!("mass-matrix paths against upstream's dense one, same configuration, same run:");
     for dense in variants.iter().filter(|v| v.path == Path::Dense) {
         for path in [Path::Sparse, Path::Tree, Path::Half, Path::Step, Path::Auto] {
-            let Some(other) = variants.iter().find(|v| {
-                v.path == path
-                    && v.arms == dense.arms
-                    && v.timestep_ms == dense.timestep_ms
-                    && v.solver_iterations == dense.solver_iterations
-                    && v.stiction == dense.stiction
-            }) else {
+            let Some(other) = variants
+                .iter()
+                .find(|v| v.path == path && v.same_configuration(dense))
+            else {
                 continue;
             };
             let divergence = divergence(&other.track, &dense.track);
@@ -270,13 +276,10 @@ fn main() {
     );
     for tree in variants.iter().filter(|v| v.path == Path::Tree) {
         for path in [Path::Half, Path::Step, Path::Auto] {
-            let Some(other) = variants.iter().find(|v| {
-                v.path == path
-                    && v.arms == tree.arms
-                    && v.timestep_ms == tree.timestep_ms
-                    && v.solver_iterations == tree.solver_iterations
-                    && v.stiction == tree.stiction
-            }) else {
+            let Some(other) = variants
+                .iter()
+                .find(|v| v.path == path && v.same_configuration(tree))
+            else {
                 continue;
             };
             println!(
