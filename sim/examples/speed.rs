@@ -36,8 +36,12 @@ enum Path {
     /// `Tree` with the mass matrices rebuilt once per physics step, not every substep.
     Step,
     /// `Tree` with the default configuration's rebuilds: once per physics step, or earlier when the robot
-    /// moves fast (`SimConfig::mass_matrix_motion_limit`).
+    /// moves fast (`SimConfig::mass_matrix_motion_limit`); and its explicit velocity terms below
+    /// `SimConfig::explicit_velocity_rate`.
     Auto,
+    /// `Auto` with the velocity terms always semi-implicit (`Simulation::set_explicit_velocity_rate(0.0)`,
+    /// the default before PATCHED.md item 15).
+    Implicit,
 }
 
 impl Path {
@@ -49,6 +53,7 @@ impl Path {
             "half" => Some(Path::Half),
             "step" => Some(Path::Step),
             "auto" => Some(Path::Auto),
+            "implicit" => Some(Path::Implicit),
             _ => None,
         }
     }
@@ -61,6 +66,7 @@ impl Path {
             Path::Half => "  tree, mass matrix every 2nd substep",
             Path::Step => "  tree, mass matrix once per STEP",
             Path::Auto => "  tree, mass matrix once per step or when MOVED (the default)",
+            Path::Implicit => "  tree, once per step or when moved, velocity terms always IMPLICIT",
         }
     }
 }
@@ -103,14 +109,18 @@ fn variant(
     let mut simulation = Simulation::new(config).ok()?;
     simulation.set_dense_mass_matrix(path == Path::Dense);
     simulation.set_tree_factorisation(!matches!(path, Path::Dense | Path::Sparse));
-    // Every path but `Auto` sets its rebuilds explicitly, without the motion limit.
-    if path != Path::Auto {
+    // Every path but `Auto` and `Implicit` sets its rebuilds explicitly, without the motion limit; every
+    // path but `Auto` keeps the velocity terms semi-implicit, as upstream.
+    if !matches!(path, Path::Auto | Path::Implicit) {
         simulation.set_mass_matrix_motion_limit(0.0);
         simulation.set_mass_matrix_interval(match path {
             Path::Half => 2,
             Path::Step => solver_iterations,
-            Path::Dense | Path::Sparse | Path::Tree | Path::Auto => 1,
+            Path::Dense | Path::Sparse | Path::Tree | Path::Auto | Path::Implicit => 1,
         });
+    }
+    if path != Path::Auto {
+        simulation.set_explicit_velocity_rate(0.0);
     }
     let mut engine = WalkEngine::new();
     engine.set_program(control::gait::default_flat_program()).ok()?;
@@ -177,13 +187,14 @@ fn main() {
         .nth(1)
         .and_then(|text| text.parse().ok())
         .unwrap_or(20.0);
+    // One path, or several separated by commas (`implicit,auto`: the two side by side).
     let only = match std::env::args().nth(2) {
         None => None,
-        Some(text) => match Path::parse(&text) {
-            Some(path) => Some(path),
+        Some(text) => match text.split(',').map(Path::parse).collect::<Option<Vec<Path>>>() {
+            Some(paths) => Some(paths),
             None => {
                 eprintln!(
-                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half', 'step' or 'auto' (one path only), not {text:?}"
+                    "speed: the second argument is 'dense', 'sparse', 'tree', 'half', 'step', 'auto' or 'implicit' (one path only), or several separated by commas, not {text:?}"
                 );
                 std::process::exit(2);
             }
@@ -201,12 +212,14 @@ fn main() {
         (ArmModel::Actuated, 4, 4, true, Path::Half),
         (ArmModel::Actuated, 4, 4, true, Path::Step),
         (ArmModel::Actuated, 4, 4, true, Path::Auto),
+        (ArmModel::Actuated, 4, 4, true, Path::Implicit),
         (ArmModel::Actuated, 4, 4, true, Path::Sparse),
         (ArmModel::Actuated, 4, 4, true, Path::Dense),
         (ArmModel::Rigid, 4, 4, true, Path::Tree),
         (ArmModel::Rigid, 4, 4, true, Path::Half),
         (ArmModel::Rigid, 4, 4, true, Path::Step),
         (ArmModel::Rigid, 4, 4, true, Path::Auto),
+        (ArmModel::Rigid, 4, 4, true, Path::Implicit),
         (ArmModel::Rigid, 4, 4, true, Path::Sparse),
         (ArmModel::Rigid, 4, 4, true, Path::Dense),
         (ArmModel::Actuated, 4, 4, false, Path::Tree),
@@ -221,7 +234,9 @@ fn main() {
     ]
     .into_iter()
     .filter(|&(arms, step, iterations, stiction, path)| match only {
-        Some(only) => arms == only_arms && step == 4 && iterations == 4 && stiction && path == only,
+        Some(ref only) => {
+            arms == only_arms && step == 4 && iterations == 4 && stiction && only.contains(&path)
+        }
         None => true,
     })
     .filter_map(|(arms, step, iterations, stiction, path)| variant(arms, step, iterations, stiction, path))
@@ -275,7 +290,7 @@ fn main() {
         "mass matrix every 2nd substep / once per step / the default against every substep (all tree), same run:"
     );
     for tree in variants.iter().filter(|v| v.path == Path::Tree) {
-        for path in [Path::Half, Path::Step, Path::Auto] {
+        for path in [Path::Half, Path::Step, Path::Implicit, Path::Auto] {
             let Some(other) = variants
                 .iter()
                 .find(|v| v.path == path && v.same_configuration(tree))
@@ -294,6 +309,28 @@ fn main() {
                 other.track.len().min(tree.track.len()),
             );
         }
+    }
+    // The default's explicit velocity terms against the same rebuilds with semi-implicit ones.
+    println!("the default against its velocity terms always semi-implicit (PATCHED.md item 15), same run:");
+    for implicit in variants.iter().filter(|v| v.path == Path::Implicit) {
+        let Some(auto) = variants
+            .iter()
+            .find(|v| v.path == Path::Auto && v.same_configuration(implicit))
+        else {
+            continue;
+        };
+        println!(
+            "arms {:8}: implicit {:.3} ms/cycle ({:.1}x), default {:.3} ms/cycle ({:.1}x): {:.2}x as fast; \
+             torso tracks differ by at most {:.3e} m over {} cycles",
+            format!("{:?}", implicit.arms).to_lowercase(),
+            implicit.per_cycle() * 1e3,
+            0.012 / implicit.per_cycle(),
+            auto.per_cycle() * 1e3,
+            0.012 / auto.per_cycle(),
+            implicit.per_cycle() / auto.per_cycle(),
+            divergence(&auto.track, &implicit.track),
+            auto.track.len().min(implicit.track.len()),
+        );
     }
 }
 

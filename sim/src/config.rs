@@ -224,6 +224,14 @@ pub struct SimConfig {
     /// generalized velocity, rad or m (0: the interval only). Missing from a stored config, the default.
     #[serde(default = "default_mass_matrix_motion_limit")]
     pub mass_matrix_motion_limit: f64,
+    /// A rebuild of the mass matrices at which every generalized velocity is below this (rad/s or m/s)
+    /// treats the gyroscopic and Coriolis forces explicitly until the next rebuild, as MuJoCo's Euler
+    /// integrator does: one matrix is assembled and factored instead of two. At or above it, rapier's
+    /// semi-implicit terms, which the get-ups' fast swings need at 4 substeps. 0: always semi-implicit
+    /// (upstream). `vendor/rapier3d/PATCHED.md` item 15, docs/sim.md "Speed". Missing from a stored config,
+    /// the default.
+    #[serde(default = "default_explicit_velocity_rate")]
+    pub explicit_velocity_rate: f64,
 }
 
 /// Once per physics step (at the default 4 substeps) with the motion limit below: a third fewer
@@ -243,6 +251,16 @@ const DEFAULT_MASS_MATRIX_MOTION_LIMIT: f64 = 0.005;
 
 fn default_mass_matrix_motion_limit() -> f64 {
     DEFAULT_MASS_MATRIX_MOTION_LIMIT
+}
+
+/// 3 rad/s: the walk's joints stay below it almost always (the 2 s walk keeps 98 % of the saving of
+/// always-explicit terms), the back get-up's fast swings go above it. Always explicit lost back get-ups
+/// (15 of 20 laid, 14 of 20 pushed, against 19 and 20; at 8 substeps it lost none, so it is the coarse
+/// substep, not the get-up); 3 rad/s loses none (docs/sim.md, "Speed", fifth round).
+const DEFAULT_EXPLICIT_VELOCITY_RATE: f64 = 3.0;
+
+fn default_explicit_velocity_rate() -> f64 {
+    DEFAULT_EXPLICIT_VELOCITY_RATE
 }
 
 fn default_stiction() -> bool {
@@ -302,6 +320,7 @@ impl Default for SimConfig {
             stiction: true,
             mass_matrix_interval: DEFAULT_MASS_MATRIX_INTERVAL,
             mass_matrix_motion_limit: DEFAULT_MASS_MATRIX_MOTION_LIMIT,
+            explicit_velocity_rate: DEFAULT_EXPLICIT_VELOCITY_RATE,
         }
     }
 }
@@ -406,6 +425,13 @@ impl SimConfig {
             0.0,
             1.0,
             "must be from 0 (off) to 1 (rad or m)",
+        )?;
+        check(
+            "explicit_velocity_rate",
+            self.explicit_velocity_rate,
+            0.0,
+            1000.0,
+            "must be from 0 (never explicit) to 1000 (rad/s or m/s)",
         )?;
         const NONNEG: &str = "must be finite and not negative";
         let n = &self.noise;

@@ -164,6 +164,10 @@ impl Simulation {
         if let Some((multibody, _)) = world.multibody_joints.get_mut(robot.multibody_joint) {
             multibody.set_mass_matrix_interval(config.mass_matrix_interval);
             multibody.set_mass_matrix_motion_limit(config.mass_matrix_motion_limit as f32);
+            // Exact (the skipped kinematics would give the same poses and Jacobians), so always on;
+            // `Simulation::set_skip_unchanged_forward_kinematics` turns it off for comparisons.
+            multibody.set_skip_unchanged_forward_kinematics(true);
+            multibody.set_explicit_velocity_rate(config.explicit_velocity_rate as f32);
         }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
@@ -607,11 +611,15 @@ impl Simulation {
             let tree = self.tree_factorisation();
             let interval = self.mass_matrix_interval();
             let motion_limit = self.mass_matrix_motion_limit();
+            let skip_fk = self.skip_unchanged_forward_kinematics();
+            let explicit_rate = self.explicit_velocity_rate();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
             self.set_mass_matrix_interval(interval);
             self.set_mass_matrix_motion_limit(motion_limit);
+            self.set_skip_unchanged_forward_kinematics(skip_fk);
+            self.set_explicit_velocity_rate(explicit_rate);
         }
     }
 
@@ -676,6 +684,40 @@ impl Simulation {
         self.multibody().map_or(0.0, |(multibody, _)| {
             f64::from(multibody.mass_matrix_motion_limit())
         })
+    }
+
+    /// Below this fastest generalized velocity (rad/s or m/s) at a rebuild of the mass matrices, the
+    /// gyroscopic and Coriolis forces are treated explicitly until the next rebuild; 0 never
+    /// (`vendor/rapier3d/PATCHED.md` item 15). Starts as [`SimConfig::explicit_velocity_rate`] says; kept
+    /// across [`Simulation::reset`].
+    pub fn set_explicit_velocity_rate(&mut self, rate: f64) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_explicit_velocity_rate(rate as f32);
+        }
+    }
+
+    /// The rate below which the velocity terms are explicit ([`Simulation::set_explicit_velocity_rate`]).
+    pub fn explicit_velocity_rate(&self) -> f64 {
+        self.multibody().map_or(0.0, |(multibody, _)| {
+            f64::from(multibody.explicit_velocity_rate())
+        })
+    }
+
+    /// Whether rapier may skip a physics step's first forward kinematics (run for user changes) when
+    /// nothing it reads changed since the previous step's last substep (`true`, the default: the same
+    /// poses and body Jacobians, bit for bit, `vendor/rapier3d/PATCHED.md` item 14) or runs it every
+    /// step (`false`, upstream). Kept across [`Simulation::reset`].
+    pub fn set_skip_unchanged_forward_kinematics(&mut self, skip: bool) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_skip_unchanged_forward_kinematics(skip);
+        }
+    }
+
+    /// Whether the step's first forward kinematics may be skipped
+    /// ([`Simulation::set_skip_unchanged_forward_kinematics`]).
+    pub fn skip_unchanged_forward_kinematics(&self) -> bool {
+        self.multibody()
+            .is_some_and(|(multibody, _)| multibody.skip_unchanged_forward_kinematics())
     }
 
     /// The substeps between two rebuilds of the mass matrices ([`Simulation::set_mass_matrix_interval`]).

@@ -63,8 +63,11 @@ struct Walker {
 impl Walker {
     /// `dense`: upstream's dense assembly and LU; else the sparse assembly, factored by the tree
     /// factorisation if `tree` (the default) or by the LU.
+    /// The velocity terms are semi-implicit on every path, as upstream, so that the paths compare the
+    /// same model ([`explicit_velocity_terms_walk_the_same_half_second`] tests the explicit ones).
     fn new(config: SimConfig, dense: bool, tree: bool) -> Walker {
         let mut simulation = Simulation::new(config).expect("the simulator builds");
+        simulation.set_explicit_velocity_rate(0.0);
         simulation.set_dense_mass_matrix(dense);
         simulation.set_tree_factorisation(tree);
         assert_eq!(
@@ -396,6 +399,83 @@ fn mass_matrix_once_per_step_walks_the_same_half_second() {
     assert!(
         largest <= PER_STEP_DRIFT_TOLERANCE,
         "the per-step and per-substep runs drift apart by {largest:.3e} (m or rad) within 0.5 s of \
+         walking, more than {PER_STEP_DRIFT_TOLERANCE:e}"
+    );
+}
+
+/// Skipping the physics step's first forward kinematics when nothing it reads changed
+/// (`Simulation::set_skip_unchanged_forward_kinematics`, vendor/rapier3d/PATCHED.md item 14) must leave
+/// the simulation exactly as it was: the same torso, bit for bit, over half a second of walking with
+/// swinging arms (default configuration otherwise), also after 20 cycles and a `Simulation::reset`.
+#[test]
+fn skipping_unchanged_forward_kinematics_changes_nothing() {
+    let config = SimConfig {
+        arms: ArmModel::Actuated,
+        ..SimConfig::default()
+    };
+    for reset in [false, true] {
+        let mut skipping = Walker::new(config.clone(), false, true);
+        let mut every_step = Walker::new(config.clone(), false, true);
+        assert!(
+            skipping.simulation.skip_unchanged_forward_kinematics(),
+            "skipping is the default"
+        );
+        every_step.simulation.set_skip_unchanged_forward_kinematics(false);
+        assert!(
+            !every_step.simulation.skip_unchanged_forward_kinematics(),
+            "the switch reaches the multibody"
+        );
+        if reset {
+            for walker in [&mut skipping, &mut every_step] {
+                for _ in 0..20 {
+                    walker.step();
+                }
+                walker.simulation.reset();
+                walker.cycles = 0;
+            }
+            assert!(
+                skipping.simulation.skip_unchanged_forward_kinematics(),
+                "kept across reset"
+            );
+            assert!(
+                !every_step.simulation.skip_unchanged_forward_kinematics(),
+                "kept across reset"
+            );
+        }
+        let largest = half_second_drift(skipping, every_step);
+        assert_eq!(
+            largest, 0.0,
+            "after a reset: {reset}; the runs drift apart by {largest:.3e}"
+        );
+    }
+}
+
+/// The default's explicit velocity terms below `SimConfig::explicit_velocity_rate` (3 rad/s,
+/// vendor/rapier3d/PATCHED.md item 15) against semi-implicit ones, everything else the default (once
+/// per step or when moved, actuated arms): a modelling change, so the runs part (the test fails if they
+/// do not, which would mean the explicit terms never engaged), but within 0.5 s of walking by no more
+/// than once per step may part from every substep (`PER_STEP_DRIFT_TOLERANCE`).
+#[test]
+fn explicit_velocity_terms_walk_the_same_half_second() {
+    let config = SimConfig {
+        arms: ArmModel::Actuated,
+        ..SimConfig::default()
+    };
+    assert_eq!(config.explicit_velocity_rate, 3.0, "the default rate");
+    let mut explicit = Walker::new(config.clone(), false, true);
+    explicit.simulation.set_explicit_velocity_rate(3.0);
+    let implicit = Walker::new(config, false, true);
+    assert!(
+        (explicit.simulation.explicit_velocity_rate() - 3.0).abs() < 1e-6,
+        "the switch reaches the multibody"
+    );
+    assert_eq!(implicit.simulation.explicit_velocity_rate(), 0.0);
+    let largest = half_second_drift(explicit, implicit);
+    println!("explicit against semi-implicit velocity terms, 0.5 s of walking: {largest:.3e} (m or rad)");
+    assert!(largest > 0.0, "the explicit terms never engaged");
+    assert!(
+        largest <= PER_STEP_DRIFT_TOLERANCE,
+        "the explicit and semi-implicit runs drift apart by {largest:.3e} (m or rad) within 0.5 s of \
          walking, more than {PER_STEP_DRIFT_TOLERANCE:e}"
     );
 }

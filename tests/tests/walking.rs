@@ -135,6 +135,44 @@ fn the_downhill_gait_walks_a_minute_down_four_and_five_degrees() {
     }
 }
 
+/// How marginal the CI walks are, for the record (docs/sim.md, "Speed"): the uphill gait's minute on +4°
+/// and +5° over seeds 21–71 (`SEEDS=21,22,.. ` for others), printing each fall. The CI test above walks
+/// seed 2 only; on +5° this gait falls on some seeds, so a simulator change that moves the chaotic walk
+/// can fail it by chance: count falls over the seeds before and after such a change.
+/// `cargo test --release -p tests --test walking -- --ignored --nocapture uphill_over_seeds`
+#[test]
+#[ignore]
+fn uphill_over_seeds() {
+    let seeds: Vec<u64> = match std::env::var("SEEDS") {
+        Ok(text) => text
+            .split(',')
+            .map(|seed| {
+                seed.trim()
+                    .parse()
+                    .expect("SEEDS is a comma-separated list of seeds")
+            })
+            .collect(),
+        Err(_) => (21..=71).collect(),
+    };
+    for degrees in [4.0, 5.0] {
+        let mut falls = 0;
+        for &seed in &seeds {
+            let outcome = walk(Course::slope(degrees), gait(GaitTag::Uphill), 60.0, seed);
+            if let Some(time) = outcome.fall_time {
+                falls += 1;
+                println!(
+                    "+{degrees}°, seed {seed}: fell at {time:.1} s, heading {:.1}°",
+                    outcome.heading_degrees
+                );
+            }
+        }
+        println!(
+            "uphill gait on +{degrees}°: {falls} of {} seeds fell within the minute",
+            seeds.len()
+        );
+    }
+}
+
 /// The flat gait on the slopes, for the record (docs/gait.md): it may fall or walk less.
 /// `cargo test -p tests --test walking -- --ignored --nocapture flat_gait_on_slopes`
 #[test]
