@@ -111,8 +111,14 @@ fn direction(pose: Option<sim::TorsoPose>) -> &'static str {
 }
 
 /// Seeds no tuning run may walk: terrain's test set and steering's scored square and sideways seeds.
-const RESERVED: [std::ops::RangeInclusive<u64>; 5] =
-    [9001..=9010, 8001..=8010, 7001..=7010, 100..=109, 200..=209];
+const RESERVED: [std::ops::RangeInclusive<u64>; 6] = [
+    9101..=9110,
+    9001..=9010,
+    8001..=8010,
+    7001..=7010,
+    100..=109,
+    200..=209,
+];
 
 fn main() -> Result<(), Error> {
     let arguments: Vec<String> = std::env::args().collect();
