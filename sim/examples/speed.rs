@@ -13,8 +13,10 @@
 //! `-- SECONDS auto` (tree with the mass matrix rebuilt every second substep, once per physics step, or as
 //! the default configuration says: once per step or earlier when the robot moves fast;
 //! `Simulation::set_mass_matrix_interval`, `set_mass_matrix_motion_limit`; `tree` and the others every
-//! substep, as upstream) runs the default configuration (actuated arms; `-- SECONDS PATH rigid` the rigid
-//! ones) with it only.
+//! substep, as upstream), or `-- SECONDS implicit` (the default's rebuilds with the velocity terms always
+//! semi-implicit, `Simulation::set_explicit_velocity_rate(0.0)`; every path but `auto` keeps them so)
+//! runs the default configuration (actuated arms; `-- SECONDS PATH rigid` the rigid ones) with it only;
+//! several paths separated by commas run side by side (`-- 20 implicit,auto`).
 
 use std::time::{Duration, Instant};
 
