@@ -139,6 +139,11 @@ pub struct TrainArgs {
     /// whole slots of the model's timing).
     #[arg(long)]
     pub decider_dwell_seconds: Option<f64>,
+    /// Store this disturbance gate (peak horizontal angular rate, rad/s; 0 for none) with the model: the
+    /// walk's own calm rates depend on its timing (about 0.2 rad/s at the paper's 12.8 s period, 1 rad/s at
+    /// the 0.8 s walk), so the gate has to be chosen per model.
+    #[arg(long)]
+    pub decider_disturbance_rate: Option<f64>,
 }
 
 /// Arguments of `station tdsm eval`.
@@ -209,16 +214,24 @@ pub fn run(args: TdsmArgs) -> CommandResult {
                 .map_err(|error| format!("--delays/--slots/--sample-period-ms: {error}"))?;
             let split = parse_split(&train.split)?.ok_or("--split all is only for eval")?;
             // Checked before hours of data are read and trained on.
-            let decider = if train.decider_threshold.is_some() || train.decider_dwell_seconds.is_some() {
+            let decider = if train.decider_threshold.is_some()
+                || train.decider_dwell_seconds.is_some()
+                || train.decider_disturbance_rate.is_some()
+            {
                 let default = control::terrain::DeciderConfig::default();
                 let decider = control::terrain::DeciderConfig {
                     evidence_threshold: train.decider_threshold.unwrap_or(default.evidence_threshold),
                     dwell_seconds: train.decider_dwell_seconds,
+                    disturbance_rate_limit: match train.decider_disturbance_rate {
+                        // 0 turns the gate off, as `--decider-disturbance-rate 0` does online.
+                        Some(limit) => (limit != 0.0).then_some(limit),
+                        None => default.disturbance_rate_limit,
+                    },
                     ..default
                 };
-                decider
-                    .validate()
-                    .map_err(|error| format!("--decider-threshold/--decider-dwell-seconds: {error}"))?;
+                decider.validate().map_err(|error| {
+                    format!("--decider-threshold/--decider-dwell-seconds/--decider-disturbance-rate: {error}")
+                })?;
                 Some(decider)
             } else {
                 None
