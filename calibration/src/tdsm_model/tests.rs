@@ -168,3 +168,49 @@ fn a_stored_decider_round_trips_and_an_invalid_one_is_refused_by_field() {
         "{error}"
     );
 }
+
+/// The shipped ordinary (0.8 s) model's decider, fed the way the station feeds it: a push's confident
+/// wrong stretch does not switch, a sustained change does, and the walk's own angular rates pass the gate.
+/// The figures are development measurements (docs/experiments/terrain-decider-delay.md): after a push the
+/// wrong slots on flat ground lasted up to 0.5 s (ten 50 ms slots at the cap), and the calm walk's slot
+/// peaks are about 1 rad/s (90th percentile 1.22–1.33 rad/s), above the paper timing's 0.5 rad/s gate.
+#[test]
+fn the_shipped_ordinary_decider_outlasts_a_push_and_lets_the_walk_s_own_rates_through() {
+    use control::tdsm::{Classification, PerTerrain};
+    use control::terrain::TerrainDecider;
+
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/tdsm_model_ordinary.json");
+    let file = load(&path).unwrap_or_else(|error| panic!("{error}"));
+    let decider = file.decider.expect("the ordinary model carries its decider");
+    let slot = file
+        .model
+        .spec
+        .slot_duration()
+        .expect("the ordinary model knows its period");
+    assert_eq!(slot, std::time::Duration::from_millis(50));
+    let sure = |terrain| Classification {
+        probabilities: PerTerrain::from_fn(|t| if t == terrain { 0.999_999 } else { 0.000_000_5 }),
+    };
+    let (calm, walk, push) = (0.3, 1.3, 2.0);
+
+    let decider_of = || TerrainDecider::new(decider.in_slots(Some(slot))).unwrap();
+    // Half a second of confident wrong slots at the walk's own rates, then flat again: no switch.
+    let mut shaken = decider_of();
+    for _ in 0..10 {
+        assert_eq!(shaken.observe_gated(&sure(Terrain::Downhill), walk), None);
+    }
+    for _ in 0..40 {
+        assert_eq!(shaken.observe_gated(&sure(Terrain::Flat), calm), None);
+    }
+    assert_eq!(shaken.switches(), 0);
+    // A slope: the decision follows within 0.6 s of confident slots at the walk's own rates.
+    let mut sloped = decider_of();
+    let switched_at = (1..=40).find(|_| sloped.observe_gated(&sure(Terrain::Uphill), walk).is_some());
+    assert_eq!(switched_at, Some(12));
+    // A slot shaken harder than the walk ever is adds nothing.
+    let mut pushed = decider_of();
+    for _ in 0..40 {
+        assert_eq!(pushed.observe_gated(&sure(Terrain::Uphill), push), None);
+    }
+    assert_eq!(pushed.disturbed(), 40);
+}
