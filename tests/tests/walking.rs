@@ -119,12 +119,34 @@ fn the_default_gait_and_its_extracted_cycle_walk_a_minute_on_flat_ground() {
     );
 }
 
+/// Seeds of the +5° minute. On +5° this gait falls on a few seeds whatever the simulator's integrator (3
+/// of 51, seeds 21–71, with the default; 7 of 51 with semi-implicit velocity terms: `uphill_over_seeds`,
+/// docs/sim.md "Speed", fifth round), so one seed would fail by chance after any change that moves the
+/// chaotic walk. Of five seeds at that rate, two fall with a probability of about 3 %; two falls mean
+/// the gait got worse.
+const UPHILL_FIVE_DEGREE_SEEDS: [u64; 5] = [2, 3, 4, 5, 6];
+
 #[test]
 fn the_uphill_gait_walks_a_minute_up_four_and_five_degrees() {
-    for degrees in [4.0, 5.0] {
-        let outcome = walk(Course::slope(degrees), gait(GaitTag::Uphill), 60.0, 2);
-        assert_walks(outcome, 3.0, &format!("uphill gait on +{degrees}°"));
+    // +4°: no seed of 51 fell.
+    let outcome = walk(Course::slope(4.0), gait(GaitTag::Uphill), 60.0, 2);
+    assert_walks(outcome, 3.0, "uphill gait on +4°");
+    let outcomes: Vec<(u64, Outcome)> = UPHILL_FIVE_DEGREE_SEEDS
+        .iter()
+        .map(|&seed| (seed, walk(Course::slope(5.0), gait(GaitTag::Uphill), 60.0, seed)))
+        .collect();
+    for (seed, outcome) in &outcomes {
+        println!("uphill gait on +5°, seed {seed}: {outcome:?}");
     }
+    let walked = outcomes
+        .iter()
+        .filter(|(_, outcome)| outcome.fall_time.is_none() && outcome.distance > 3.0)
+        .count();
+    assert!(
+        walked + 1 >= UPHILL_FIVE_DEGREE_SEEDS.len(),
+        "the uphill gait walked the +5° minute on only {walked} of {} seeds: {outcomes:?}",
+        UPHILL_FIVE_DEGREE_SEEDS.len()
+    );
 }
 
 #[test]
