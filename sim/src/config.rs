@@ -221,9 +221,18 @@ pub struct SimConfig {
     pub mass_matrix_interval: u32,
     /// Within that interval, the mass matrices are rebuilt as soon as the robot has moved by more than
     /// this since the last rebuild: the sum over substeps of the substep's length times the largest
-    /// generalized velocity, rad or m (0: the interval only). Missing from a stored config, the default.
+    /// generalized velocity (weighted as `mass_matrix_motion_weighted` says), rad or m (0: the interval
+    /// only). Missing from a stored config, the default.
     #[serde(default = "default_mass_matrix_motion_limit")]
     pub mass_matrix_motion_limit: f64,
+    /// Whether that motion weights each generalized velocity by the share of the robot's mass it moves
+    /// (its link's subtree; 0 for the torso's translation, which changes neither matrix): a forearm's
+    /// swing then counts a small fraction of the torso's rotation, so the walk keeps its matrices more
+    /// often while the get-ups' whole-body swings still rebuild them. `true` by default
+    /// (`vendor/rapier3d/PATCHED.md` item 17, docs/sim.md "Speed", fifth round); `false` takes the
+    /// largest unweighted velocity (item 13). Missing from a stored config, the default.
+    #[serde(default = "default_mass_matrix_motion_weighted")]
+    pub mass_matrix_motion_weighted: bool,
     /// A rebuild of the mass matrices at which every generalized velocity is below this (rad/s or m/s)
     /// treats the gyroscopic and Coriolis forces explicitly until the next rebuild, as MuJoCo's Euler
     /// integrator does: one matrix is assembled and factored instead of two. At or above it, rapier's
@@ -244,10 +253,14 @@ fn default_mass_matrix_interval() -> u32 {
     DEFAULT_MASS_MATRIX_INTERVAL
 }
 
-/// 5 mrad at the fastest joint: the walk seldom moves that much within a 4 ms step, so it mostly keeps the
-/// step's first matrices, while the get-up's fast swings rebuild them (docs/sim.md, "Speed": 0.01 lost
-/// back get-ups, 0.005 loses none against every second substep).
-const DEFAULT_MASS_MATRIX_MOTION_LIMIT: f64 = 0.005;
+/// 3 mrad of the mass-weighted motion (`mass_matrix_motion_weighted`): the walk seldom moves that much
+/// within a 4 ms step, the get-ups' fast swings do (docs/sim.md, "Speed": with item 13's unweighted
+/// measure 0.01 lost back get-ups and 0.005 none; weighted, 0.003 loses none).
+const DEFAULT_MASS_MATRIX_MOTION_LIMIT: f64 = 0.003;
+
+fn default_mass_matrix_motion_weighted() -> bool {
+    true
+}
 
 fn default_mass_matrix_motion_limit() -> f64 {
     DEFAULT_MASS_MATRIX_MOTION_LIMIT
@@ -320,6 +333,7 @@ impl Default for SimConfig {
             stiction: true,
             mass_matrix_interval: DEFAULT_MASS_MATRIX_INTERVAL,
             mass_matrix_motion_limit: DEFAULT_MASS_MATRIX_MOTION_LIMIT,
+            mass_matrix_motion_weighted: default_mass_matrix_motion_weighted(),
             explicit_velocity_rate: DEFAULT_EXPLICIT_VELOCITY_RATE,
         }
     }

@@ -168,6 +168,7 @@ impl Simulation {
             // `Simulation::set_skip_unchanged_forward_kinematics` turns it off for comparisons.
             multibody.set_skip_unchanged_forward_kinematics(true);
             multibody.set_explicit_velocity_rate(config.explicit_velocity_rate as f32);
+            multibody.set_mass_matrix_motion_weighted(config.mass_matrix_motion_weighted);
         }
 
         let mut imu_random = Random::derive(config.seed, STREAM_IMU);
@@ -613,6 +614,7 @@ impl Simulation {
             let motion_limit = self.mass_matrix_motion_limit();
             let skip_fk = self.skip_unchanged_forward_kinematics();
             let explicit_rate = self.explicit_velocity_rate();
+            let weighted = self.mass_matrix_motion_weighted();
             *self = fresh;
             self.set_dense_mass_matrix(dense);
             self.set_tree_factorisation(tree);
@@ -620,6 +622,7 @@ impl Simulation {
             self.set_mass_matrix_motion_limit(motion_limit);
             self.set_skip_unchanged_forward_kinematics(skip_fk);
             self.set_explicit_velocity_rate(explicit_rate);
+            self.set_mass_matrix_motion_weighted(weighted);
         }
     }
 
@@ -684,6 +687,24 @@ impl Simulation {
         self.multibody().map_or(0.0, |(multibody, _)| {
             f64::from(multibody.mass_matrix_motion_limit())
         })
+    }
+
+    /// Whether the motion of [`Simulation::set_mass_matrix_motion_limit`] weights each generalized
+    /// velocity by the share of the robot's mass it moves (`true`; 0 for the torso's translation, which
+    /// changes neither matrix; `vendor/rapier3d/PATCHED.md` item 17) or takes the largest unweighted one
+    /// (`false`, item 13). Starts as [`SimConfig::mass_matrix_motion_weighted`] says; kept across
+    /// [`Simulation::reset`].
+    pub fn set_mass_matrix_motion_weighted(&mut self, weighted: bool) {
+        if let Some(multibody) = self.multibody_mut() {
+            multibody.set_mass_matrix_motion_weighted(weighted);
+        }
+    }
+
+    /// Whether the motion measure is weighted by the mass moved
+    /// ([`Simulation::set_mass_matrix_motion_weighted`]).
+    pub fn mass_matrix_motion_weighted(&self) -> bool {
+        self.multibody()
+            .is_some_and(|(multibody, _)| multibody.mass_matrix_motion_weighted())
     }
 
     /// Below this fastest generalized velocity (rad/s or m/s) at a rebuild of the mass matrices, the

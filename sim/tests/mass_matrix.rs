@@ -370,7 +370,8 @@ fn mass_matrix_once_per_step_walks_the_same_half_second() {
         config.mass_matrix_interval, 4,
         "once per step is the default interval"
     );
-    assert_eq!(config.mass_matrix_motion_limit, 0.005, "with a motion limit");
+    assert_eq!(config.mass_matrix_motion_limit, 0.003, "with a motion limit");
+    assert!(config.mass_matrix_motion_weighted, "weighted by the mass moved");
     let mut per_step = Walker::new(config.clone(), false, true);
     let mut per_substep = Walker::new(config, false, true);
     assert_eq!(
@@ -379,7 +380,7 @@ fn mass_matrix_once_per_step_walks_the_same_half_second() {
         "the config reaches the multibody"
     );
     assert!(
-        (per_substep.simulation.mass_matrix_motion_limit() - 0.005).abs() < 1e-9,
+        (per_substep.simulation.mass_matrix_motion_limit() - 0.003).abs() < 1e-9,
         "the config reaches the multibody"
     );
     per_step.simulation.set_mass_matrix_motion_limit(0.0);
@@ -477,5 +478,36 @@ fn explicit_velocity_terms_walk_the_same_half_second() {
         largest <= PER_STEP_DRIFT_TOLERANCE,
         "the explicit and semi-implicit runs drift apart by {largest:.3e} (m or rad) within 0.5 s of \
          walking, more than {PER_STEP_DRIFT_TOLERANCE:e}"
+    );
+}
+
+/// The motion measure weighted by the mass each DoF moves (vendor/rapier3d/PATCHED.md item 17, the
+/// default) rebuilds the matrices less often in the walk than item 13's largest unweighted velocity at the
+/// same limit, and stays close to rebuilding every substep: within 0.5 s of this walk with swinging arms
+/// it must drift no more than once per step without a limit may (`PER_STEP_DRIFT_TOLERANCE`).
+#[test]
+fn weighted_motion_measure_walks_the_same_half_second() {
+    let config = SimConfig {
+        arms: ArmModel::Actuated,
+        ..SimConfig::default()
+    };
+    let weighted = Walker::new(config.clone(), false, true);
+    let mut per_substep = Walker::new(config, false, true);
+    assert!(
+        weighted.simulation.mass_matrix_motion_weighted(),
+        "the config reaches the multibody"
+    );
+    per_substep.simulation.set_mass_matrix_interval(1);
+    per_substep.simulation.set_mass_matrix_motion_weighted(false);
+    assert!(
+        !per_substep.simulation.mass_matrix_motion_weighted(),
+        "the switch reaches the multibody"
+    );
+    let largest = half_second_drift(weighted, per_substep);
+    println!("weighted motion limit against every substep, 0.5 s of walking: {largest:.3e} (m or rad)");
+    assert!(
+        largest <= PER_STEP_DRIFT_TOLERANCE,
+        "the runs drift apart by {largest:.3e} (m or rad) within 0.5 s of walking, more than \
+         {PER_STEP_DRIFT_TOLERANCE:e}"
     );
 }
