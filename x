@@ -98,6 +98,9 @@ case "${1:-help}" in
     # Integration tests run the real binaries (agent, station, sim) from target/debug.
     step cargo build --workspace --bins --locked
     step cargo test --workspace --locked
+    # The vendored rapier's own unit tests (vendor/rapier3d/PATCHED.md, "Tests of the patch": the sparse,
+    # tree and batched paths against upstream's dense one), in the crate's own lock file and target.
+    step cargo test --manifest-path vendor/rapier3d/Cargo.toml --lib --locked --target-dir target/vendor-rapier3d
     RUSTDOCFLAGS="-D warnings" step cargo doc --workspace --no-deps --locked
     # CI only proves the benchmarks build; the dev profile reuses the test build's (optimised) dependencies
     # instead of a second, release build of the whole workspace. Measure with plain `cargo bench`.
