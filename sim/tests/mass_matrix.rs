@@ -298,6 +298,17 @@ fn half_second_drift_from_dense(tree: bool) -> f64 {
     half_second_drift(sparse, dense)
 }
 
+/// Prints the largest drift of two half-second walks (`half_second_drift`) and asserts that it is within
+/// `PER_STEP_DRIFT_TOLERANCE`, naming the pair (`what`) in both.
+fn assert_within_per_step_drift(largest: f64, what: &str) {
+    println!("{what}, 0.5 s of walking: {largest:.3e} (m or rad)");
+    assert!(
+        largest <= PER_STEP_DRIFT_TOLERANCE,
+        "{what}: the runs drift apart by {largest:.3e} (m or rad) within 0.5 s of walking, more than \
+         {PER_STEP_DRIFT_TOLERANCE:e}"
+    );
+}
+
 /// Walks both for half a second and returns the largest difference of the torso's position (m) or
 /// attitude (rad).
 fn half_second_drift(mut sparse: Walker, mut dense: Walker) -> f64 {
@@ -396,12 +407,7 @@ fn mass_matrix_once_per_step_walks_the_same_half_second() {
         "the switch reaches the multibody"
     );
     let largest = half_second_drift(per_step, per_substep);
-    println!("mass matrix once per step against every substep, 0.5 s of walking: {largest:.3e} (m or rad)");
-    assert!(
-        largest <= PER_STEP_DRIFT_TOLERANCE,
-        "the per-step and per-substep runs drift apart by {largest:.3e} (m or rad) within 0.5 s of \
-         walking, more than {PER_STEP_DRIFT_TOLERANCE:e}"
-    );
+    assert_within_per_step_drift(largest, "mass matrix once per step against every substep");
 }
 
 /// Skipping the physics step's first forward kinematics when nothing it reads changed
@@ -472,13 +478,8 @@ fn explicit_velocity_terms_walk_the_same_half_second() {
     );
     assert_eq!(implicit.simulation.explicit_velocity_rate(), 0.0);
     let largest = half_second_drift(explicit, implicit);
-    println!("explicit against semi-implicit velocity terms, 0.5 s of walking: {largest:.3e} (m or rad)");
     assert!(largest > 0.0, "the explicit terms never engaged");
-    assert!(
-        largest <= PER_STEP_DRIFT_TOLERANCE,
-        "the explicit and semi-implicit runs drift apart by {largest:.3e} (m or rad) within 0.5 s of \
-         walking, more than {PER_STEP_DRIFT_TOLERANCE:e}"
-    );
+    assert_within_per_step_drift(largest, "explicit against semi-implicit velocity terms");
 }
 
 /// The motion measure weighted by the mass each DoF moves (vendor/rapier3d/PATCHED.md item 17, the
@@ -504,10 +505,5 @@ fn weighted_motion_measure_walks_the_same_half_second() {
         "the switch reaches the multibody"
     );
     let largest = half_second_drift(weighted, per_substep);
-    println!("weighted motion limit against every substep, 0.5 s of walking: {largest:.3e} (m or rad)");
-    assert!(
-        largest <= PER_STEP_DRIFT_TOLERANCE,
-        "the runs drift apart by {largest:.3e} (m or rad) within 0.5 s of walking, more than \
-         {PER_STEP_DRIFT_TOLERANCE:e}"
-    );
+    assert_within_per_step_drift(largest, "weighted motion limit against every substep");
 }
