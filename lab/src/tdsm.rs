@@ -652,10 +652,11 @@ fn parse_signals(text: &str) -> Result<Vec<Signal>, String> {
             "ankles" => [Side::Left, Side::Right]
                 .map(|side| Signal::MeasuredLegJoint { side, joint: LegJoint::AnklePitch })
                 .to_vec(),
+            "soles" => vec![Signal::SolePitch, Signal::SoleRoll],
             // Single signals go by their serialised names: angle_x, gyroscope_y, accelerometer_z, …
             single => vec![serde_json::from_value(serde_json::Value::String(single.into())).map_err(|_| {
                 format!(
-                    "--signals: unknown signal {single:?}; known: paper, active_gait, ankles, angle_x, angle_y, \
+                    "--signals: unknown signal {single:?}; known: paper, active_gait, ankles, soles, sole_pitch, sole_roll, angle_x, angle_y, \
                      gyroscope_x, gyroscope_y, gyroscope_z, accelerometer_x, accelerometer_y, accelerometer_z"
                 )
             })?],

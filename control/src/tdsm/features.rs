@@ -67,6 +67,11 @@ pub enum Signal {
         /// Which joint.
         joint: LegJoint,
     },
+    /// The loaded soles' pitch against gravity, rad, positive toes up ([`super::loaded_sole_tilt`]): the
+    /// torso's tilt with the leg chain's rotation added, so the torso's sway cancels and the slope is left.
+    SolePitch,
+    /// The loaded soles' roll against gravity, rad, positive left edge up ([`super::loaded_sole_tilt`]).
+    SoleRoll,
     /// 1 while the agent runs the gait with this tag, 0 otherwise: tells the network which compensation
     /// the gait is applying, so a compensated slope is not mistaken for flat ground.
     ActiveGait(GaitTag),
@@ -97,6 +102,8 @@ impl Signal {
             Signal::AccelerometerY => imu.accelerometer.y,
             Signal::AccelerometerZ => imu.accelerometer.z,
             Signal::MeasuredLegJoint { side, joint } => joint.of(frame.position.legs.side(side)),
+            Signal::SolePitch => return super::loaded_sole_tilt(frame).pitch,
+            Signal::SoleRoll => return super::loaded_sole_tilt(frame).roll,
             Signal::ActiveGait(tag) => {
                 if frame.agent.gait == tag {
                     1.0

@@ -15,6 +15,7 @@ mod model;
 mod network;
 mod optimizers;
 mod random;
+mod sole;
 pub mod synthetic;
 mod terrain_class;
 mod training;
@@ -28,6 +29,7 @@ pub use features::{
 pub use model::{ClassifyError, ModelInvalid, PhaseClassifier, TdsmModel};
 pub use network::{Classification, Layer, MAX_HIDDEN, Mlp};
 pub use random::SeededRandom;
+pub use sole::{SoleTilt, loaded_sole_tilt};
 pub use terrain_class::{PerTerrain, Terrain};
 pub use training::{
     Optimizer, PhaseTrainingReport, TrainingConfig, TrainingError, TrainingReport, train, train_phase,
