@@ -7,6 +7,7 @@
 //! code run live, in lockstep and in replay.
 pub mod demonstrator;
 pub mod gait;
+pub mod imu_calibration;
 pub mod pad;
 pub mod policy;
 pub mod smoothing;

@@ -281,6 +281,13 @@ fn collect_one(
     if balance {
         config.executor.balance = control::walk::BalanceConfig::default();
     }
+    // The robot of this seed is calibrated on a level floor first; the log records the offsets, and
+    // training takes them out as the station does online.
+    config.station.imu_calibration = Some(session::lockstep::imu::calibrate_on_level_floor(
+        seed,
+        &config.station,
+        &config.executor,
+    )?);
     let mut session = logs::SessionInfo::new("lockstep-collect", "sim").with_seed(seed);
     session
         .extra

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::io::{OperatorEvent, StepOutput, SwitchCause, Tick};
 use super::terrain::{Recognition, TerrainSetup, gait_for};
+use crate::imu_calibration::ImuCalibration;
 use crate::tdsm::Terrain;
 
 /// The gait database entries the station chooses between.
@@ -87,6 +88,11 @@ pub struct StationConfig {
     /// Why `terrain` is `None`, for the operator (e.g. no model for this gait timing).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain_unavailable: Option<String>,
+    /// The robot's IMU offsets, subtracted from the readings terrain recognition sees
+    /// ([`crate::imu_calibration`]); `None` (and logs written before it existed) recognises the raw
+    /// readings.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imu_calibration: Option<ImuCalibration>,
 }
 
 impl StationConfig {
@@ -102,6 +108,7 @@ impl StationConfig {
             initial_gait: GaitTag::Flat,
             terrain: None,
             terrain_unavailable: None,
+            imu_calibration: None,
         }
     }
 }
@@ -132,7 +139,7 @@ impl Station {
     /// A station that is not walking, with terrain recognition choosing the gait.
     pub fn new(config: StationConfig) -> Self {
         let gait = config.initial_gait;
-        let mut recognition = Recognition::new(config.terrain.as_ref());
+        let mut recognition = Recognition::new(config.terrain.as_ref(), config.imu_calibration);
         if config.terrain.is_none() {
             recognition.set_unavailable(config.terrain_unavailable.clone());
         }

@@ -6,6 +6,7 @@ use protocol::{GaitTag, SensorFrame};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use crate::imu_calibration::ImuCalibration;
 use crate::tdsm::{TdsmModel, Terrain};
 use crate::terrain::{DeciderConfig, RecognitionEvent, TerrainRecognizer};
 
@@ -56,25 +57,24 @@ pub fn gait_for(terrain: Terrain) -> GaitTag {
 pub struct Recognition {
     recognizer: Option<TerrainRecognizer>,
     problem: Option<String>,
+    imu: Option<ImuCalibration>,
 }
 
 impl Recognition {
     /// Recognition with `setup`, or none. A model that cannot be used disables recognition with the
     /// reason kept for the operator; the robot keeps its gait.
-    pub fn new(setup: Option<&TerrainSetup>) -> Self {
-        match setup.map(|setup| TerrainRecognizer::new(setup.model.clone(), setup.decider)) {
-            None => Recognition {
-                recognizer: None,
-                problem: None,
-            },
-            Some(Ok(recognizer)) => Recognition {
-                recognizer: Some(recognizer),
-                problem: None,
-            },
-            Some(Err(error)) => Recognition {
-                recognizer: None,
-                problem: Some(error.to_string()),
-            },
+    /// `imu` is the robot's calibration, taken out of every frame before the recogniser sees it.
+    pub fn new(setup: Option<&TerrainSetup>, imu: Option<ImuCalibration>) -> Self {
+        let (recognizer, problem) =
+            match setup.map(|setup| TerrainRecognizer::new(setup.model.clone(), setup.decider)) {
+                None => (None, None),
+                Some(Ok(recognizer)) => (Some(recognizer), None),
+                Some(Err(error)) => (None, Some(error.to_string())),
+            };
+        Recognition {
+            recognizer,
+            problem,
+            imu,
         }
     }
 
@@ -93,7 +93,15 @@ impl Recognition {
     /// Feed a frame; returns the phase's estimate when a phase was classified.
     pub fn observe(&mut self, frame: &SensorFrame) -> Option<TerrainEstimate> {
         let recognizer = self.recognizer.as_mut()?;
-        match recognizer.observe(frame)? {
+        let event = match &self.imu {
+            Some(calibration) => {
+                let mut corrected = *frame;
+                corrected.imu = calibration.correct(&frame.imu);
+                recognizer.observe(&corrected)
+            }
+            None => recognizer.observe(frame),
+        };
+        match event? {
             RecognitionEvent::Classified {
                 result,
                 decision,

@@ -185,14 +185,21 @@ impl NetworkScore {
 /// The conventional network classifying the station's frames beside it, without steering anything.
 struct Shadow {
     recognizer: Option<TerrainRecognizer>,
+    /// The robot's IMU calibration, taken out as the station takes it out.
+    imu: Option<control::imu_calibration::ImuCalibration>,
     /// (frame robot time, estimate, decision) per classified slot.
     classified: Vec<(u64, control::tdsm::Terrain, control::tdsm::Terrain)>,
 }
 
 impl Corrector for Shadow {
     fn correction(&mut self, frame: &SensorFrame) -> Option<protocol::HipCorrection> {
+        let mut corrected = *frame;
+        if let Some(imu) = &self.imu {
+            corrected.imu = imu.correct(&frame.imu);
+        }
         if let Some(recognizer) = self.recognizer.as_mut()
-            && let Some(RecognitionEvent::Classified { result, decision, .. }) = recognizer.observe(frame)
+            && let Some(RecognitionEvent::Classified { result, decision, .. }) =
+                recognizer.observe(&corrected)
         {
             self.classified
                 .push((frame.robot_time_ns, result.terrain, decision));
@@ -432,10 +439,13 @@ fn walk_one(
     if balance {
         config.executor.balance = control::walk::BalanceConfig::default();
     }
+    let imu = session::lockstep::imu::calibrate_on_level_floor(seed, &config.station, &config.executor)?;
+    config.station.imu_calibration = Some(imu);
     let mut shadow = Shadow {
         recognizer: conventional
             .map(|(model, decider)| TerrainRecognizer::new(model.clone(), decider))
             .transpose()?,
+        imu: Some(imu),
         classified: Vec::new(),
     };
     let summary = run_walk(

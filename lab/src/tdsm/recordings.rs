@@ -4,7 +4,9 @@
 //! for the whole log), from the simulator's ground truth joined by frame sequence (the terrain under the
 //! stance foot where the log records it, else under the torso), or from the operator's
 //! terrain labels (`OperatorEvent::LabelTerrain`, the UI's label key), which hold from the frame after the
-//! step that carried them until the next label; frames under no label are left out.
+//! step that carried them until the next label; frames under no label are left out. A log whose station
+//! configuration carries the robot's IMU calibration has it taken out of every frame, as the station
+//! takes it out online.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -78,10 +80,19 @@ fn read_labelled_frames(
     let mut frames = Vec::new();
     let mut truth: HashMap<u64, Terrain> = HashMap::new();
     let mut operator_labels = OperatorLabels::default();
+    let mut imu = None;
     for message in index.replay() {
         let message = message?;
         if *message.topic == *topics.sensors.name() {
             frames.push(message.decode::<SensorFrame>()?);
+        } else if *message.topic == *topics.config.name() {
+            let config: control::station::StationConfig = message.decode()?;
+            if let Some(calibration) = config.imu_calibration {
+                calibration
+                    .validate()
+                    .map_err(|error| format!("{}: `{}`: {error}", path.display(), topics.config.name()))?;
+                imu = Some(calibration);
+            }
         } else if label.is_none() && *message.topic == *topics.ground_truth.name() {
             let record: GroundTruthRecord = message.decode()?;
             // Label by the stance foot where the log has it, as online recognition is scored, so a
@@ -90,6 +101,12 @@ fn read_labelled_frames(
             truth.insert(record.sequence, terrain_of_label(label));
         } else if label.is_none() && *message.topic == *topics.inputs.name() {
             operator_labels.observe(&message.decode::<StepInputRecord>()?);
+        }
+    }
+    // The station recognises with the robot's IMU offsets taken out; so does training.
+    if let Some(calibration) = imu {
+        for frame in &mut frames {
+            frame.imu = calibration.correct(&frame.imu);
         }
     }
     let fixed = label.map(|label| match label {

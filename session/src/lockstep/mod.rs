@@ -8,6 +8,7 @@
 
 pub mod demonstration;
 pub mod events;
+pub mod imu;
 mod record;
 pub mod walk;
 
