@@ -111,7 +111,8 @@ fn direction(pose: Option<sim::TorsoPose>) -> &'static str {
 }
 
 /// Seeds no tuning run may walk: terrain's test set and steering's scored square and sideways seeds.
-const RESERVED: [std::ops::RangeInclusive<u64>; 6] = [
+const RESERVED: [std::ops::RangeInclusive<u64>; 7] = [
+    9201..=9210,
     9101..=9110,
     9001..=9010,
     8001..=8010,
