@@ -10,6 +10,7 @@
 
 pub mod file;
 pub mod gait_database;
+pub mod imu;
 pub mod pad;
 pub mod policy;
 pub mod source;

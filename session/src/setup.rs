@@ -140,6 +140,7 @@ impl Calibration {
         timing: GaitTiming,
     ) -> Result<StationConfig, SetupError> {
         let mut config = StationConfig::new(self.gait_choices_at(timing)?);
+        config.imu_calibration = self.imu;
         match self.terrain_at(timing)? {
             Ok(setup) => config.terrain = Some(setup),
             Err(reason) => config.terrain_unavailable = Some(reason),
@@ -197,6 +198,7 @@ mod tests {
         Calibration {
             gaits: calibration::source::resolve(&calibration::source::GAIT_DATABASE, None, None).unwrap(),
             terrain_model_flag: None,
+            imu: None,
         }
     }
 

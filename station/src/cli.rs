@@ -66,6 +66,8 @@ pub enum Command {
     Pair(commands::pair::PairArgs),
     /// Gamepad tools.
     Pad(commands::pad::PadArgs),
+    /// A robot's IMU offsets from a log of it standing still on a level floor.
+    CalibrateImu(commands::calibrate_imu::CalibrateImuArgs),
     /// Build the NAO agent and install it on robots of the inventory (docs/fleet.md).
     Deploy(commands::deploy::DeployArgs),
     /// List the robots whose agents announce themselves on the network, paired or not.

@@ -46,6 +46,7 @@ fn main() -> ExitCode {
         Some(Command::Deploy(args)) => commands::deploy::run(args),
         Some(Command::Discover(args)) => commands::discover::run(args),
         Some(Command::Fleet(args)) => commands::fleet::run(args),
+        Some(Command::CalibrateImu(args)) => commands::calibrate_imu::run(args),
         None => station::runtime::operator_session(&cli),
     };
     match result {

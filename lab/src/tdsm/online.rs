@@ -80,6 +80,10 @@ pub struct OnlineArgs {
     /// docs/experiments/walk-balance.md) (development only).
     #[arg(long)]
     pub balance: bool,
+    /// Recognise the raw IMU readings: skip each robot's calibration on a level floor (development
+    /// only; for comparing with the pipeline before the calibration existed).
+    #[arg(long)]
+    pub raw_imu: bool,
     /// Runs walked at once.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
@@ -229,6 +233,7 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
                 "--decider-disturbance-rate",
             ),
             (args.balance, "--balance"),
+            (args.raw_imu, "--raw-imu"),
         ];
         if let Some((_, option)) = tuning.iter().find(|(given, _)| *given) {
             return Err(format!(
@@ -320,6 +325,7 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
                         conventional.as_ref().map(|model| (model, decider)),
                         args.max_duration,
                         args.balance,
+                        !args.raw_imu,
                     );
                     match walked {
                         Ok(result) => {
@@ -432,6 +438,7 @@ fn walk_one(
     conventional: Option<(&control::tdsm::TdsmModel, DeciderConfig)>,
     max_duration: Option<f64>,
     balance: bool,
+    calibrate_imu: bool,
 ) -> Result<RunResult, Box<dyn std::error::Error + Send + Sync>> {
     let duration = max_duration.map_or(course.duration_s, |most| most.min(course.duration_s));
     let mut config =
@@ -439,13 +446,22 @@ fn walk_one(
     if balance {
         config.executor.balance = control::walk::BalanceConfig::default();
     }
-    let imu = session::lockstep::imu::calibrate_on_level_floor(seed, &config.station, &config.executor)?;
-    config.station.imu_calibration = Some(imu);
+    // Each robot is calibrated on a level floor before it walks, as a real one is in the lab.
+    let imu = if calibrate_imu {
+        Some(session::lockstep::imu::calibrate_on_level_floor(
+            seed,
+            &config.station,
+            &config.executor,
+        )?)
+    } else {
+        None
+    };
+    config.station.imu_calibration = imu;
     let mut shadow = Shadow {
         recognizer: conventional
             .map(|(model, decider)| TerrainRecognizer::new(model.clone(), decider))
             .transpose()?,
-        imu: Some(imu),
+        imu,
         classified: Vec::new(),
     };
     let summary = run_walk(

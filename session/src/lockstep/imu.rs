@@ -45,3 +45,17 @@ pub fn calibrate_on_level_floor(
         .finish()
         .map_err(|error| format!("robot of seed {seed}, standing on a level floor: {error}").into())
 }
+
+/// `station` with the simulated robot of `seed` calibrated (replacing any file's calibration, which
+/// belongs to a real robot), for the loopback sessions that build their station without a lockstep.
+pub fn calibrated_for_simulator(
+    mut station: StationConfig,
+    seed: u64,
+) -> Result<StationConfig, Box<dyn std::error::Error + Send + Sync>> {
+    station.imu_calibration = Some(calibrate_on_level_floor(
+        seed,
+        &station,
+        &ExecutorConfig::default(),
+    )?);
+    Ok(station)
+}

@@ -13,10 +13,12 @@ use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 
 use calibration::gait_database::GaitDatabase;
+use calibration::imu::ImuCalibrationFile;
 use calibration::policy::{HandTunedPolicy, LearnedPolicyFile};
 use calibration::source::{self, Resolved, Shipped};
 use calibration::tdsm_model::TdsmModelFile;
 use calibration::walk_cycle::WalkCycleFile;
+use control::imu_calibration::ImuCalibration;
 use control::station::TerrainSetup;
 use protocol::CorrectionPolicy;
 
@@ -33,6 +35,11 @@ pub struct CalibrationArgs {
     /// directory or the embedded default (docs/calibration.md).
     #[arg(long = "tdsm-model", visible_alias = "model", value_name = "FILE")]
     pub tdsm_model: Option<PathBuf>,
+    /// The robot's IMU calibration (`station calibrate-imu`), instead of `imu_calibration.json` in the
+    /// user's calibration directory; without either, terrain recognition reads the raw IMU. The
+    /// loopback simulator always measures its own robot instead.
+    #[arg(long, value_name = "FILE")]
+    pub imu_calibration: Option<PathBuf>,
 }
 
 /// The user's calibration directory: `calibration/` in the station's configuration directory
@@ -138,14 +145,18 @@ pub struct Calibration {
     pub gaits: Resolved<GaitDatabase>,
     /// `--tdsm-model FILE`: used at whatever timing the session walks (its period is still checked).
     pub terrain_model_flag: Option<PathBuf>,
+    /// The robot's IMU calibration, if one was given or is in the user's calibration directory.
+    pub imu: Option<ImuCalibration>,
 }
 
 impl Calibration {
     /// Resolve the gait database from `args` and announce where it came from.
     pub fn load(args: &CalibrationArgs) -> Result<Calibration, SetupError> {
+        let top = PROCESS_ARGS.get().and_then(|top| top.imu_calibration.as_deref());
         Ok(Calibration {
             gaits: resolve_gait_database(args.gait_database.as_deref())?,
             terrain_model_flag: args.tdsm_model.clone(),
+            imu: load_imu_calibration(args.imu_calibration.as_deref().or(top))?,
         })
     }
 
@@ -161,6 +172,28 @@ impl Calibration {
             decider: file.decider.unwrap_or_default(),
         }
     }
+}
+
+/// The IMU calibration: `flag`, else the user's `imu_calibration.json` if there is one, else none (an
+/// IMU calibration has no embedded default: it belongs to one robot). Announced on stderr.
+fn load_imu_calibration(flag: Option<&Path>) -> Result<Option<ImuCalibration>, SetupError> {
+    let (path, origin) = match flag {
+        Some(path) => (path.to_owned(), "given on the command line"),
+        None => match user_calibration_directory()
+            .map(|directory| directory.join(calibration::imu::FILE_NAME))
+            .filter(|path| path.exists())
+        {
+            Some(path) => (path, "user config"),
+            None => return Ok(None),
+        },
+    };
+    let file: ImuCalibrationFile = calibration::file::load(&path)?;
+    eprintln!(
+        "station: IMU calibration: {} ({origin}; measured from {})",
+        path.display(),
+        file.measured_from
+    );
+    Ok(Some(file.calibration))
 }
 
 /// The flags `cli::parse` found for the process's own session (operator UI, `run --realtime`).

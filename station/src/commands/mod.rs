@@ -1,6 +1,7 @@
 //! The station's own subcommands, one file each (the lab's tools are in the `lab` crate). Every handler returns an exit code or an error
 //! whose message names the file, field or value involved; `main` prints it on one line.
 
+pub mod calibrate_imu;
 pub mod deploy;
 pub mod discover;
 pub mod fleet;

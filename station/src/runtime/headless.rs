@@ -76,7 +76,11 @@ pub fn run_realtime(run: &RealtimeRun) -> Result<RealtimeReport, ConnectError> {
     let mut initial = UiSnapshot::default();
     initial.robot.kind = RobotKind::Simulator;
     let snapshot = SharedSnapshot::new(initial);
-    let station = Station::new(station_config_at(&WalkChoice::Gait, run.timing)?);
+    // The loopback robot is calibrated on a level floor first, as `station run` does in lockstep.
+    let config = station_config_at(&WalkChoice::Gait, run.timing)?;
+    let station = Station::new(session::lockstep::imu::calibrated_for_simulator(
+        config, run.seed,
+    )?);
     let session = super::record::live_session("loopback-sim", Some((run.seed, &run.disturbances)));
     let recorder = if run.record {
         Some(LiveRecorder::start_with(

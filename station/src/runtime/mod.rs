@@ -49,7 +49,14 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     let mut initial = UiSnapshot::default();
     initial.robot.kind = connection.kind;
     let snapshot = SharedSnapshot::new(initial);
-    let station = Station::new(station_config_at(&WalkChoice::Gait, cli.timing)?);
+    let config = station_config_at(&WalkChoice::Gait, cli.timing)?;
+    // The loopback robot is calibrated on a level floor first, as a real one is in the lab; a real
+    // robot's calibration is its file (`--imu-calibration`, or the user's `imu_calibration.json`).
+    let config = match &cli.robot {
+        Some(_) => config,
+        None => session::lockstep::imu::calibrated_for_simulator(config, cli.seed)?,
+    };
+    let station = Station::new(config);
     // Recordings are named after the robot: its address, or the loopback simulator.
     let session = match &cli.robot {
         Some(robot) => record::live_session(robot, None),
