@@ -13,7 +13,7 @@
 //! ([`crate::gait::coupled::foot_orientation_with_hip`]). The offsets are what the IMU reads beyond that.
 
 use nalgebra::Vector3 as Vec3;
-use protocol::{Imu, Leg, SensorFrame, Side, TorsoAngles, Vector3};
+use protocol::{Imu, Leg, ProgramKind, SensorFrame, Side, TorsoAngles, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -23,10 +23,16 @@ use crate::gait::coupled::foot_orientation_with_hip;
 const GRAVITY: f64 = 9.81;
 /// Frames a measurement needs: one second of the 83 Hz body cycle.
 pub const MIN_FRAMES: u32 = 83;
-/// A frame turning faster than this (rad/s, any axis) is not standing still and is left out.
-pub const STILL_RATE: f32 = 0.1;
+/// A frame turning faster than this (rad/s, any axis) is not standing still and is left out. Loose on
+/// purpose: a standing robot's servos jitter, and keeping only the stillest frames of a jitter picks
+/// its phase and biases the mean (0.1 rad/s left out most of the simulator's noisy stand and missed by
+/// 0.02–0.04 m/s²; 0.3 keeps every frame and misses by 0.005).
+pub const STILL_RATE: f32 = 0.3;
 /// A frame whose feet carry less than this (kg, each) is not standing on both feet and is left out.
 pub const MIN_FOOT_LOAD: f32 = 0.3;
+/// How long the robot must have held its stand pose before its frames count (ns): the stand-up motion
+/// moves the torso slowly enough to pass the stillness test, with the feet not yet flat.
+pub const SETTLE_NS: u64 = 1_500_000_000;
 /// The largest angle offset accepted (rad): more is a robot that was not on level ground.
 pub const MAX_ANGLE_OFFSET: f32 = 0.1;
 /// The largest accelerometer offset accepted per axis (m/s²).
@@ -49,15 +55,18 @@ pub struct ImuCalibration {
 pub enum ImuCalibrationError {
     /// Too few frames were standing still on both feet.
     #[error(
-        "only {usable} of {seen} frames were standing still on both feet ({moving} turning faster than \
-         {STILL_RATE} rad/s, {unloaded} with a foot under {MIN_FOOT_LOAD} kg, {not_finite} not finite); \
-         {MIN_FRAMES} are needed: stand the robot still on a level floor"
+        "only {usable} of {seen} frames were standing still on both feet ({settling} not in the stand pose or \
+         not yet settled in it, {moving} turning faster than {STILL_RATE} rad/s, {unloaded} with a foot under \
+         {MIN_FOOT_LOAD} kg, {not_finite} not finite); {MIN_FRAMES} are needed: stand the robot still \
+         on a level floor"
     )]
     TooFewFrames {
         /// Frames seen.
         seen: u32,
         /// Frames used.
         usable: u32,
+        /// Frames left out because the robot was not (yet) settled in its stand pose.
+        settling: u32,
         /// Frames left out for turning.
         moving: u32,
         /// Frames left out for an unloaded foot.
@@ -123,21 +132,43 @@ pub struct ImuCalibrationMeasurement {
     expected_up: Vec3<f64>,
     usable: u32,
     seen: u32,
+    settling: u32,
+    stand_since: Option<u64>,
+    settle_ns: u64,
     moving: u32,
     unloaded: u32,
     not_finite: u32,
 }
 
 impl ImuCalibrationMeasurement {
-    /// An empty measurement.
+    /// An empty measurement that leaves out the first [`SETTLE_NS`] of every stand.
     pub fn new() -> Self {
-        Self::default()
+        Self::with_settle(SETTLE_NS)
     }
 
-    /// Add a frame; frames that are not standing still on both feet are counted and left out. Returns
-    /// whether the frame was used.
+    /// An empty measurement that leaves out the first `settle_ns` of every stand (0 for a caller that
+    /// only feeds frames after the robot has settled).
+    pub fn with_settle(settle_ns: u64) -> Self {
+        ImuCalibrationMeasurement {
+            settle_ns,
+            ..Self::default()
+        }
+    }
+
+    /// Add a frame; frames that are not standing still on both feet, and those of the first
+    /// settling time of each stand, are counted and left out. Returns whether the frame was used.
     pub fn add(&mut self, frame: &SensorFrame) -> bool {
         self.seen += 1;
+        if frame.agent.program != ProgramKind::Stand {
+            self.stand_since = None;
+            self.settling += 1;
+            return false;
+        }
+        let since = *self.stand_since.get_or_insert(frame.robot_time_ns);
+        if frame.robot_time_ns.saturating_sub(since) < self.settle_ns {
+            self.settling += 1;
+            return false;
+        }
         let imu = &frame.imu;
         let legs = &frame.position.legs;
         let finite = imu.is_finite()
@@ -178,6 +209,7 @@ impl ImuCalibrationMeasurement {
             return Err(ImuCalibrationError::TooFewFrames {
                 seen: self.seen,
                 usable: self.usable,
+                settling: self.settling,
                 moving: self.moving,
                 unloaded: self.unloaded,
                 not_finite: self.not_finite,

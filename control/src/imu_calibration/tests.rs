@@ -5,6 +5,8 @@ use crate::gait::kinematics::{FootPose, NAO_LEG, inverse};
 /// accelerometer reads `bias` more and whose angles read `angle_bias` more than a level board would.
 fn standing(pitch: f64, bias: [f32; 3], angle_bias: [f32; 2]) -> SensorFrame {
     let mut frame = SensorFrame::default();
+    frame.agent.program = ProgramKind::Stand;
+    frame.robot_time_ns = SETTLE_NS;
     for side in [Side::Left, Side::Right] {
         let y = if side == Side::Left { 0.05 } else { -0.05 };
         // Level soles under a torso pitched forward by `pitch` are pitched by −pitch in its frame.
@@ -33,11 +35,20 @@ fn standing(pitch: f64, bias: [f32; 3], angle_bias: [f32; 2]) -> SensorFrame {
     frame
 }
 
+/// A measurement whose stand began at robot time 0, so frames at [`SETTLE_NS`] count.
+fn settled() -> ImuCalibrationMeasurement {
+    let mut measurement = ImuCalibrationMeasurement::new();
+    let mut first = standing(0.0, [0.0; 3], [0.0; 2]);
+    first.robot_time_ns = 0;
+    assert!(!measurement.add(&first));
+    measurement
+}
+
 #[test]
 fn the_offsets_are_what_the_imu_reads_beyond_the_level_soles() {
     let bias = [0.15, -0.12, 0.08];
     let angle_bias = [-0.012, 0.015];
-    let mut measurement = ImuCalibrationMeasurement::new();
+    let mut measurement = settled();
     for _ in 0..MIN_FRAMES {
         assert!(measurement.add(&standing(0.06, bias, angle_bias)));
     }
@@ -58,6 +69,10 @@ fn the_offsets_are_what_the_imu_reads_beyond_the_level_soles() {
 #[test]
 fn moving_or_lifted_frames_are_left_out_and_too_few_are_refused() {
     let mut measurement = ImuCalibrationMeasurement::new();
+    // The first frame of the stand starts its settling clock.
+    let mut first = standing(0.0, [0.0; 3], [0.0; 2]);
+    first.robot_time_ns = 0;
+    assert!(!measurement.add(&first));
     let mut turning = standing(0.0, [0.0; 3], [0.0; 2]);
     turning.imu.gyroscope.y = 0.5;
     assert!(!measurement.add(&turning));
@@ -68,8 +83,21 @@ fn moving_or_lifted_frames_are_left_out_and_too_few_are_refused() {
     broken.position.legs.left.knee_pitch = f32::NAN;
     assert!(!measurement.add(&broken));
     assert!(measurement.add(&standing(0.0, [0.0; 3], [0.0; 2])));
+    // A new stand (after a walk) settles again before its frames count.
+    let mut walking = standing(0.0, [0.0; 3], [0.0; 2]);
+    walking.agent.program = ProgramKind::Gait;
+    assert!(!measurement.add(&walking));
+    let mut standing_again = standing(0.0, [0.0; 3], [0.0; 2]);
+    standing_again.robot_time_ns = 2 * SETTLE_NS;
+    assert!(!measurement.add(&standing_again));
+    standing_again.robot_time_ns = 3 * SETTLE_NS;
+    assert!(measurement.add(&standing_again));
     let message = measurement.finish().unwrap_err().to_string();
-    assert!(message.contains("only 1 of 4 frames"), "{message}");
+    assert!(message.contains("only 2 of 8 frames"), "{message}");
+    assert!(
+        message.contains("3 not in the stand pose or not yet settled"),
+        "{message}"
+    );
     assert!(
         message.contains("1 turning")
             && message.contains("1 with a foot")
@@ -79,7 +107,7 @@ fn moving_or_lifted_frames_are_left_out_and_too_few_are_refused() {
 
 #[test]
 fn a_robot_on_a_slope_is_refused_by_the_range_check() {
-    let mut measurement = ImuCalibrationMeasurement::new();
+    let mut measurement = settled();
     for _ in 0..MIN_FRAMES {
         // The board says the torso is tilted 0.2 rad more than the soles allow on a level floor.
         measurement.add(&standing(0.0, [0.0; 3], [0.0, 0.2]));

@@ -30,9 +30,10 @@ pub fn calibrate_on_level_floor(
     station.imu_calibration = None;
     let mut config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
         .with_disturbances(sim::DisturbanceConfig::none());
-    config.executor = executor.clone();
+    config.executor = *executor;
     let mut lockstep = Lockstep::new(config)?;
-    let mut measurement = ImuCalibrationMeasurement::new();
+    // Only frames after SETTLE are fed, so the measurement adds no settling time of its own.
+    let mut measurement = ImuCalibrationMeasurement::with_settle(0);
     while lockstep.now() < SETTLE + MEASURE {
         let now = lockstep.now();
         let events: &[OperatorEvent] = if now.is_zero() { &[OperatorEvent::Arm] } else { &[] };
