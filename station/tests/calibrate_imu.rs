@@ -25,15 +25,14 @@ fn text(output: &Output) -> String {
 fn recorded_offsets(log: &Path) -> [f64; 3] {
     let mut index = logs::reader::LogIndex::open(log).unwrap();
     let topic = session::topics::Topics::default().config;
-    for message in index.replay() {
-        let message = message.unwrap();
-        if *message.topic == *topic.name() {
-            let config: control::station::StationConfig = message.decode().unwrap();
-            let offset = config.imu_calibration.unwrap().accelerometer_offset;
-            return [offset.x, offset.y, offset.z].map(f64::from);
-        }
-    }
-    panic!("{}: no station configuration", log.display());
+    let message = index
+        .replay()
+        .map(Result::unwrap)
+        .find(|message| *message.topic == *topic.name())
+        .unwrap();
+    let config: control::station::StationConfig = message.decode().unwrap();
+    let offset = config.imu_calibration.unwrap().accelerometer_offset;
+    [offset.x, offset.y, offset.z].map(f64::from)
 }
 
 #[test]
