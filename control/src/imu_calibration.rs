@@ -10,14 +10,14 @@
 //!
 //! The measurement needs no truth: on a level floor the soles are level, so the world's "up" in the torso
 //! frame is the soles' normal, which the measured leg joints give through forward kinematics
-//! ([`crate::gait::coupled::foot_orientation_with_hip`]). The offsets are what the IMU reads beyond that.
+//! ([`crate::gait::coupled::measured_foot_orientation`]). The offsets are what the IMU reads beyond that.
 
 use nalgebra::Vector3 as Vec3;
-use protocol::{Imu, Leg, ProgramKind, SensorFrame, Side, TorsoAngles, Vector3};
+use protocol::{Imu, ProgramKind, SensorFrame, Side, TorsoAngles, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::gait::coupled::foot_orientation_with_hip;
+use crate::gait::coupled::measured_foot_orientation;
 
 /// Standard gravity as LoLA's accelerometer reports it (m/s²).
 const GRAVITY: f64 = 9.81;
@@ -190,10 +190,8 @@ impl ImuCalibrationMeasurement {
             self.unloaded += 1;
             return false;
         }
-        let hip_yaw_pitch = f64::from(frame.position.hip_yaw_pitch);
         for side in [Side::Left, Side::Right] {
-            let leg = Leg::from_array((*legs.side(side)).to_array().map(f64::from));
-            self.expected_up += foot_orientation_with_hip(side, hip_yaw_pitch, &leg).column(2);
+            self.expected_up += measured_foot_orientation(&frame.position, side).column(2);
         }
         let a = imu.accelerometer;
         self.accelerometer += Vec3::new(f64::from(a.x), f64::from(a.y), f64::from(a.z));

@@ -44,6 +44,14 @@ pub fn foot_orientation_with_hip(side: Side, hip_yaw_pitch: f64, leg: &Leg<f64>)
         * rotation_x(leg.ankle_roll)
 }
 
+/// The sole's orientation in the torso frame from measured joint positions (a sensor frame's `position`):
+/// what the IMU-based estimates (`crate::tdsm::loaded_sole_tilt`, `crate::imu_calibration`) turn against
+/// gravity.
+pub fn measured_foot_orientation(position: &protocol::Joints<f32>, side: Side) -> Matrix3<f64> {
+    let leg = Leg::from_array((*position.legs.side(side)).to_array().map(f64::from));
+    foot_orientation_with_hip(side, f64::from(position.hip_yaw_pitch), &leg)
+}
+
 /// Forward kinematics with HipYawPitch: the full sole pose (yaw included) of a leg configuration.
 pub fn forward_with_hip(
     dimensions: &LegDimensions,

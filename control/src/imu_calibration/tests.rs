@@ -1,5 +1,6 @@
 use super::*;
 use crate::gait::kinematics::{FootPose, NAO_LEG, inverse};
+use protocol::Leg;
 
 /// A robot standing still on a level floor with its torso pitched by `pitch`, and an IMU whose
 /// accelerometer reads `bias` more and whose angles read `angle_bias` more than a level board would.

@@ -8,9 +8,9 @@
 //! It uses no simulator truth: on a NAO every input is in the LoLA frame.
 
 use nalgebra::Vector3;
-use protocol::{Leg, SensorFrame, Side};
+use protocol::{SensorFrame, Side};
 
-use crate::gait::coupled::foot_orientation_with_hip;
+use crate::gait::coupled::measured_foot_orientation;
 
 /// Below this total FSR load (kg) the feet are treated as unloaded and weighted equally.
 const UNLOADED_KG: f64 = 0.05;
@@ -32,11 +32,8 @@ pub fn loaded_sole_tilt(frame: &SensorFrame) -> SoleTilt {
         f64::from(frame.imu.angles.roll),
         f64::from(frame.imu.angles.pitch),
     );
-    let hip_yaw_pitch = f64::from(frame.position.hip_yaw_pitch);
     let tilt = |side: Side| {
-        let leg = frame.position.legs.side(side);
-        let leg = Leg::from_array((*leg).to_array().map(f64::from));
-        let foot = foot_orientation_with_hip(side, hip_yaw_pitch, &leg);
+        let foot = measured_foot_orientation(&frame.position, side);
         let rise = |axis: usize| foot.column(axis).dot(&up).clamp(-1.0, 1.0).asin();
         SoleTilt {
             pitch: rise(0),
@@ -72,6 +69,7 @@ mod tests {
     use super::*;
     use crate::gait::kinematics::{FootPose, NAO_LEG, inverse};
     use nalgebra::Vector3;
+    use protocol::Leg;
 
     /// A frame whose legs put both soles at `sole_pitch` in the torso frame, with the torso pitched by
     /// `torso_pitch` and the weight on `loaded`.

@@ -70,6 +70,13 @@ pub struct OnlineArgs {
     /// Decision threshold instead of the model's (development only).
     #[arg(long)]
     pub decider_threshold: Option<f64>,
+    /// Evidence cap per slot instead of the model's (development only).
+    #[arg(long)]
+    pub decider_cap: Option<f64>,
+    /// Slots the disturbance gate stays shut after a disturbed one, instead of the model's
+    /// (development only).
+    #[arg(long)]
+    pub decider_disturbance_hold: Option<u32>,
     /// Dwell in seconds instead of the model's (development only).
     #[arg(long)]
     pub decider_dwell_seconds: Option<f64>,
@@ -228,6 +235,11 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
             (args.max_duration.is_some(), "--max-duration"),
             (args.decider_threshold.is_some(), "--decider-threshold"),
             (args.decider_dwell_seconds.is_some(), "--decider-dwell-seconds"),
+            (args.decider_cap.is_some(), "--decider-cap"),
+            (
+                args.decider_disturbance_hold.is_some(),
+                "--decider-disturbance-hold",
+            ),
             (
                 args.decider_disturbance_rate.is_some(),
                 "--decider-disturbance-rate",
@@ -280,6 +292,10 @@ pub fn run(args: &OnlineArgs) -> CommandResult {
     };
     let decider = &mut terrain.decider;
     decider.evidence_threshold = args.decider_threshold.unwrap_or(decider.evidence_threshold);
+    decider.evidence_cap = args.decider_cap.unwrap_or(decider.evidence_cap);
+    decider.disturbance_hold_phases = args
+        .decider_disturbance_hold
+        .unwrap_or(decider.disturbance_hold_phases);
     if let Some(seconds) = args.decider_dwell_seconds {
         decider.dwell_seconds = Some(seconds);
     }
