@@ -205,7 +205,6 @@ impl TrialSweep {
         CalibrationArgs {
             gait_database: self.gait_database.clone(),
             tdsm_model: self.tdsm_model.clone(),
-            imu_calibration: None,
         }
     }
 }

@@ -12,7 +12,7 @@ use calibration::gait_database::GaitDatabase;
 use control::station::{GaitChoices, StationConfig, TerrainSetup, WalkSource};
 
 pub use sources::{
-    Calibration, CalibrationArgs, announce, process_calibration, resolve_gait_database,
+    Calibration, CalibrationArgs, announce, load_imu_calibration, process_calibration, resolve_gait_database,
     resolve_hand_tuned_policy, resolve_learned_policy, resolve_terrain_model, resolve_terrain_model_named,
     resolve_walk_cycle, use_for_process, user_calibration_directory,
 };
@@ -140,7 +140,6 @@ impl Calibration {
         timing: GaitTiming,
     ) -> Result<StationConfig, SetupError> {
         let mut config = StationConfig::new(self.gait_choices_at(timing)?);
-        config.imu_calibration = self.imu;
         match self.terrain_at(timing)? {
             Ok(setup) => config.terrain = Some(setup),
             Err(reason) => config.terrain_unavailable = Some(reason),
@@ -198,7 +197,6 @@ mod tests {
         Calibration {
             gaits: calibration::source::resolve(&calibration::source::GAIT_DATABASE, None, None).unwrap(),
             terrain_model_flag: None,
-            imu: None,
         }
     }
 

@@ -20,6 +20,11 @@ pub struct Cli {
     /// Connect to a real agent at `HOST[:PORT]` instead of the loopback simulator.
     #[arg(long, value_name = "HOST[:PORT]", global = false)]
     pub robot: Option<String>,
+    /// The robot's IMU calibration (`station calibrate-imu`), instead of `imu_calibration.json` in the
+    /// user's calibration directory; without either, terrain recognition reads the raw IMU (`--robot`
+    /// only: the loopback simulator measures its own robot).
+    #[arg(long, value_name = "FILE")]
+    pub imu_calibration: Option<PathBuf>,
     /// Open a recorded log in review mode instead of a live session.
     #[arg(long, value_name = "FILE", conflicts_with = "robot")]
     pub replay: Option<PathBuf>,
@@ -87,6 +92,10 @@ const SIMULATOR_OPTIONS: [(&str, &str); 7] = [
     ("backlash_deg", "--backlash-deg"),
 ];
 
+/// The operator UI's options that only a real robot's session uses (the loopback simulator and
+/// `--replay` refuse them).
+const ROBOT_OPTIONS: [(&str, &str); 1] = [("imu_calibration", "--imu-calibration")];
+
 /// The operator UI's options that only a live session uses (`--replay` refuses them).
 const LIVE_OPTIONS: [(&str, &str); 4] = [
     ("record", "--record"),
@@ -135,7 +144,10 @@ pub fn option_without_effect(matches: &ArgMatches) -> Option<String> {
 
 /// The operator UI's own options, refused before a subcommand and in the UI modes they do not act in.
 fn ui_option_without_effect(matches: &ArgMatches) -> Option<String> {
-    let mut every = SIMULATOR_OPTIONS.iter().chain(LIVE_OPTIONS.iter());
+    let mut every = SIMULATOR_OPTIONS
+        .iter()
+        .chain(LIVE_OPTIONS.iter())
+        .chain(ROBOT_OPTIONS.iter());
     if let Some((name, _)) = matches.subcommand() {
         // The calibration files given before a subcommand do reach it (`station --gait-database F run`,
         // `session::setup::resolve_gait_database`), so only the other UI options are refused.
@@ -157,6 +169,14 @@ fn ui_option_without_effect(matches: &ArgMatches) -> Option<String> {
                  terrain and the gaits it recorded"
             )
         });
+    }
+    if !given(matches, "robot")
+        && let Some((_, flag)) = ROBOT_OPTIONS.iter().find(|(id, _)| given(matches, id))
+    {
+        return Some(format!(
+            "{flag} does nothing without --robot: the loopback simulator calibrates its own robot on a \
+             level floor before the session"
+        ));
     }
     if given(matches, "robot") {
         return SIMULATOR_OPTIONS

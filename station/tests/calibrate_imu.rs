@@ -85,24 +85,28 @@ fn a_recorded_stand_calibrates_the_robot_and_bad_input_is_named() {
         );
     }
 
-    // A session loads the file (a real robot's); an out-of-range offset is refused with the field named.
+    // A session with a real robot loads the file; an out-of-range offset is refused with the field
+    // named (the UI needs a terminal, so the loader it calls is checked directly).
     let mut value: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
     value["content"]["calibration"]["accelerometer_offset"]["x"] = 7.0.into();
     let bad = directory.join("bad.json");
     std::fs::write(&bad, value.to_string()).unwrap();
-    let refused = station(&[
-        "run",
-        "--duration",
-        "1",
-        "--no-record",
-        "--imu-calibration",
-        bad.to_str().unwrap(),
-    ]);
-    assert!(!refused.status.success());
-    let message = text(&refused);
+    let message = station::setup::load_imu_calibration(Some(&bad))
+        .unwrap_err()
+        .to_string();
     assert!(
         message.contains("bad.json") && message.contains("accelerometer_offset.x"),
         "{message}"
+    );
+    let loaded = station::setup::load_imu_calibration(Some(&out)).unwrap().unwrap();
+    assert_eq!(loaded, file.calibration);
+    // The loopback simulator measures its own robot: the flag is refused without --robot.
+    let refused = station(&["--imu-calibration", out.to_str().unwrap()]);
+    assert_eq!(refused.status.code(), Some(2), "{}", text(&refused));
+    assert!(
+        text(&refused).contains("--imu-calibration does nothing without --robot"),
+        "{}",
+        text(&refused)
     );
 
     // A missing log is refused with the file named.

@@ -646,3 +646,21 @@ fn no_pose_is_drawn_from_no_data() {
     let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
     assert!(find(terminal.backend().buffer(), "no pose from the").is_some());
 }
+
+/// A robot without an IMU calibration is named in the Terrain panel at 80×24, with the command that makes
+/// one; a calibrated one says so quietly.
+#[test]
+fn the_terrain_panel_says_whether_the_imu_is_calibrated_at_80x24() {
+    let mut snapshot = walking_snapshot();
+    snapshot.terrain.imu_calibrated = Some(false);
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let screen = screen_text(terminal.backend().buffer());
+    assert!(screen.contains("imu  RAW: calibrate-imu "), "{screen}");
+    snapshot.terrain.imu_calibrated = Some(true);
+    let terminal = draw(&observed(&snapshot), &snapshot, 80, 24);
+    let screen = screen_text(terminal.backend().buffer());
+    assert!(
+        screen.contains("imu  calibrated") && !screen.contains("RAW"),
+        "{screen}"
+    );
+}

@@ -35,11 +35,6 @@ pub struct CalibrationArgs {
     /// directory or the embedded default (docs/calibration.md).
     #[arg(long = "tdsm-model", visible_alias = "model", value_name = "FILE")]
     pub tdsm_model: Option<PathBuf>,
-    /// The robot's IMU calibration (`station calibrate-imu`), instead of `imu_calibration.json` in the
-    /// user's calibration directory; without either, terrain recognition reads the raw IMU. The
-    /// loopback simulator always measures its own robot instead.
-    #[arg(long, value_name = "FILE")]
-    pub imu_calibration: Option<PathBuf>,
 }
 
 /// The user's calibration directory: `calibration/` in the station's configuration directory
@@ -145,18 +140,14 @@ pub struct Calibration {
     pub gaits: Resolved<GaitDatabase>,
     /// `--tdsm-model FILE`: used at whatever timing the session walks (its period is still checked).
     pub terrain_model_flag: Option<PathBuf>,
-    /// The robot's IMU calibration, if one was given or is in the user's calibration directory.
-    pub imu: Option<ImuCalibration>,
 }
 
 impl Calibration {
     /// Resolve the gait database from `args` and announce where it came from.
     pub fn load(args: &CalibrationArgs) -> Result<Calibration, SetupError> {
-        let top = PROCESS_ARGS.get().and_then(|top| top.imu_calibration.as_deref());
         Ok(Calibration {
             gaits: resolve_gait_database(args.gait_database.as_deref())?,
             terrain_model_flag: args.tdsm_model.clone(),
-            imu: load_imu_calibration(args.imu_calibration.as_deref().or(top))?,
         })
     }
 
@@ -174,9 +165,9 @@ impl Calibration {
     }
 }
 
-/// The IMU calibration: `flag`, else the user's `imu_calibration.json` if there is one, else none (an
-/// IMU calibration has no embedded default: it belongs to one robot). Announced on stderr.
-fn load_imu_calibration(flag: Option<&Path>) -> Result<Option<ImuCalibration>, SetupError> {
+/// A real robot's IMU calibration: `flag`, else the user's `imu_calibration.json` if there is one, else
+/// none (an IMU calibration has no embedded default: it belongs to one robot). Announced on stderr.
+pub fn load_imu_calibration(flag: Option<&Path>) -> Result<Option<ImuCalibration>, SetupError> {
     let (path, origin) = match flag {
         Some(path) => (path.to_owned(), "given on the command line"),
         None => match user_calibration_directory()

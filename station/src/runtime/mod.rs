@@ -16,7 +16,7 @@ pub mod snapshot_update;
 
 use std::process::ExitCode;
 
-use control::station::Station;
+use control::station::{Station, StationConfig};
 
 use crate::cli::Cli;
 use crate::commands::CommandResult;
@@ -35,6 +35,11 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
     }
     recover_earlier_logs();
     let disturbances = cli.disturbances.config()?;
+    // A broken calibration file stops the session before it connects, with the file named.
+    let robot_imu = match &cli.robot {
+        Some(_) => crate::setup::load_imu_calibration(cli.imu_calibration.as_deref())?,
+        None => None,
+    };
     let connection = match &cli.robot {
         Some(robot) => connect::connect_robot(robot)?,
         None => connect::loopback(sim::SimConfig {
@@ -46,16 +51,20 @@ pub fn operator_session(cli: &Cli) -> CommandResult {
             ..sim::SimConfig::default()
         })?,
     };
-    let mut initial = UiSnapshot::default();
-    initial.robot.kind = connection.kind;
-    let snapshot = SharedSnapshot::new(initial);
     let config = station_config_at(&WalkChoice::Gait, cli.timing)?;
     // The loopback robot is calibrated on a level floor first, as a real one is in the lab; a real
     // robot's calibration is its file (`--imu-calibration`, or the user's `imu_calibration.json`).
     let config = match &cli.robot {
-        Some(_) => config,
+        Some(_) => StationConfig {
+            imu_calibration: robot_imu,
+            ..config
+        },
         None => session::lockstep::imu::calibrated_for_simulator(config, cli.seed)?,
     };
+    let mut initial = UiSnapshot::default();
+    initial.robot.kind = connection.kind;
+    initial.terrain.imu_calibrated = Some(config.imu_calibration.is_some());
+    let snapshot = SharedSnapshot::new(initial);
     let station = Station::new(config);
     // Recordings are named after the robot: its address, or the loopback simulator.
     let session = match &cli.robot {

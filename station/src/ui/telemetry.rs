@@ -87,6 +87,9 @@ pub struct TerrainStatus {
     /// Why there is no estimate: recognition is off (no model for this gait's timing, a model that does
     /// not fit the walk).
     pub unavailable: Option<String>,
+    /// Whether recognition reads the IMU through the robot's calibration (`None`: not known, as in
+    /// review mode).
+    pub imu_calibrated: Option<bool>,
 }
 
 /// How the active gait is chosen.

@@ -3,7 +3,7 @@
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::style::{Modifier, Style};
+use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
@@ -113,6 +113,16 @@ pub fn render(frame: &mut Frame, area: Rect, snapshot: &UiSnapshot) {
     if terrain.phases.is_empty() {
         lines.truncate(3);
         lines.push(Line::from(Span::styled("no decisions yet", DIM_STYLE)));
+    }
+    // An uncalibrated robot's IMU offsets read as slope; the shipped model expects calibrated readings.
+    match terrain.imu_calibrated {
+        Some(true) => lines.push(Line::from(Span::styled("imu  calibrated", DIM_STYLE))),
+        Some(false) => lines.push(Line::from(vec![
+            Span::styled("imu  ", DIM_STYLE),
+            Span::styled("RAW", Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD)),
+            Span::raw(": calibrate-imu"),
+        ])),
+        None => {}
     }
     frame.render_widget(Paragraph::new(fit_lines(lines, inner.width)), inner);
 }
