@@ -283,11 +283,7 @@ fn collect_one(
     }
     // The robot of this seed is calibrated on a level floor first; the log records the offsets, and
     // training takes them out as the station does online.
-    config.station.imu_calibration = Some(session::lockstep::imu::calibrate_on_level_floor(
-        seed,
-        &config.station,
-        &config.executor,
-    )?);
+    let config = config.with_imu_calibrated()?;
     let mut session = logs::SessionInfo::new("lockstep-collect", "sim").with_seed(seed);
     session
         .extra

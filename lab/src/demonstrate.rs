@@ -129,7 +129,8 @@ pub fn run(args: DemonstrateArgs) -> CommandResult {
         let seed = args.seed + u64::from(session_index);
         let station = calibration.station_config_at(&walk, GaitTiming::Ordinary)?;
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
-            .with_disturbances(disturbances);
+            .with_disturbances(disturbances)
+            .with_imu_calibrated()?;
         let mut session = logs::SessionInfo::new("lockstep-demonstration", "sim").with_seed(seed);
         session.extra.insert("demonstrator".into(), "scripted".into());
         session.extra.insert("walk".into(), args.walk.clone());

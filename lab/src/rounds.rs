@@ -266,7 +266,8 @@ fn evaluate(
             calibration.station_config_at(&WalkChoice::ShippedPlayback, GaitTiming::Ordinary)?;
         station.policy = Some(policy.clone());
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
-            .with_disturbances(plan.disturbances);
+            .with_disturbances(plan.disturbances)
+            .with_imu_calibrated()?;
         let summary = run_walk(
             config,
             &WalkPlan::for_duration(plan.evaluation_limit),
@@ -310,7 +311,8 @@ pub fn run_rounds(
                 calibration.station_config_at(&WalkChoice::ShippedPlayback, GaitTiming::Ordinary)?;
             station.policy = policy.clone();
             let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
-                .with_disturbances(plan.disturbances);
+                .with_disturbances(plan.disturbances)
+                .with_imu_calibrated()?;
             let teacher = TeacherConfig { seed, ..plan.teacher };
             let mut corrector = TeacherCorrector::new(teacher, policy.as_ref());
             let summary = run_walk(

@@ -247,7 +247,8 @@ fn run_items(
         let mut station = calibration.station_config_at(&walk, GaitTiming::Ordinary)?;
         station.policy = policy.clone();
         let config = LockstepConfig::with_simulator(sim::Course::flat(), seed, station)
-            .with_disturbances(sweep.disturbances);
+            .with_disturbances(sweep.disturbances)
+            .with_imu_calibrated()?;
         let plan = WalkPlan::for_duration(Duration::from_secs_f64(sweep.limit_s));
         let recorder = match record_dir {
             Some(directory) => Some(trial_recorder(directory, method, seed, &config)?),

@@ -60,3 +60,16 @@ pub fn calibrated_for_simulator(
     )?);
     Ok(station)
 }
+
+impl LockstepConfig {
+    /// This configuration with its simulated robot calibrated on a level floor first (the seed's robot,
+    /// with this executor), as every batch tool walks it.
+    pub fn with_imu_calibrated(mut self) -> Result<LockstepConfig, Box<dyn std::error::Error + Send + Sync>> {
+        self.station.imu_calibration = Some(calibrate_on_level_floor(
+            self.sim.seed,
+            &self.station,
+            &self.executor,
+        )?);
+        Ok(self)
+    }
+}

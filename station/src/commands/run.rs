@@ -190,15 +190,12 @@ pub fn run(args: RunArgs, plot_timeline: TimelinePlotter) -> CommandResult {
     }
     // The simulated robot of this seed is calibrated on a level floor before it walks, as a real one is
     // in the lab; its offsets are recorded with the station's configuration.
-    let executor = robot::executor::ExecutorConfig::default();
-    station.imu_calibration = Some(session::lockstep::imu::calibrate_on_level_floor(
-        args.seed, &station, &executor,
-    )?);
     let config = LockstepConfig {
         sim,
-        executor,
+        executor: Default::default(),
         station,
-    };
+    }
+    .with_imu_calibrated()?;
     let recorder = if args.no_record {
         None
     } else {
