@@ -196,6 +196,19 @@ pub fn run(args: RunArgs, plot_timeline: TimelinePlotter) -> CommandResult {
         station,
     }
     .with_imu_calibrated()?;
+    if let Some(imu) = &config.station.imu_calibration {
+        let (a, angles) = (imu.accelerometer_offset, imu.angle_offset);
+        eprintln!(
+            "station: IMU calibration: the simulated robot of seed {} stood on a level floor first \
+             (accelerometer offset {:+.3}, {:+.3}, {:+.3} m/s², angles roll {:+.2}° pitch {:+.2}°)",
+            args.seed,
+            a.x,
+            a.y,
+            a.z,
+            f64::from(angles.roll).to_degrees(),
+            f64::from(angles.pitch).to_degrees()
+        );
+    }
     let recorder = if args.no_record {
         None
     } else {
