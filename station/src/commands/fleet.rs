@@ -148,12 +148,15 @@ fn board_loop(
             BoardAction::Quit => break Ok(()),
             BoardAction::Operate(index) => {
                 let robot = fleet.lock().ok().and_then(|fleet| {
-                    fleet
-                        .robots()
-                        .get(index)
-                        .map(|robot| (Arc::clone(&robot.link), robot.entry.name.clone()))
+                    fleet.robots().get(index).map(|robot| {
+                        (
+                            Arc::clone(&robot.link),
+                            robot.entry.name.clone(),
+                            robot.entry.imu_calibration.clone(),
+                        )
+                    })
                 });
-                let Some((link, name)) = robot else {
+                let Some((link, name, imu_calibration)) = robot else {
                     continue;
                 };
                 ratatui::restore();
@@ -162,7 +165,9 @@ fn board_loop(
                     fleet.set_recording(index, Some(format!("in the usual view, named after {name}")));
                 }
                 let stop = Arc::clone(stop_requested);
-                let outcome = operate::operate(link, &name, move || stop.store(true, Ordering::Relaxed));
+                let outcome = operate::operate(link, &name, imu_calibration.as_deref(), move || {
+                    stop.store(true, Ordering::Relaxed)
+                });
                 operated.store(NO_OPERATED, Ordering::Relaxed);
                 if let Ok(mut fleet) = fleet.lock() {
                     fleet.restore_recording(index);

@@ -77,6 +77,7 @@ struct RobotTable {
     body_args: Option<String>,
     fingerprint: Option<String>,
     log_dir: Option<String>,
+    imu_calibration: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -119,6 +120,9 @@ pub struct RobotEntry {
     /// A directory of log files on the robot that `station logs fetch` copies too (none by default:
     /// the agent logs to the journal).
     pub log_dir: Option<String>,
+    /// This robot's IMU calibration file on this station (`station calibrate-imu`), relative to the
+    /// inventory's directory unless absolute; `None` recognises its raw IMU.
+    pub imu_calibration: Option<std::path::PathBuf>,
 }
 
 impl RobotEntry {
@@ -314,6 +318,14 @@ fn check_robot(robot: RobotTable, index: usize, path: &Path) -> Result<RobotEntr
         })?),
         None => None,
     };
+    // A calibration file is read when the robot is operated, so a broken one stops only that.
+    let imu_calibration = robot.imu_calibration.map(|file| {
+        let file = std::path::PathBuf::from(file);
+        match path.parent() {
+            Some(directory) if file.is_relative() => directory.join(file),
+            _ => file,
+        }
+    });
     Ok(RobotEntry {
         name: robot.name,
         host: robot.host,
@@ -329,6 +341,7 @@ fn check_robot(robot: RobotTable, index: usize, path: &Path) -> Result<RobotEntr
         body_args,
         fingerprint,
         log_dir,
+        imu_calibration,
     })
 }
 
@@ -353,6 +366,24 @@ mod tests {
             ["--body", "lola", "--lola-socket", "/tmp/robocup"]
         );
         assert_eq!(robot.agent_config_dir(), "/home/nao/.config/nao-agent");
+        assert_eq!(robot.imu_calibration, None);
+    }
+
+    #[test]
+    fn a_robots_imu_calibration_is_found_beside_the_inventory_unless_absolute() {
+        let inventory = parse(
+            "[[robot]]\nname = \"a\"\nhost = \"h\"\nimu_calibration = \"imu/a.json\"\n\
+             [[robot]]\nname = \"b\"\nhost = \"i\"\nimu_calibration = \"/lab/b.json\"\n",
+        )
+        .unwrap();
+        assert_eq!(
+            inventory.robots[0].imu_calibration.as_deref(),
+            Some(Path::new("/cfg/imu/a.json"))
+        );
+        assert_eq!(
+            inventory.robots[1].imu_calibration.as_deref(),
+            Some(Path::new("/lab/b.json"))
+        );
     }
 
     #[test]

@@ -18,18 +18,29 @@ use crate::ui::{OperatorAction, SharedSnapshot, UiSnapshot};
 
 /// Run the usual view on `link` until the operator quits it. `on_emergency_stop` runs (on a forwarding
 /// thread) whenever the operator presses the emergency stop.
+/// `imu_calibration` is the robot's calibration file (its inventory entry's); without one its raw IMU
+/// is recognised.
 pub fn operate(
     link: Arc<BlockingStationLink>,
     name: &str,
+    imu_calibration: Option<&std::path::Path>,
     on_emergency_stop: impl Fn() + Send + 'static,
 ) -> Result<(), String> {
+    // Only the entry's own file: the user's `imu_calibration.json` is one robot's, not every robot's.
+    let imu = match imu_calibration {
+        Some(path) => crate::setup::load_imu_calibration(Some(path))
+            .map_err(|error| format!("robot {name}: {error}"))?,
+        None => None,
+    };
     let robot: live::LiveRobot =
         Box::new(RemoteRobot::new(Arc::clone(&link)).map_err(|error| format!("robot {name}: {error}"))?);
     let mut initial = UiSnapshot::default();
     initial.robot.kind = RobotKind::Real;
+    initial.terrain.imu_calibrated = Some(imu.is_some());
     let snapshot = SharedSnapshot::new(initial);
-    let config =
+    let mut config =
         station_config_at(&WalkChoice::Gait, GaitTiming::Ordinary).map_err(|error| error.to_string())?;
+    config.imu_calibration = imu;
     let station = Station::new(config);
     // Named after the robot, so each robot of the team records to its own files.
     let session = record::live_session(name, None);
