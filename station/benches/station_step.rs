@@ -2,15 +2,17 @@
 //! the gait database, and the shipped TDSM model classifying at every phase boundary of a 12.8 s walk
 //! (32 phases), while the station sends keep-alive corrections. Criterion gives the mean; a separate pass
 //! times 100,000 single steps and prints p50, p99 and the maximum, since the target is about the tail.
+//! The same step with the robot's IMU calibration taken out before recognition runs beside it.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::time::{Duration, Instant};
 
+use control::imu_calibration::ImuCalibration;
 use control::station::{OperatorEvent, Station, StepOutput, Tick};
 use criterion::{Criterion, criterion_group, criterion_main};
 use protocol::{ArmState, GaitTag, ProgramKind, SensorFrame, WalkPhase};
-use station::setup::{WalkChoice, station_config};
+use station::setup::{GaitTiming, WalkChoice, station_config_at};
 
 const CYCLE: Duration = Duration::from_millis(12);
 const PERIOD_NS: u64 = 12_800_000_000;
@@ -45,8 +47,12 @@ fn frame(n: u64) -> SensorFrame {
     frame
 }
 
-fn walking_station() -> (Station, StepOutput) {
-    let mut station = Station::new(station_config(&WalkChoice::Gait).unwrap());
+/// The station walking the paper-timing gaits (whose model classifies these frames), with or without an
+/// IMU calibration.
+fn walking_station(imu: Option<ImuCalibration>) -> (Station, StepOutput) {
+    let mut config = station_config_at(&WalkChoice::Gait, GaitTiming::Paper).unwrap();
+    config.imu_calibration = imu;
+    let mut station = Station::new(config);
     let mut output = StepOutput::default();
     let events = [OperatorEvent::Arm, OperatorEvent::Walk];
     let tick = Tick {
@@ -71,18 +77,35 @@ fn step_at(station: &mut Station, output: &mut StepOutput, n: u64) {
     station.step(&tick, output);
 }
 
+/// An IMU calibration of the size a robot has.
+fn calibration() -> ImuCalibration {
+    let mut imu = ImuCalibration::default();
+    imu.accelerometer_offset.x = 0.15;
+    imu.accelerometer_offset.y = -0.1;
+    imu.angle_offset.pitch = 0.01;
+    imu
+}
+
 fn step(criterion: &mut Criterion) {
-    let (mut station, mut output) = walking_station();
-    let mut n = 1_u64;
-    criterion.bench_function("station_step_walking_with_tdsm", |bencher| {
-        bencher.iter(|| {
-            step_at(&mut station, &mut output, n);
-            n += 1;
+    for (name, imu) in [
+        ("station_step_walking_with_tdsm", None),
+        (
+            "station_step_walking_with_tdsm_imu_calibrated",
+            Some(calibration()),
+        ),
+    ] {
+        let (mut station, mut output) = walking_station(imu);
+        let mut n = 1_u64;
+        criterion.bench_function(name, |bencher| {
+            bencher.iter(|| {
+                step_at(&mut station, &mut output, n);
+                n += 1;
+            });
         });
-    });
+    }
 
     // The tail: time each of 100,000 steps (20 minutes of robot time, 3,000 phase boundaries).
-    let (mut station, mut output) = walking_station();
+    let (mut station, mut output) = walking_station(None);
     let mut samples = Vec::with_capacity(100_000);
     let (mut classified, mut walking) = (0_u32, true);
     for n in 1..=100_000_u64 {
