@@ -105,6 +105,14 @@ impl ImuCalibration {
         }
     }
 
+    /// A copy of `frame` with its IMU readings corrected ([`ImuCalibration::correct`]).
+    pub fn correct_frame(&self, frame: &SensorFrame) -> SensorFrame {
+        SensorFrame {
+            imu: self.correct(&frame.imu),
+            ..*frame
+        }
+    }
+
     /// Check every offset is finite and plausible for a robot that stood on level ground.
     pub fn validate(&self) -> Result<(), ImuCalibrationError> {
         let a = self.accelerometer_offset;

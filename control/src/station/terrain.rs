@@ -94,11 +94,7 @@ impl Recognition {
     pub fn observe(&mut self, frame: &SensorFrame) -> Option<TerrainEstimate> {
         let recognizer = self.recognizer.as_mut()?;
         let event = match &self.imu {
-            Some(calibration) => {
-                let mut corrected = *frame;
-                corrected.imu = calibration.correct(&frame.imu);
-                recognizer.observe(&corrected)
-            }
+            Some(calibration) => recognizer.observe(&calibration.correct_frame(frame)),
             None => recognizer.observe(frame),
         };
         match event? {

@@ -204,10 +204,7 @@ struct Shadow {
 
 impl Corrector for Shadow {
     fn correction(&mut self, frame: &SensorFrame) -> Option<protocol::HipCorrection> {
-        let mut corrected = *frame;
-        if let Some(imu) = &self.imu {
-            corrected.imu = imu.correct(&frame.imu);
-        }
+        let corrected = self.imu.map_or(*frame, |imu| imu.correct_frame(frame));
         if let Some(recognizer) = self.recognizer.as_mut()
             && let Some(RecognitionEvent::Classified { result, decision, .. }) =
                 recognizer.observe(&corrected)
@@ -463,16 +460,10 @@ fn walk_one(
         config.executor.balance = control::walk::BalanceConfig::default();
     }
     // Each robot is calibrated on a level floor before it walks, as a real one is in the lab.
-    let imu = if calibrate_imu {
-        Some(session::lockstep::imu::calibrate_on_level_floor(
-            seed,
-            &config.station,
-            &config.executor,
-        )?)
-    } else {
-        None
-    };
-    config.station.imu_calibration = imu;
+    if calibrate_imu {
+        config = config.with_imu_calibrated()?;
+    }
+    let imu = config.station.imu_calibration;
     let mut shadow = Shadow {
         recognizer: conventional
             .map(|(model, decider)| TerrainRecognizer::new(model.clone(), decider))

@@ -106,7 +106,7 @@ fn read_labelled_frames(
     // The station recognises with the robot's IMU offsets taken out; so does training.
     if let Some(calibration) = imu {
         for frame in &mut frames {
-            frame.imu = calibration.correct(&frame.imu);
+            *frame = calibration.correct_frame(frame);
         }
     }
     let fixed = label.map(|label| match label {
